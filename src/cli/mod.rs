@@ -1,0 +1,75 @@
+//! The `phongkit` command line: argument parsing and the exit-status contract
+//! (0 success, 1 internal failure, 2 bad input). Each subcommand lives in its own module.
+
+mod eval;
+
+use std::fmt;
+
+use clap::{Parser, Subcommand};
+
+/// A failed command, sorted by who is to blame.
+#[derive(Debug)]
+pub enum CliError {
+    /// Bad input (arguments, files, values): exit status 2.
+    Input(String),
+    /// Anything else: exit status 1.
+    Internal(String),
+}
+
+impl CliError {
+    /// The process exit status for this error.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            CliError::Input(_) => 2,
+            CliError::Internal(_) => 1,
+        }
+    }
+}
+
+impl fmt::Display for CliError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CliError::Input(m) | CliError::Internal(m) => f.write_str(m),
+        }
+    }
+}
+
+/// Phong lighting written once in WGSL: evaluate, export, check.
+#[derive(Parser, Debug)]
+#[command(name = "phongkit", version, about)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Shade the fragments of a scene file and print {"colors": [[r,g,b], ...]}.
+    Eval(eval::EvalArgs),
+}
+
+/// Parses the arguments and runs the command. Usage errors become [`CliError::Input`]
+/// with clap's first line; `--help` and `--version` print and succeed.
+pub fn run<I, T>(args: I) -> Result<(), CliError>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => {
+            // --help, --version: clap's text on stdout.
+            print!("{e}");
+            return Ok(());
+        }
+        Err(e) => {
+            let text = e.to_string();
+            let first = text.lines().next().unwrap_or("invalid arguments");
+            let first = first.strip_prefix("error: ").unwrap_or(first);
+            return Err(CliError::Input(format!("{first} (see --help)")));
+        }
+    };
+    match cli.command {
+        Command::Eval(args) => eval::run(&args),
+    }
+}

@@ -1,0 +1,186 @@
+//! CPU evaluators of `wgsl/phong.wgsl`.
+//!
+//! [`f32`] mirrors the WGSL operation by operation (same formulas, same order), in the
+//! precision the GPU shades in: it is the reference the GPU paths are compared with.
+//! [`f64`] runs the same operation sequence in double precision on the same f32 inputs
+//! (widened exactly): it is the oracle that errors are measured against.
+//!
+//! Both are generated from one body by `phong_evaluator!`, so they cannot drift apart.
+//! Results are documented for validated scenes ([`crate::scene::Scene::validate`]).
+
+/// Defines the evaluator functions for one precision: `$s` the scalar, `$v` the glam
+/// vector, `$w` how an f32 vector is widened into `$v`.
+macro_rules! phong_evaluator {
+    ($s:ty, $v:ty, $w:expr) => {
+        use crate::scene::{DirectionalLight, Fragment, Lights, Material, PointLight, SpotLight};
+
+        /// Widens a host (f32) vector exactly.
+        #[inline(always)]
+        fn w(v: glam::Vec3) -> $v {
+            $w(v)
+        }
+
+        /// The smallest normal f32, the floor of the attenuation denominator.
+        const MIN_DENOMINATOR: $s = f32::MIN_POSITIVE as $s;
+
+        /// The shortest vector `safe_normalize` treats as non-zero: sqrt of the
+        /// smallest normal f32.
+        const MIN_LENGTH: $s = 1.0842022e-19_f32 as $s;
+
+        /// Mirrors `phong_safe_normalize`: v / |v|, or zero when |v| < `MIN_LENGTH`.
+        pub fn safe_normalize(v: $v) -> $v {
+            let len = v.length();
+            if len >= MIN_LENGTH {
+                v / len
+            } else {
+                <$v>::ZERO
+            }
+        }
+
+        /// Mirrors `phong_ambient`: i_a * k_a.
+        pub fn ambient(ambient_light: $v, m: &Material) -> $v {
+            ambient_light * w(m.ambient)
+        }
+
+        /// Mirrors `phong_diffuse`: k_d * i_d * max(N.L, 0), for unit (or zero) n, l.
+        pub fn diffuse(n: $v, l: $v, kd: $v, light_color: $v) -> $v {
+            let n_dot_l = n.dot(l).max(0.0);
+            kd * light_color * n_dot_l
+        }
+
+        /// Mirrors `phong_specular`: k_s * i_s * (R.V)^shininess, 0 when N.L <= 0 or
+        /// R.V <= 0, for unit (or zero) n, l, v.
+        pub fn specular(n: $v, l: $v, v: $v, ks: $v, shininess: $s, light_specular: $v) -> $v {
+            let n_dot_l = n.dot(l);
+            if n_dot_l <= 0.0 {
+                return <$v>::ZERO;
+            }
+            let r = 2.0 * n_dot_l * n - l;
+            let r_dot_v = r.dot(v);
+            if r_dot_v <= 0.0 {
+                return <$v>::ZERO;
+            }
+            ks * light_specular * r_dot_v.powf(shininess)
+        }
+
+        /// Mirrors `phong_attenuation`: 1 / max(c + l d + q d^2, smallest normal f32).
+        pub fn attenuation(distance: $s, coefficients: $v) -> $s {
+            let c = coefficients;
+            let denominator = c.x + c.y * distance + c.z * distance * distance;
+            1.0 / denominator.max(MIN_DENOMINATOR)
+        }
+
+        /// Mirrors `phong_spot_factor` for the unit vector l towards the light.
+        pub fn spot_factor(light: &SpotLight, l: $v) -> $s {
+            let theta = (-l).dot(safe_normalize(w(light.direction)));
+            let cos_inner = <$s>::from(light.cos_inner);
+            let cos_outer = <$s>::from(light.cos_outer);
+            if cos_inner <= cos_outer {
+                return if theta >= cos_outer { 1.0 } else { 0.0 };
+            }
+            ((theta - cos_outer) / (cos_inner - cos_outer)).clamp(0.0, 1.0)
+        }
+
+        /// Mirrors `phong_directional`: diffuse + specular of one light, unclamped.
+        pub fn directional(light: &DirectionalLight, m: &Material, normal: $v, view_dir: $v) -> $v {
+            let n = safe_normalize(normal);
+            let v = safe_normalize(view_dir);
+            let l = safe_normalize(-w(light.direction));
+            diffuse(n, l, w(m.diffuse), w(light.color))
+                + specular(
+                    n,
+                    l,
+                    v,
+                    w(m.specular),
+                    m.shininess.into(),
+                    w(light.specular),
+                )
+        }
+
+        /// Mirrors `phong_point`: attenuated diffuse + specular, unclamped.
+        pub fn point(
+            light: &PointLight,
+            m: &Material,
+            position: $v,
+            normal: $v,
+            view_dir: $v,
+        ) -> $v {
+            let n = safe_normalize(normal);
+            let v = safe_normalize(view_dir);
+            let to_light = w(light.position) - position;
+            let l = safe_normalize(to_light);
+            let attenuation = attenuation(to_light.length(), w(light.attenuation));
+            attenuation
+                * (diffuse(n, l, w(m.diffuse), w(light.color))
+                    + specular(
+                        n,
+                        l,
+                        v,
+                        w(m.specular),
+                        m.shininess.into(),
+                        w(light.specular),
+                    ))
+        }
+
+        /// Mirrors `phong_spot`: diffuse + specular shaped by the cone and attenuated.
+        pub fn spot(light: &SpotLight, m: &Material, position: $v, normal: $v, view_dir: $v) -> $v {
+            let n = safe_normalize(normal);
+            let v = safe_normalize(view_dir);
+            let to_light = w(light.position) - position;
+            let l = safe_normalize(to_light);
+            let factor =
+                spot_factor(light, l) * attenuation(to_light.length(), w(light.attenuation));
+            factor
+                * (diffuse(n, l, w(m.diffuse), w(light.color))
+                    + specular(
+                        n,
+                        l,
+                        v,
+                        w(m.specular),
+                        m.shininess.into(),
+                        w(light.specular),
+                    ))
+        }
+
+        /// Mirrors `phong_saturate`: clamps every channel to [0, 1].
+        pub fn saturate(color: $v) -> $v {
+            color.clamp(<$v>::ZERO, <$v>::ONE)
+        }
+
+        /// The unclamped colour of one fragment: ambient, then every directional, point
+        /// and spot light in order, summed left to right. Mirrors the light loop of
+        /// `wgsl/conformance.wgsl`.
+        pub fn shade_unclamped(lights: &Lights, fragment: &Fragment) -> $v {
+            let position = w(fragment.position);
+            let normal = w(fragment.normal);
+            let view_dir = w(lights.camera) - position;
+            let m = &fragment.material;
+            let mut color = ambient(w(lights.ambient_light), m);
+            for light in &lights.directional {
+                color += directional(light, m, normal, view_dir);
+            }
+            for light in &lights.point {
+                color += point(light, m, position, normal, view_dir);
+            }
+            for light in &lights.spot {
+                color += spot(light, m, position, normal, view_dir);
+            }
+            color
+        }
+
+        /// The final colour of one fragment, clamped to [0, 1].
+        pub fn shade(lights: &Lights, fragment: &Fragment) -> $v {
+            saturate(shade_unclamped(lights, fragment))
+        }
+    };
+}
+
+/// The f32 reference evaluator, mirroring `wgsl/phong.wgsl` operation by operation.
+pub mod f32 {
+    phong_evaluator!(f32, glam::Vec3, |v: glam::Vec3| v);
+}
+
+/// The f64 oracle: the same operations in double precision, on exactly widened inputs.
+pub mod f64 {
+    phong_evaluator!(f64, glam::DVec3, |v: glam::Vec3| v.as_dvec3());
+}

@@ -1,0 +1,287 @@
+//! Scene files: JSON or TOML, parsed strictly (unknown fields are errors) and validated.
+//!
+//! Schema (every list optional; `ambient_light` and `camera` default to zero):
+//!
+//! ```json
+//! { "ambient_light": [r,g,b], "camera": [x,y,z],
+//!   "material": { "ambient": [..], "diffuse": [..], "specular": [..], "shininess": 32 },
+//!   "directional_lights": [ { "direction": [..], "color": [..], "specular": [..] } ],
+//!   "point_lights": [ { "position": [..], "color": [..], "specular": [..], "attenuation": [1,0,0] } ],
+//!   "spot_lights": [ { "position": [..], "direction": [..], "color": [..], "specular": [..],
+//!                      "attenuation": [..], "inner_cutoff_deg": 12.5, "outer_cutoff_deg": 17.5 } ],
+//!   "fragments": [ { "position": [..], "normal": [..], "material": { ..partial override.. } } ] }
+//! ```
+//!
+//! A fragment's `material` overrides the scene's field by field. `diffuse` must come from
+//! one of them; `ambient` defaults to the resulting diffuse, `specular` to 0, `shininess`
+//! to 32. A light's `specular` defaults to its `color`; `attenuation` to (1, 0, 0).
+
+use std::path::Path;
+
+use glam::Vec3;
+use serde::Deserialize;
+
+use super::validate::{self as check, SceneError};
+use super::{DirectionalLight, Fragment, Lights, Material, PointLight, Scene, SpotLight};
+
+/// The syntax of a scene file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// JSON (the default, and what `-` on stdin is).
+    Json,
+    /// TOML (chosen by the `.toml` extension).
+    Toml,
+}
+
+impl Format {
+    /// TOML for a `.toml` path, JSON otherwise.
+    pub fn from_path(path: &Path) -> Format {
+        match path.extension().and_then(|e| e.to_str()) {
+            Some(ext) if ext.eq_ignore_ascii_case("toml") => Format::Toml,
+            _ => Format::Json,
+        }
+    }
+}
+
+type V3 = [f32; 3];
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct MaterialFile {
+    ambient: Option<V3>,
+    diffuse: Option<V3>,
+    specular: Option<V3>,
+    shininess: Option<f32>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DirectionalFile {
+    direction: V3,
+    color: V3,
+    specular: Option<V3>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PointFile {
+    position: V3,
+    color: V3,
+    specular: Option<V3>,
+    attenuation: Option<V3>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SpotFile {
+    position: V3,
+    direction: V3,
+    color: V3,
+    specular: Option<V3>,
+    attenuation: Option<V3>,
+    inner_cutoff_deg: f32,
+    outer_cutoff_deg: f32,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FragmentFile {
+    position: V3,
+    normal: V3,
+    #[serde(default)]
+    material: MaterialFile,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SceneFile {
+    ambient_light: Option<V3>,
+    camera: Option<V3>,
+    #[serde(default)]
+    material: MaterialFile,
+    #[serde(default)]
+    directional_lights: Vec<DirectionalFile>,
+    #[serde(default)]
+    point_lights: Vec<PointFile>,
+    #[serde(default)]
+    spot_lights: Vec<SpotFile>,
+    #[serde(default)]
+    fragments: Vec<FragmentFile>,
+}
+
+/// Reads a scene file (`-` is JSON on standard input), parses and validates it.
+pub fn read(path: &str) -> Result<Scene, SceneError> {
+    let io_error = |e: std::io::Error| SceneError::Io {
+        file: path.to_string(),
+        message: e.to_string(),
+    };
+    if path == "-" {
+        let text = std::io::read_to_string(std::io::stdin()).map_err(io_error)?;
+        return parse(&text, Format::Json);
+    }
+    let text = std::fs::read_to_string(path).map_err(io_error)?;
+    parse(&text, Format::from_path(Path::new(path)))
+}
+
+/// Parses and validates a scene from text.
+pub fn parse(text: &str, format: Format) -> Result<Scene, SceneError> {
+    let file: SceneFile = match format {
+        Format::Json => parse_json(text)?,
+        Format::Toml => parse_toml(text)?,
+    };
+    resolve(file)
+}
+
+fn syntax_error(path: &serde_path_to_error::Path, fallback: String, message: String) -> SceneError {
+    let at = path.to_string();
+    SceneError::Syntax {
+        at: if at == "." { fallback } else { at },
+        message,
+    }
+}
+
+fn parse_json(text: &str) -> Result<SceneFile, SceneError> {
+    let mut de = serde_json::Deserializer::from_str(text);
+    let file = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let inner = e.inner();
+        let at = format!("line {}, column {}", inner.line(), inner.column());
+        syntax_error(e.path(), at, inner.to_string())
+    })?;
+    de.end().map_err(|e| SceneError::Syntax {
+        at: format!("line {}, column {}", e.line(), e.column()),
+        message: e.to_string(),
+    })?;
+    Ok(file)
+}
+
+fn line_column(text: &str, offset: usize) -> String {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+    format!("line {line}, column {column}")
+}
+
+fn parse_toml(text: &str) -> Result<SceneFile, SceneError> {
+    let toml_error = |e: &toml::de::Error| {
+        let at = e
+            .span()
+            .map_or_else(|| "toml".to_string(), |s| line_column(text, s.start));
+        (at, e.message().replace('\n', " "))
+    };
+    let de = toml::Deserializer::parse(text).map_err(|e| {
+        let (at, message) = toml_error(&e);
+        SceneError::Syntax { at, message }
+    })?;
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let (at, message) = toml_error(e.inner());
+        syntax_error(e.path(), at, message)
+    })
+}
+
+fn v3(a: V3) -> Vec3 {
+    Vec3::from_array(a)
+}
+
+/// Merges a fragment's override into the scene's material, checking each given field at
+/// the path where it was written.
+fn merge(scene: &MaterialFile, own: &MaterialFile, path: &str) -> Result<Material, SceneError> {
+    let pick = |name: &str, own: Option<V3>, scene: Option<V3>| -> (String, Option<Vec3>) {
+        match own {
+            Some(v) => (format!("{path}.{name}"), Some(v3(v))),
+            None => (format!("material.{name}"), scene.map(v3)),
+        }
+    };
+    let (diffuse_path, diffuse) = pick("diffuse", own.diffuse, scene.diffuse);
+    let diffuse = diffuse.ok_or_else(|| SceneError::Invalid {
+        path: format!("{path}.diffuse"),
+        problem: "missing: give `diffuse` in the fragment's or the scene's material".into(),
+    })?;
+    check::color(&diffuse_path, diffuse)?;
+    let (ambient_path, ambient) = pick("ambient", own.ambient, scene.ambient);
+    let ambient = ambient.unwrap_or(diffuse);
+    check::color(&ambient_path, ambient)?;
+    let (specular_path, specular) = pick("specular", own.specular, scene.specular);
+    let specular = specular.unwrap_or(Vec3::ZERO);
+    check::color(&specular_path, specular)?;
+    let (shininess_path, shininess) = match own.shininess {
+        Some(s) => (format!("{path}.shininess"), s),
+        None => (
+            "material.shininess".to_string(),
+            scene.shininess.unwrap_or(Material::DEFAULT_SHININESS),
+        ),
+    };
+    check::shininess(&shininess_path, shininess)?;
+    Ok(Material {
+        ambient,
+        diffuse,
+        specular,
+        shininess,
+    })
+}
+
+const DEFAULT_ATTENUATION: V3 = [1.0, 0.0, 0.0];
+
+fn resolve(file: SceneFile) -> Result<Scene, SceneError> {
+    let directional = file
+        .directional_lights
+        .iter()
+        .map(|l| DirectionalLight {
+            direction: v3(l.direction),
+            color: v3(l.color),
+            specular: v3(l.specular.unwrap_or(l.color)),
+        })
+        .collect();
+    let point = file
+        .point_lights
+        .iter()
+        .map(|l| PointLight {
+            position: v3(l.position),
+            color: v3(l.color),
+            specular: v3(l.specular.unwrap_or(l.color)),
+            attenuation: v3(l.attenuation.unwrap_or(DEFAULT_ATTENUATION)),
+        })
+        .collect();
+    let mut spot = Vec::with_capacity(file.spot_lights.len());
+    for (i, l) in file.spot_lights.iter().enumerate() {
+        check::cutoffs_deg(
+            &format!("spot_lights[{i}]"),
+            l.inner_cutoff_deg,
+            l.outer_cutoff_deg,
+        )?;
+        let (cos_inner, cos_outer) =
+            SpotLight::cutoff_cosines(l.inner_cutoff_deg.into(), l.outer_cutoff_deg.into());
+        spot.push(SpotLight {
+            position: v3(l.position),
+            direction: v3(l.direction),
+            color: v3(l.color),
+            specular: v3(l.specular.unwrap_or(l.color)),
+            attenuation: v3(l.attenuation.unwrap_or(DEFAULT_ATTENUATION)),
+            cos_inner,
+            cos_outer,
+        });
+    }
+    let mut fragments = Vec::with_capacity(file.fragments.len());
+    for (i, f) in file.fragments.iter().enumerate() {
+        fragments.push(Fragment {
+            position: v3(f.position),
+            normal: v3(f.normal),
+            material: merge(
+                &file.material,
+                &f.material,
+                &format!("fragments[{i}].material"),
+            )?,
+        });
+    }
+    let scene = Scene {
+        lights: Lights {
+            ambient_light: v3(file.ambient_light.unwrap_or([0.0; 3])),
+            camera: v3(file.camera.unwrap_or([0.0; 3])),
+            directional,
+            point,
+            spot,
+        },
+        fragments,
+    };
+    scene.validate()?;
+    Ok(scene)
+}

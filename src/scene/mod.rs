@@ -1,0 +1,152 @@
+//! Host-side scene types: materials, the three light types, fragments and scenes.
+//!
+//! These are plain glam types in f32, the precision the GPU shades in. A scene read
+//! from a file ([`file::parse`]) is validated; a scene built in code should be checked
+//! with [`Scene::validate`] before it is shaded, because the evaluators document their
+//! results only for the validated domain ([`limits`]).
+
+pub mod file;
+mod validate;
+
+use glam::Vec3;
+
+pub use validate::{SceneError, limits};
+
+/// Surface reflection coefficients (k_a, k_d, k_s) and the Phong exponent.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Material {
+    /// k_a, per channel.
+    pub ambient: Vec3,
+    /// k_d, per channel.
+    pub diffuse: Vec3,
+    /// k_s, per channel.
+    pub specular: Vec3,
+    /// The Phong exponent; must be > 0.
+    pub shininess: f32,
+}
+
+impl Material {
+    /// The default shininess of the model.
+    pub const DEFAULT_SHININESS: f32 = 32.0;
+
+    /// A diffuse-only material whose ambient coefficient is its diffuse colour.
+    pub fn diffuse(diffuse: Vec3) -> Self {
+        Self {
+            ambient: diffuse,
+            diffuse,
+            specular: Vec3::ZERO,
+            shininess: Self::DEFAULT_SHININESS,
+        }
+    }
+}
+
+/// A light infinitely far away.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DirectionalLight {
+    /// The direction the light travels, from the light into the scene.
+    pub direction: Vec3,
+    /// Diffuse intensity i_d.
+    pub color: Vec3,
+    /// Specular intensity i_s.
+    pub specular: Vec3,
+}
+
+/// A light at a point, attenuated with distance.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointLight {
+    /// Where the light is.
+    pub position: Vec3,
+    /// Diffuse intensity i_d.
+    pub color: Vec3,
+    /// Specular intensity i_s.
+    pub specular: Vec3,
+    /// (constant, linear, quadratic) coefficients: 1 / (c + l d + q d^2).
+    pub attenuation: Vec3,
+}
+
+/// A point light restricted to a cone.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpotLight {
+    /// Where the light is.
+    pub position: Vec3,
+    /// Where the spot points.
+    pub direction: Vec3,
+    /// Diffuse intensity i_d.
+    pub color: Vec3,
+    /// Specular intensity i_s.
+    pub specular: Vec3,
+    /// (constant, linear, quadratic) attenuation coefficients.
+    pub attenuation: Vec3,
+    /// Cosine of the inner cut-off angle; at least `cos_outer`.
+    pub cos_inner: f32,
+    /// Cosine of the outer cut-off angle.
+    pub cos_outer: f32,
+}
+
+impl SpotLight {
+    /// The cosines of cut-off angles given in degrees, rounded once from f64 to f32.
+    /// Precondition: `0 <= inner_deg <= outer_deg <= 180`.
+    pub fn cutoff_cosines(inner_deg: f64, outer_deg: f64) -> (f32, f32) {
+        (cos_deg(inner_deg), cos_deg(outer_deg))
+    }
+}
+
+/// cos of an angle in degrees, exact at the multiples of 90 degrees the scene files use
+/// for hard axis-aligned cones (f64's cos(pi/2) is 6e-17, not 0).
+fn cos_deg(deg: f64) -> f32 {
+    match deg {
+        0.0 => 1.0,
+        90.0 => 0.0,
+        180.0 => -1.0,
+        _ => deg.to_radians().cos() as f32,
+    }
+}
+
+/// A point to shade: where it is, its (not necessarily unit) normal, and its material.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Fragment {
+    /// World-space position.
+    pub position: Vec3,
+    /// Surface normal; normalised by the evaluators (a zero normal gives ambient only).
+    pub normal: Vec3,
+    /// The material, with the fragment's overrides already applied.
+    pub material: Material,
+}
+
+/// Everything that lights the fragments: ambient light, camera and lights.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Lights {
+    /// i_a, the scene's ambient light.
+    pub ambient_light: Vec3,
+    /// The camera (eye) position; V = normalize(camera - position).
+    pub camera: Vec3,
+    /// Directional lights, shaded in this order.
+    pub directional: Vec<DirectionalLight>,
+    /// Point lights, shaded after the directional ones.
+    pub point: Vec<PointLight>,
+    /// Spot lights, shaded last.
+    pub spot: Vec<SpotLight>,
+}
+
+impl Lights {
+    /// How many lights of all types there are.
+    pub fn count(&self) -> usize {
+        self.directional.len() + self.point.len() + self.spot.len()
+    }
+}
+
+/// A scene: the lights and the fragments to shade with them.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Scene {
+    /// Ambient light, camera and lights.
+    pub lights: Lights,
+    /// The fragments, shaded in order.
+    pub fragments: Vec<Fragment>,
+}
+
+impl Scene {
+    /// Checks every value against the model's domain; the error names the field path.
+    pub fn validate(&self) -> Result<(), SceneError> {
+        validate::scene(self)
+    }
+}

@@ -1,0 +1,80 @@
+//! The Rust GPU-layout mirrors match naga's layout of the WGSL structs byte for byte.
+
+use std::mem::{offset_of, size_of};
+
+use phongkit::layout::{GpuDirectionalLight, GpuMaterial, GpuPointLight, GpuSpotLight};
+
+/// (member name, offset) for each member of the named WGSL struct, and its size.
+fn naga_layout(struct_name: &str) -> (Vec<(String, u32)>, u32) {
+    let module = naga::front::wgsl::parse_str(phongkit::WGSL).unwrap();
+    let mut layouter = naga::proc::Layouter::default();
+    layouter.update(module.to_ctx()).unwrap();
+    let (handle, ty) = module
+        .types
+        .iter()
+        .find(|(_, t)| t.name.as_deref() == Some(struct_name))
+        .unwrap_or_else(|| panic!("{struct_name} not in wgsl/phong.wgsl"));
+    let naga::TypeInner::Struct { members, span } = &ty.inner else {
+        panic!("{struct_name} is not a struct")
+    };
+    assert_eq!(layouter[handle].size, *span);
+    let members = members
+        .iter()
+        .map(|m| (m.name.clone().unwrap(), m.offset))
+        .collect();
+    (members, *span)
+}
+
+macro_rules! assert_layout {
+    ($wgsl:literal, $rust:ty, [$($field:ident),*]) => {{
+        let (members, size) = naga_layout($wgsl);
+        let rust: Vec<(String, u32)> =
+            vec![$((stringify!($field).to_string(), offset_of!($rust, $field) as u32)),*];
+        assert_eq!(rust, members, "member offsets of {}", $wgsl);
+        assert_eq!(size_of::<$rust>() as u32, size, "size of {}", $wgsl);
+    }};
+}
+
+#[test]
+fn material_layout() {
+    assert_layout!(
+        "PhongMaterial",
+        GpuMaterial,
+        [ambient, diffuse, specular, shininess]
+    );
+}
+
+#[test]
+fn directional_light_layout() {
+    assert_layout!(
+        "PhongDirectionalLight",
+        GpuDirectionalLight,
+        [direction, color, specular]
+    );
+}
+
+#[test]
+fn point_light_layout() {
+    assert_layout!(
+        "PhongPointLight",
+        GpuPointLight,
+        [position, color, specular, attenuation]
+    );
+}
+
+#[test]
+fn spot_light_layout() {
+    assert_layout!(
+        "PhongSpotLight",
+        GpuSpotLight,
+        [
+            position,
+            direction,
+            color,
+            specular,
+            attenuation,
+            cos_inner,
+            cos_outer
+        ]
+    );
+}
