@@ -10,7 +10,9 @@
 //!
 //! The model is specified in `shared/phong-model.md`; a short version is in the README.
 
+pub mod atomic;
 pub mod cli;
+pub mod export;
 pub mod layout;
 pub mod reference;
 pub mod scene;

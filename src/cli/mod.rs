@@ -2,6 +2,7 @@
 //! (0 success, 1 internal failure, 2 bad input). Each subcommand lives in its own module.
 
 mod eval;
+mod export;
 
 use std::fmt;
 
@@ -46,6 +47,8 @@ pub struct Cli {
 enum Command {
     /// Shade the fragments of a scene file and print {"colors": [[r,g,b], ...]}.
     Eval(eval::EvalArgs),
+    /// Translate the WGSL library with naga: GLSL includes, SPIR-V, MSL, HLSL, WGSL.
+    Export(export::ExportArgs),
 }
 
 /// Parses the arguments and runs the command. Usage errors become [`CliError::Input`]
@@ -63,13 +66,20 @@ where
             return Ok(());
         }
         Err(e) => {
+            // clap's message up to its usage block, folded onto one line.
             let text = e.to_string();
-            let first = text.lines().next().unwrap_or("invalid arguments");
-            let first = first.strip_prefix("error: ").unwrap_or(first);
-            return Err(CliError::Input(format!("{first} (see --help)")));
+            let message: Vec<&str> = text
+                .lines()
+                .map(str::trim)
+                .take_while(|l| !l.is_empty() && !l.starts_with("Usage:"))
+                .collect();
+            let message = message.join(" ");
+            let message = message.strip_prefix("error: ").unwrap_or(&message);
+            return Err(CliError::Input(format!("{message} (see --help)")));
         }
     };
     match cli.command {
         Command::Eval(args) => eval::run(&args),
+        Command::Export(args) => export::run(&args),
     }
 }

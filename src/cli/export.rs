@@ -1,0 +1,83 @@
+//! `phongkit export`: write the library in one target, or every GLSL include.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+
+use super::CliError;
+use crate::export::{self, Exported, GlslVersion, Target};
+
+fn parse_target(name: &str) -> Result<Target, String> {
+    Target::from_name(name).ok_or_else(|| {
+        let names: Vec<&str> = Target::ALL.iter().map(|t| t.name()).collect();
+        format!("unknown target, expected one of {}", names.join(", "))
+    })
+}
+
+/// Arguments of `phongkit export`.
+#[derive(Args, Debug)]
+#[command(group(clap::ArgGroup::new("what").required(true).args(["target", "all"])))]
+pub struct ExportArgs {
+    /// Target: wgsl, glsl-330, glsl-450, glsl-300es, glsl-310es, spirv, msl, hlsl.
+    #[arg(long, value_parser = parse_target)]
+    target: Option<Target>,
+    /// Output file; standard output when absent or `-`.
+    #[arg(long, conflicts_with = "all")]
+    out: Option<String>,
+    /// With `--target spirv`: print SPIR-V assembly text instead of the binary module.
+    #[arg(long)]
+    disassemble: bool,
+    /// Write every GLSL include (phong-330.glsl, ...) into --out-dir.
+    #[arg(long, requires = "out_dir")]
+    all: bool,
+    /// Directory for --all (must exist).
+    #[arg(long, requires = "all")]
+    out_dir: Option<PathBuf>,
+}
+
+fn internal(e: export::ExportError) -> CliError {
+    CliError::Internal(e.to_string())
+}
+
+fn write_file(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+    crate::atomic::write(path, bytes)
+        .map_err(|e| CliError::Input(format!("cannot write {}: {e}", path.display())))
+}
+
+/// Runs `phongkit export`.
+pub fn run(args: &ExportArgs) -> Result<(), CliError> {
+    if let Some(dir) = &args.out_dir {
+        if !dir.is_dir() {
+            return Err(CliError::Input(format!(
+                "--out-dir {}: not an existing directory",
+                dir.display()
+            )));
+        }
+        for version in GlslVersion::ALL {
+            let text = export::to_glsl(version).map_err(internal)?;
+            write_file(&dir.join(version.file_name()), text.as_bytes())?;
+        }
+        return Ok(());
+    }
+    let target = args.target.expect("clap requires --target or --all");
+    if args.disassemble && target != Target::Spirv {
+        return Err(CliError::Input(
+            "--disassemble: only valid with --target spirv".into(),
+        ));
+    }
+    let bytes = match export::export(target).map_err(internal)? {
+        Exported::Text(text) => text.into_bytes(),
+        Exported::Spirv(words) if args.disassemble => {
+            export::disassemble(&words).map_err(internal)?.into_bytes()
+        }
+        Exported::Spirv(words) => export::spirv_bytes(&words),
+    };
+    match args.out.as_deref() {
+        None | Some("-") => std::io::stdout()
+            .lock()
+            .write_all(&bytes)
+            .map_err(|e| CliError::Internal(format!("cannot write to stdout: {e}"))),
+        Some(path) => write_file(Path::new(path), &bytes),
+    }
+}

@@ -1,0 +1,176 @@
+//! Translation of the WGSL library into every target, with naga.
+//!
+//! The flow is naga's: [`front`] parses and validates `wgsl/phong.wgsl` (plus, for the
+//! backends that need one, a throw-away entry point); each backend module writes one
+//! target; [`check_names`] fails the export when naga renamed a public name.
+
+mod front;
+mod glsl;
+mod spirv;
+mod text;
+
+use std::fmt;
+
+pub use glsl::{GlslVersion, INCLUDE_GUARD, NAGA_VERSION, to_glsl};
+pub use spirv::{disassemble, to_bytes as spirv_bytes, to_spirv};
+pub use text::{to_hlsl, to_msl, to_wgsl};
+
+/// Something the export cannot do.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ExportError {
+    /// The WGSL source does not parse or validate.
+    Source(String),
+    /// A naga backend failed.
+    Backend {
+        /// Which target.
+        target: &'static str,
+        /// What naga said.
+        message: String,
+    },
+    /// naga renamed or dropped a public name of the library.
+    MissingName {
+        /// Which target.
+        target: &'static str,
+        /// The public name that is not in the output verbatim.
+        name: &'static str,
+    },
+    /// An external tool (spirv-dis) is missing or failed.
+    Tool(String),
+}
+
+impl fmt::Display for ExportError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ExportError::Source(m) => write!(f, "wgsl/phong.wgsl: {m}"),
+            ExportError::Backend { target, message } => write!(f, "{target} backend: {message}"),
+            ExportError::MissingName { target, name } => write!(
+                f,
+                "{target}: public name `{name}` is not in naga's output verbatim (renamed by the backend?)"
+            ),
+            ExportError::Tool(m) => f.write_str(m),
+        }
+    }
+}
+
+impl std::error::Error for ExportError {}
+
+/// Every export target, by its command-line name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Target {
+    /// The library as naga writes WGSL back (normalised, flattened).
+    Wgsl,
+    /// A GLSL include for one version.
+    Glsl(GlslVersion),
+    /// A SPIR-V module of the library.
+    Spirv,
+    /// Metal Shading Language.
+    Msl,
+    /// HLSL (shader model 5.1).
+    Hlsl,
+}
+
+impl Target {
+    /// All targets, in the order the CLI lists them.
+    pub const ALL: [Target; 8] = [
+        Target::Wgsl,
+        Target::Glsl(GlslVersion::Core330),
+        Target::Glsl(GlslVersion::Core450),
+        Target::Glsl(GlslVersion::Es300),
+        Target::Glsl(GlslVersion::Es310),
+        Target::Spirv,
+        Target::Msl,
+        Target::Hlsl,
+    ];
+
+    /// The command-line name, e.g. `glsl-300es`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Target::Wgsl => "wgsl",
+            Target::Glsl(v) => v.target_name(),
+            Target::Spirv => "spirv",
+            Target::Msl => "msl",
+            Target::Hlsl => "hlsl",
+        }
+    }
+
+    /// Looks a target up by its command-line name.
+    pub fn from_name(name: &str) -> Option<Target> {
+        Target::ALL.into_iter().find(|t| t.name() == name)
+    }
+}
+
+/// What an export produced.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Exported {
+    /// Shader source text.
+    Text(String),
+    /// A SPIR-V module, as words.
+    Spirv(Vec<u32>),
+}
+
+/// Translates the library into `target`.
+pub fn export(target: Target) -> Result<Exported, ExportError> {
+    Ok(match target {
+        Target::Wgsl => Exported::Text(to_wgsl()?),
+        Target::Glsl(v) => Exported::Text(to_glsl(v)?),
+        Target::Spirv => Exported::Spirv(to_spirv()?),
+        Target::Msl => Exported::Text(to_msl()?),
+        Target::Hlsl => Exported::Text(to_hlsl()?),
+    })
+}
+
+/// Whether `word` stands in `text` as a whole identifier.
+fn has_identifier(text: &str, word: &str) -> bool {
+    let is_ident = |c: char| c.is_ascii_alphanumeric() || c == '_';
+    text.match_indices(word).any(|(i, _)| {
+        let before = text[..i].chars().next_back();
+        let after = text[i + word.len()..].chars().next();
+        !before.is_some_and(is_ident) && !after.is_some_and(is_ident)
+    })
+}
+
+/// Fails with the first public name of [`crate::PUBLIC_NAMES`] that is not in `text`
+/// as a whole identifier.
+pub fn check_names(target: &'static str, text: &str) -> Result<(), ExportError> {
+    match crate::PUBLIC_NAMES
+        .iter()
+        .find(|name| !has_identifier(text, name))
+    {
+        Some(name) => Err(ExportError::MissingName { target, name }),
+        None => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn identifiers_match_whole_words_only() {
+        assert!(has_identifier("vec3 phong_spot(x)", "phong_spot"));
+        assert!(!has_identifier("vec3 phong_spot_factor(x)", "phong_spot"));
+        assert!(!has_identifier("vec3 phong_spot_(x)", "phong_spot"));
+        assert!(!has_identifier("xphong_spot", "phong_spot"));
+    }
+
+    #[test]
+    fn a_renamed_name_is_reported() {
+        let text = crate::WGSL.replace("phong_saturate", "phong_saturate_");
+        assert_eq!(
+            check_names("test", &text),
+            Err(ExportError::MissingName {
+                target: "test",
+                name: "phong_saturate"
+            })
+        );
+        assert_eq!(check_names("test", crate::WGSL), Ok(()));
+    }
+
+    #[test]
+    fn target_names_round_trip() {
+        for t in Target::ALL {
+            assert_eq!(Target::from_name(t.name()), Some(t));
+        }
+        assert_eq!(Target::from_name("glsl-460"), None);
+    }
+}

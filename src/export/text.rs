@@ -1,0 +1,47 @@
+//! The text targets besides GLSL: WGSL (normalised by naga), MSL and HLSL.
+
+use naga::back::{hlsl, msl, wgsl};
+
+use super::{ExportError, check_names, front};
+
+fn backend_error(target: &'static str) -> impl Fn(String) -> ExportError {
+    move |message| ExportError::Backend { target, message }
+}
+
+/// The library as naga writes WGSL back: normalised formatting, comments dropped.
+pub fn to_wgsl() -> Result<String, ExportError> {
+    let (module, info) = front::library()?;
+    let text = wgsl::write_string(&module, &info, wgsl::WriterFlags::empty())
+        .map_err(|e| backend_error("wgsl")(e.to_string()))?;
+    check_names("wgsl", &text)?;
+    Ok(text)
+}
+
+/// Metal Shading Language (MSL 2.0) of the library: functions and structs, no entry point.
+pub fn to_msl() -> Result<String, ExportError> {
+    let (module, info) = front::library()?;
+    let options = msl::Options {
+        lang_version: (2, 0),
+        ..msl::Options::default()
+    };
+    let (text, _) = msl::write_string(&module, &info, &options, &msl::PipelineOptions::default())
+        .map_err(|e| backend_error("msl")(e.to_string()))?;
+    check_names("msl", &text)?;
+    Ok(text)
+}
+
+/// HLSL (shader model 5.1) of the library: functions and structs, no entry point.
+pub fn to_hlsl() -> Result<String, ExportError> {
+    let (module, info) = front::library()?;
+    let options = hlsl::Options {
+        shader_model: hlsl::ShaderModel::V5_1,
+        ..hlsl::Options::default()
+    };
+    let pipeline = hlsl::PipelineOptions::default();
+    let mut text = String::new();
+    hlsl::Writer::new(&mut text, &options, &pipeline)
+        .write(&module, &info, None)
+        .map_err(|e| backend_error("hlsl")(e.to_string()))?;
+    check_names("hlsl", &text)?;
+    Ok(text)
+}

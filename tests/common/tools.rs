@@ -1,0 +1,43 @@
+//! Running the external tools the tests need (glslangValidator, spirv-val): a missing
+//! tool fails the test with the line that installs it; it never skips.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+/// Runs `tool` with `args`; panics with the install line when the tool is missing.
+pub fn run(tool: &str, args: &[&str]) -> Output {
+    Command::new(tool).args(args).output().unwrap_or_else(|e| {
+        panic!(
+            "cannot run {tool} ({e}): install it with `bash scripts/setup-system.sh` \
+             (apt-get install -y glslang-tools spirv-tools)"
+        )
+    })
+}
+
+/// Runs `tool` and asserts it succeeded, showing its output otherwise.
+pub fn run_ok(tool: &str, args: &[&str], what: &str) {
+    let out = run(tool, args);
+    assert!(
+        out.status.success(),
+        "{tool} {args:?} failed on {what}:\n{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// A fresh scratch directory under the system temp dir, named for the test.
+pub fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("phongkit-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// `spirv-val` on a SPIR-V file.
+pub fn spirv_val(path: &Path) {
+    run_ok(
+        "spirv-val",
+        &[path.to_str().unwrap()],
+        &path.display().to_string(),
+    );
+}
