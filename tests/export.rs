@@ -154,8 +154,8 @@ fn spirv_module_validates_and_disassembles() {
     for name in phongkit::PUBLIC_NAMES {
         assert!(
             text.contains(&format!("\"{name}\"")),
-            "OpName {name} missing"
             "OpName or OpMemberName {name} missing"
+        );
     }
     std::fs::remove_dir_all(dir).unwrap();
 }
