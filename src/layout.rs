@@ -5,7 +5,7 @@
 
 use bytemuck::{Pod, Zeroable};
 
-use crate::scene::{DirectionalLight, Material, PointLight, SpotLight};
+use crate::scene::{DirectionalLight, Fragment, Lights, Material, PointLight, SpotLight};
 
 /// Mirror of `PhongMaterial` (48 bytes).
 #[repr(C)]
@@ -141,6 +141,68 @@ impl From<&SpotLight> for GpuSpotLight {
             cos_inner: l.cos_inner,
             cos_outer: l.cos_outer,
             ..Self::default()
+        }
+    }
+}
+
+/// Mirror of `ConformanceCase` of `wgsl/conformance.wgsl` (128 bytes): one fragment to
+/// shade, with the ranges of its lights in the three light arrays.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GpuCase {
+    /// The fragment's material.
+    pub material: GpuMaterial,
+    /// Fragment position.
+    pub position: [f32; 3],
+    /// First directional light of this case.
+    pub directional_offset: u32,
+    /// Fragment normal.
+    pub normal: [f32; 3],
+    /// Number of directional lights.
+    pub directional_count: u32,
+    /// Camera position.
+    pub camera: [f32; 3],
+    /// First point light of this case.
+    pub point_offset: u32,
+    /// Ambient light.
+    pub ambient_light: [f32; 3],
+    /// Number of point lights.
+    pub point_count: u32,
+    /// First spot light of this case.
+    pub spot_offset: u32,
+    /// Number of spot lights.
+    pub spot_count: u32,
+    /// Padding to the struct's 16-byte alignment.
+    pub _pad: [u32; 2],
+}
+
+/// Mirror of `ConformanceResult` (32 bytes): the colour before and after the clamp.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GpuResult {
+    /// xyz: the colour before `phong_saturate`; w unused.
+    pub unclamped: [f32; 4],
+    /// xyz: the final colour; w unused.
+    pub clamped: [f32; 4],
+}
+
+impl GpuCase {
+    /// The case of `fragment` lit by `lights`, whose lights start at `offsets`
+    /// (directional, point, spot) in the batch's light arrays.
+    pub fn new(fragment: &Fragment, lights: &Lights, offsets: [u32; 3]) -> Self {
+        Self {
+            material: GpuMaterial::from(&fragment.material),
+            position: fragment.position.to_array(),
+            directional_offset: offsets[0],
+            normal: fragment.normal.to_array(),
+            directional_count: lights.directional.len() as u32,
+            camera: lights.camera.to_array(),
+            point_offset: offsets[1],
+            ambient_light: lights.ambient_light.to_array(),
+            point_count: lights.point.len() as u32,
+            spot_offset: offsets[2],
+            spot_count: lights.spot.len() as u32,
+            _pad: [0; 2],
         }
     }
 }

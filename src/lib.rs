@@ -12,7 +12,9 @@
 
 pub mod atomic;
 pub mod cli;
+pub mod conformance;
 pub mod export;
+pub mod gpu;
 pub mod layout;
 pub mod reference;
 pub mod scene;

@@ -2,11 +2,14 @@
 
 use std::mem::{offset_of, size_of};
 
-use phongkit::layout::{GpuDirectionalLight, GpuMaterial, GpuPointLight, GpuSpotLight};
+use phongkit::layout::{
+    GpuCase, GpuDirectionalLight, GpuMaterial, GpuPointLight, GpuResult, GpuSpotLight,
+};
 
 /// (member name, offset) for each member of the named WGSL struct, and its size.
 fn naga_layout(struct_name: &str) -> (Vec<(String, u32)>, u32) {
-    let module = naga::front::wgsl::parse_str(phongkit::WGSL).unwrap();
+    let source = format!("{}{}", phongkit::WGSL, phongkit::gpu::CONFORMANCE_WGSL);
+    let module = naga::front::wgsl::parse_str(&source).unwrap();
     let mut layouter = naga::proc::Layouter::default();
     layouter.update(module.to_ctx()).unwrap();
     let (handle, ty) = module
@@ -77,4 +80,26 @@ fn spot_light_layout() {
             cos_outer
         ]
     );
+}
+
+#[test]
+fn conformance_case_layout() {
+    assert_layout!(
+        "ConformanceCase",
+        GpuCase,
+        [
+            material,
+            position,
+            directional_offset,
+            normal,
+            directional_count,
+            camera,
+            point_offset,
+            ambient_light,
+            point_count,
+            spot_offset,
+            spot_count
+        ]
+    );
+    assert_layout!("ConformanceResult", GpuResult, [unclamped, clamped]);
 }

@@ -1,6 +1,7 @@
 //! The `phongkit` command line: argument parsing and the exit-status contract
 //! (0 success, 1 internal failure, 2 bad input). Each subcommand lives in its own module.
 
+mod conform;
 mod eval;
 mod export;
 
@@ -49,6 +50,8 @@ enum Command {
     Eval(eval::EvalArgs),
     /// Translate the WGSL library with naga: GLSL includes, SPIR-V, MSL, HLSL, WGSL.
     Export(export::ExportArgs),
+    /// Run the conformance suite: every GPU backend on lavapipe against the f64 oracle.
+    Conform(conform::ConformArgs),
 }
 
 /// Parses the arguments and runs the command. Usage errors become [`CliError::Input`]
@@ -81,5 +84,6 @@ where
     match cli.command {
         Command::Eval(args) => eval::run(&args),
         Command::Export(args) => export::run(&args),
+        Command::Conform(args) => conform::run(&args),
     }
 }

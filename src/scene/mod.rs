@@ -113,6 +113,17 @@ pub struct Fragment {
     pub material: Material,
 }
 
+/// One light, whatever its type.
+#[derive(Clone, Copy, Debug)]
+pub enum LightRef<'a> {
+    /// A directional light.
+    Directional(&'a DirectionalLight),
+    /// A point light.
+    Point(&'a PointLight),
+    /// A spot light.
+    Spot(&'a SpotLight),
+}
+
 /// Everything that lights the fragments: ambient light, camera and lights.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Lights {
@@ -129,6 +140,15 @@ pub struct Lights {
 }
 
 impl Lights {
+    /// Every light in shading order (directional, point, spot).
+    pub fn iter(&self) -> impl Iterator<Item = LightRef<'_>> {
+        self.directional
+            .iter()
+            .map(LightRef::Directional)
+            .chain(self.point.iter().map(LightRef::Point))
+            .chain(self.spot.iter().map(LightRef::Spot))
+    }
+
     /// How many lights of all types there are.
     pub fn count(&self) -> usize {
         self.directional.len() + self.point.len() + self.spot.len()

@@ -1,0 +1,108 @@
+//! `phongkit conform`: the GPU-vs-CPU conformance run, or one case in detail.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::CliError;
+use crate::conformance::{self, run::Options, verdict::Tolerance};
+use crate::gpu::Backend;
+
+/// A comma-separated list of GPU backends.
+#[derive(Clone, Debug)]
+pub(super) struct BackendList(pub Vec<Backend>);
+
+/// Parses `wgsl,spirv,glsl`.
+pub(super) fn parse_backends(text: &str) -> Result<BackendList, String> {
+    let mut out = Vec::new();
+    for name in text.split(',').map(str::trim) {
+        let b = Backend::from_name(name)
+            .ok_or_else(|| format!("unknown backend `{name}`, expected a list of wgsl, spirv, glsl"))?;
+        if !out.contains(&b) {
+            out.push(b);
+        }
+    }
+    Ok(BackendList(out))
+}
+
+/// Arguments of `phongkit conform`.
+#[derive(Args, Debug)]
+pub struct ConformArgs {
+    /// Number of random cases (the edge-case catalogue always runs as well).
+    #[arg(long, default_value_t = 100_000, value_parser = clap::value_parser!(u64).range(1..))]
+    cases: u64,
+    /// Seed of the random cases.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// GPU backends, comma-separated: wgsl, spirv, glsl.
+    #[arg(long, default_value = "wgsl,spirv,glsl", value_parser = parse_backends)]
+    backends: BackendList,
+    /// Write the report as JSON to this file.
+    #[arg(long)]
+    report: Option<PathBuf>,
+    /// Reproduce one case (a random case index or a catalogue name) and print every input
+    /// and intermediate.
+    #[arg(long)]
+    case: Option<String>,
+    /// Cases per GPU batch.
+    #[arg(long, default_value_t = Options::DEFAULT_BATCH as u64, value_parser = clap::value_parser!(u64).range(1..=4_194_240))]
+    batch_size: u64,
+}
+
+fn progress_bar(total: u64) -> Option<indicatif::ProgressBar> {
+    if !std::io::stdout().is_terminal() {
+        return None;
+    }
+    let bar = indicatif::ProgressBar::new(total);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} cases, {per_sec}, eta {eta}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    Some(bar)
+}
+
+/// Runs `phongkit conform`.
+pub fn run(args: &ConformArgs) -> Result<(), CliError> {
+    let backends = args.backends.0.clone();
+    let tolerance = Tolerance::DEFAULT;
+    if let Some(text) = &args.case {
+        let (id, case, expect) = conformance::find(args.seed, text).ok_or_else(|| {
+            CliError::Input(format!("--case {text}: not a case index or a catalogue name"))
+        })?;
+        let out = conformance::explain(args.seed, id, &case, expect, &backends, tolerance)
+            .map_err(|e| CliError::Internal(e.to_string()))?;
+        print!("{out}");
+        return Ok(());
+    }
+    let options = Options {
+        cases: args.cases,
+        seed: args.seed,
+        backends,
+        tolerance,
+        batch_size: args.batch_size as usize,
+    };
+    let catalogue = conformance::cases::catalogue().len() as u64;
+    let bar = progress_bar(args.cases + catalogue);
+    let report = conformance::run::run(&options, |done| {
+        if let Some(b) = &bar {
+            b.set_position(done);
+        }
+    })
+    .map_err(|e| CliError::Internal(e.to_string()))?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    print!("{}", report.table());
+    if let Some(path) = &args.report {
+        let json = serde_json::to_string_pretty(&report)
+            .map_err(|e| CliError::Internal(format!("formatting the report: {e}")))?;
+        crate::atomic::write(path, json.as_bytes())
+            .map_err(|e| CliError::Input(format!("--report {}: {e}", path.display())))?;
+    }
+    if report.passed {
+        Ok(())
+    } else {
+        Err(CliError::Internal("conformance failed: see the worst cases above".into()))
+    }
+}

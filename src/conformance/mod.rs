@@ -1,0 +1,10 @@
+//! GPU-vs-CPU conformance: cases (random and a named catalogue), verdicts against the f64
+//! oracle, the streaming run over every backend, and its report.
+
+pub mod cases;
+mod explain;
+pub mod report;
+pub mod run;
+pub mod verdict;
+
+pub use explain::{explain, find};

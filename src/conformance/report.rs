@@ -1,0 +1,193 @@
+//! Per-backend statistics of a conformance run, its table and its JSON report.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::time::Duration;
+
+use serde::Serialize;
+
+use super::run::Options;
+use super::verdict::Verdict;
+
+/// Which case: a named catalogue case or random case `i` of the run's seed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(untagged)]
+pub enum CaseId {
+    /// A catalogue case, by name.
+    Catalogue(&'static str),
+    /// A random case, by index.
+    Random(u64),
+}
+
+impl std::fmt::Display for CaseId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CaseId::Catalogue(name) => f.write_str(name),
+            CaseId::Random(i) => write!(f, "{i}"),
+        }
+    }
+}
+
+/// One of the worst cases of a backend.
+#[derive(Clone, Debug, Serialize)]
+pub struct Worst {
+    /// The case (`--case` takes it as is).
+    pub case: CaseId,
+    /// Error / allowed error.
+    pub ratio: f64,
+    /// Largest clamped error against the oracle.
+    pub abs_error: f64,
+    /// Why it failed, if it did.
+    pub failure: Option<String>,
+}
+
+/// How many worst cases each backend keeps.
+pub const WORST_KEPT: usize = 5;
+
+/// The statistics of one backend (or of the f32 reference).
+#[derive(Clone, Debug, Serialize)]
+pub struct BackendStats {
+    /// Backend name.
+    #[serde(skip)]
+    pub name: String,
+    /// Cases judged.
+    pub cases: u64,
+    /// Cases rejected.
+    pub failures: u64,
+    /// Largest |clamped - oracle|.
+    pub max_abs_error_vs_oracle: f64,
+    /// Largest |clamped - f32 reference| (0 for the reference itself).
+    pub max_abs_error_vs_reference: f64,
+    /// Largest error / allowed error.
+    pub max_ratio: f64,
+    /// Cases per second of the backend's own work (dispatch + read-back, or CPU time).
+    pub cases_per_second: f64,
+    /// The worst cases, worst first.
+    pub worst: Vec<Worst>,
+    #[serde(skip)]
+    busy: Duration,
+}
+
+impl BackendStats {
+    /// Empty statistics for `name`.
+    pub fn new(name: String) -> Self {
+        Self {
+            name,
+            cases: 0,
+            failures: 0,
+            max_abs_error_vs_oracle: 0.0,
+            max_abs_error_vs_reference: 0.0,
+            max_ratio: 0.0,
+            cases_per_second: 0.0,
+            worst: Vec::new(),
+            busy: Duration::ZERO,
+        }
+    }
+
+    /// Adds time spent by the backend.
+    pub fn add_time(&mut self, t: Duration) {
+        self.busy += t;
+    }
+
+    /// Records the verdict on one case.
+    pub fn record(&mut self, id: CaseId, v: &Verdict, vs_reference: f64) {
+        self.cases += 1;
+        self.failures += u64::from(!v.passed());
+        self.max_abs_error_vs_oracle = self.max_abs_error_vs_oracle.max(v.abs_error);
+        self.max_abs_error_vs_reference = self.max_abs_error_vs_reference.max(vs_reference);
+        self.max_ratio = self.max_ratio.max(v.ratio);
+        let worse_than_kept = self.worst.len() < WORST_KEPT
+            || self.worst.last().is_some_and(|w| v.ratio > w.ratio);
+        if worse_than_kept {
+            self.worst.push(Worst {
+                case: id,
+                ratio: v.ratio,
+                abs_error: v.abs_error,
+                failure: v.failure.clone(),
+            });
+            self.worst.sort_by(|a, b| b.ratio.total_cmp(&a.ratio));
+            self.worst.truncate(WORST_KEPT);
+        }
+        self.cases_per_second = self.cases as f64 / self.busy.as_secs_f64().max(1e-9);
+    }
+}
+
+/// The whole run.
+#[derive(Clone, Debug, Serialize)]
+pub struct Report {
+    /// Random cases (the catalogue comes on top).
+    pub cases: u64,
+    /// Seed of the random cases.
+    pub seed: u64,
+    /// Whether every backend passed every case.
+    pub passed: bool,
+    /// The adapter the GPU backends ran on.
+    pub adapter: String,
+    /// The acceptance rule's constants.
+    pub tolerance: BTreeMap<&'static str, f64>,
+    /// Wall-clock seconds of the whole run.
+    pub seconds: f64,
+    /// Per backend (and `reference`, the f32 CPU evaluator).
+    pub backends: BTreeMap<String, BackendStats>,
+}
+
+impl Report {
+    pub(super) fn new(options: &Options, adapter: String, stats: Vec<BackendStats>, elapsed: Duration) -> Report {
+        Report {
+            cases: options.cases,
+            seed: options.seed,
+            passed: stats.iter().all(|s| s.failures == 0),
+            adapter,
+            tolerance: BTreeMap::from([("atol", options.tolerance.atol), ("rtol", options.tolerance.rtol)]),
+            seconds: elapsed.as_secs_f64(),
+            backends: stats.into_iter().map(|s| (s.name.clone(), s)).collect(),
+        }
+    }
+
+    /// The table printed by `phongkit conform`, with the worst cases of each backend.
+    pub fn table(&self) -> String {
+        let mut t = String::new();
+        let _ = writeln!(
+            t,
+            "{} random cases + catalogue, seed {}, on {}; rule |err| <= {:e} + {:e} |oracle|",
+            self.cases, self.seed, self.adapter, self.tolerance["atol"], self.tolerance["rtol"]
+        );
+        let _ = writeln!(
+            t,
+            "{:<10} {:>10} {:>14} {:>14} {:>10} {:>9} {:>12}",
+            "backend", "cases", "max|err| orcl", "max|err| ref", "max ratio", "failures", "cases/s"
+        );
+        for s in self.backends.values() {
+            let _ = writeln!(
+                t,
+                "{:<10} {:>10} {:>14.3e} {:>14.3e} {:>10.3} {:>9} {:>12.0}",
+                s.name,
+                s.cases,
+                s.max_abs_error_vs_oracle,
+                s.max_abs_error_vs_reference,
+                s.max_ratio,
+                s.failures,
+                s.cases_per_second
+            );
+        }
+        for s in self.backends.values() {
+            let worst: Vec<String> = s
+                .worst
+                .iter()
+                .map(|w| match &w.failure {
+                    Some(f) => format!("{} (ratio {:.3}, FAILED: {f})", w.case, w.ratio),
+                    None => format!("{} (ratio {:.3})", w.case, w.ratio),
+                })
+                .collect();
+            let _ = writeln!(t, "worst {}: {}", s.name, worst.join(", "));
+        }
+        let _ = writeln!(
+            t,
+            "{} in {:.1} s; reproduce a case with `phongkit conform --seed {} --case CASE`",
+            if self.passed { "PASSED" } else { "FAILED" },
+            self.seconds,
+            self.seed
+        );
+        t
+    }
+}

@@ -1,0 +1,194 @@
+//! Verdicts: does one implementation's colour for a case agree with the f64 oracle?
+//!
+//! The rule (until per-case accuracy intervals exist) is, per channel, before and after
+//! the clamp: `|got - oracle| <= atol + rtol * |oracle|`. Clamped outputs whose value the
+//! model fixes are compared exactly: a channel whose oracle overflows past the tolerance
+//! must be exactly 1.0, and a channel the oracle computes as exactly 0 must be exactly 0.
+
+use glam::{DVec3, Vec3};
+
+use super::cases::Expect;
+
+/// The absolute and relative parts of the acceptance rule.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tolerance {
+    /// Absolute part.
+    pub atol: f64,
+    /// Relative part, times |oracle|.
+    pub rtol: f64,
+}
+
+impl Tolerance {
+    /// The default, justified by measurement in the README: f32 rounding of the inputs
+    /// and of ~40 operations gives a few 1e-7 relative; pow multiplies the relative error
+    /// of R.V by the exponent (up to 1000 here), which is where rtol comes from.
+    pub const DEFAULT: Tolerance = Tolerance {
+        atol: 1e-5,
+        rtol: 2.5e-4,
+    };
+
+    /// The error allowed around `oracle`.
+    pub fn allowed(&self, oracle: f64) -> f64 {
+        self.atol + self.rtol * oracle.abs()
+    }
+}
+
+/// What one implementation produced for one case.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Output {
+    /// Before the clamp.
+    pub unclamped: Vec3,
+    /// After the clamp.
+    pub clamped: Vec3,
+}
+
+/// The verdict on one output.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Verdict {
+    /// Largest |clamped - oracle clamped| over the channels.
+    pub abs_error: f64,
+    /// Largest error / allowed error over every check (above 1 fails).
+    pub ratio: f64,
+    /// Why it failed, if it did.
+    pub failure: Option<String>,
+}
+
+impl Verdict {
+    /// Whether the output was accepted.
+    pub fn passed(&self) -> bool {
+        self.failure.is_none()
+    }
+}
+
+fn channel_name(ch: usize) -> &'static str {
+    ["r", "g", "b"][ch]
+}
+
+/// Judges `got` against the oracle's unclamped colour and the case's own expectation.
+pub fn judge(got: Output, oracle: DVec3, expect: Expect, tol: Tolerance) -> Verdict {
+    let mut ratio: f64 = 0.0;
+    let mut abs_error: f64 = 0.0;
+    let mut failure = None;
+    let mut fail = |msg: String| {
+        if failure.is_none() {
+            failure = Some(msg);
+        }
+    };
+    for ch in 0..3 {
+        let name = channel_name(ch);
+        let o = oracle[ch];
+        let (u, c) = (f64::from(got.unclamped[ch]), f64::from(got.clamped[ch]));
+        // Before the clamp. A result beyond f32's range may legitimately be +inf.
+        let overflowed = o >= f64::from(f32::MAX) && (u.is_infinite() || u >= f64::from(f32::MAX));
+        let err_u = (u - o).abs();
+        if !overflowed {
+            let r = err_u / tol.allowed(o);
+            ratio = ratio.max(if r.is_nan() { f64::INFINITY } else { r });
+            if !(err_u <= tol.allowed(o)) {
+                fail(format!("unclamped {name} = {u:e}, oracle {o:e}, error {err_u:e} > {:e}", tol.allowed(o)));
+            }
+        }
+        // After the clamp.
+        let oc = o.clamp(0.0, 1.0);
+        let err_c = (c - oc).abs();
+        abs_error = abs_error.max(if err_c.is_nan() { f64::INFINITY } else { err_c });
+        if o - 1.0 > tol.allowed(o) {
+            if c != 1.0 {
+                fail(format!("clamped {name} = {c:e}, must be exactly 1 (oracle {o:e})"));
+            }
+        } else if o == 0.0 {
+            if c != 0.0 || u != 0.0 {
+                fail(format!("{name} = {u:e} / {c:e}, must be exactly 0"));
+            }
+        } else {
+            let r = err_c / tol.allowed(oc);
+            ratio = ratio.max(if r.is_nan() { f64::INFINITY } else { r });
+            if !(err_c <= tol.allowed(oc)) {
+                fail(format!("clamped {name} = {c:e}, oracle {oc:e}, error {err_c:e} > {:e}", tol.allowed(oc)));
+            }
+        }
+    }
+    match expect {
+        Expect::Oracle => {}
+        Expect::Close(want) => {
+            for ch in 0..3 {
+                let err = (f64::from(got.clamped[ch]) - want[ch]).abs();
+                if !(err <= tol.allowed(want[ch])) {
+                    fail(format!("{} = {}, expected {} (catalogue)", channel_name(ch), got.clamped[ch], want[ch]));
+                }
+            }
+        }
+        Expect::Exact(want) => {
+            if got.clamped != want {
+                fail(format!("colour {}, expected exactly {want} (catalogue)", got.clamped));
+            }
+        }
+        Expect::Saturated(mask) => {
+            for ch in (0..3).filter(|&ch| mask[ch]) {
+                if got.clamped[ch] != 1.0 {
+                    fail(format!("{} = {}, expected exactly 1 (catalogue)", channel_name(ch), got.clamped[ch]));
+                }
+            }
+        }
+    }
+    Verdict { abs_error, ratio, failure }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn out(u: [f32; 3]) -> Output {
+        let u = Vec3::from_array(u);
+        Output { unclamped: u, clamped: u.clamp(Vec3::ZERO, Vec3::ONE) }
+    }
+
+    const TOL: Tolerance = Tolerance::DEFAULT;
+
+    #[test]
+    fn accepts_rounding_and_rejects_a_few_ulp_beyond_the_tolerance() {
+        let o = DVec3::new(0.25, 0.5, 0.75);
+        assert!(judge(out([0.25, 0.5, 0.75]), o, Expect::Oracle, TOL).passed());
+        let just_in = (0.5 + 0.9 * TOL.allowed(0.5)) as f32;
+        assert!(judge(out([0.25, just_in, 0.75]), o, Expect::Oracle, TOL).passed());
+        let out_by = (0.5 + 1.01 * TOL.allowed(0.5)) as f32;
+        let v = judge(out([0.25, out_by, 0.75]), o, Expect::Oracle, TOL);
+        assert!(!v.passed() && v.ratio > 1.0, "{v:?}");
+        assert!(v.failure.unwrap().contains("g"));
+    }
+
+    #[test]
+    fn overflow_must_clamp_to_exactly_one() {
+        let o = DVec3::new(3.0, 0.5, 0.5);
+        assert!(judge(out([3.0, 0.5, 0.5]), o, Expect::Oracle, TOL).passed());
+        let mut g = out([3.0, 0.5, 0.5]);
+        g.clamped.x = 0.99999994;
+        assert!(!judge(g, o, Expect::Oracle, TOL).passed());
+    }
+
+    #[test]
+    fn exact_zero_must_be_exactly_zero() {
+        let o = DVec3::new(0.0, 0.5, 0.5);
+        assert!(judge(out([0.0, 0.5, 0.5]), o, Expect::Oracle, TOL).passed());
+        assert!(!judge(out([1e-30, 0.5, 0.5]), o, Expect::Oracle, TOL).passed());
+    }
+
+    #[test]
+    fn nan_and_infinity_fail() {
+        let o = DVec3::new(0.5, 0.5, 0.5);
+        assert!(!judge(out([f32::NAN, 0.5, 0.5]), o, Expect::Oracle, TOL).passed());
+        assert!(!judge(out([f32::INFINITY, 0.5, 0.5]), o, Expect::Oracle, TOL).passed());
+        let huge = DVec3::new(1e40, 0.5, 0.5);
+        assert!(judge(out([f32::INFINITY, 0.5, 0.5]), huge, Expect::Oracle, TOL).passed());
+    }
+
+    #[test]
+    fn catalogue_expectations_are_checked() {
+        let o = DVec3::splat(0.5);
+        let g = out([0.5, 0.5, 0.5]);
+        assert!(judge(g, o, Expect::Exact(Vec3::splat(0.5)), TOL).passed());
+        assert!(!judge(g, o, Expect::Exact(Vec3::new(0.5, 0.5, 0.50000006)), TOL).passed());
+        assert!(!judge(g, o, Expect::Close(DVec3::splat(0.6)), TOL).passed());
+        assert!(!judge(g, o, Expect::Saturated([true, false, false]), TOL).passed());
+    }
+}

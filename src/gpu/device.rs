@@ -1,0 +1,105 @@
+//! Deterministic adapter choice (Vulkan, `DeviceType::Cpu`) and the one shared device.
+
+use std::sync::{Arc, Mutex, OnceLock};
+
+use super::GpuError;
+
+/// The wgpu device phongkit runs on: lavapipe, chosen deterministically.
+pub struct Gpu {
+    /// The device.
+    pub device: wgpu::Device,
+    /// Its queue.
+    pub queue: wgpu::Queue,
+    /// What the adapter says about itself.
+    pub info: wgpu::AdapterInfo,
+    /// The limits the device was created with (the adapter's own).
+    pub limits: wgpu::Limits,
+    /// Errors that escaped an error scope (wgpu would panic on them otherwise).
+    uncaptured: Arc<Mutex<Vec<String>>>,
+}
+
+const INSTALL: &str = "install Mesa's lavapipe with `apt-get install mesa-vulkan-drivers` \
+                       (or run `bash scripts/setup-system.sh`)";
+
+impl Gpu {
+    /// The process-wide device, created on first use. Later calls return the same device,
+    /// or the same error.
+    pub fn shared() -> Result<&'static Gpu, GpuError> {
+        static GPU: OnceLock<Result<Gpu, GpuError>> = OnceLock::new();
+        GPU.get_or_init(|| pollster::block_on(Gpu::new()))
+            .as_ref()
+            .map_err(Clone::clone)
+    }
+
+    async fn new() -> Result<Gpu, GpuError> {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+        desc.backends = wgpu::Backends::VULKAN;
+        // Debug builds would otherwise ask for validation layers.
+        desc.flags = wgpu::InstanceFlags::empty();
+        let instance = wgpu::Instance::new(desc);
+        let mut adapters: Vec<wgpu::Adapter> = instance
+            .enumerate_adapters(wgpu::Backends::VULKAN)
+            .await
+            .into_iter()
+            .filter(|a| a.get_info().device_type == wgpu::DeviceType::Cpu)
+            .collect();
+        // Deterministic: the same adapter every run, whatever order the loader lists them.
+        adapters.sort_by_key(|a| {
+            let i = a.get_info();
+            (i.name, i.driver_info)
+        });
+        let adapter = adapters.into_iter().next().ok_or_else(|| {
+            GpuError::NoAdapter(format!("no Vulkan CPU adapter (lavapipe) found; {INSTALL}"))
+        })?;
+        let info = adapter.get_info();
+        let needed = wgpu::Features::PASSTHROUGH_SHADERS;
+        if !adapter.features().contains(needed) {
+            return Err(GpuError::Device(format!(
+                "{} lacks PASSTHROUGH_SHADERS",
+                info.name
+            )));
+        }
+        let features = needed | (adapter.features() & wgpu::Features::TIMESTAMP_QUERY);
+        let limits = adapter.limits();
+        let (device, queue) = adapter
+            .request_device(&wgpu::DeviceDescriptor {
+                label: Some("phongkit"),
+                required_features: features,
+                required_limits: limits.clone(),
+                ..Default::default()
+            })
+            .await
+            .map_err(|e| GpuError::Device(format!("{}: {e}", info.name)))?;
+        let uncaptured = Arc::new(Mutex::new(Vec::new()));
+        let sink = uncaptured.clone();
+        device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
+            if let Ok(mut v) = sink.lock() {
+                v.push(e.to_string());
+            }
+        }));
+        Ok(Gpu {
+            device,
+            queue,
+            info,
+            limits,
+            uncaptured,
+        })
+    }
+
+    /// One line naming the adapter and driver, e.g. for reports.
+    pub fn describe(&self) -> String {
+        format!(
+            "{} ({}, {})",
+            self.info.name, self.info.driver, self.info.driver_info
+        )
+    }
+
+    /// Fails with the first error wgpu reported outside an error scope, if any.
+    pub(super) fn take_uncaptured(&self) -> Result<(), GpuError> {
+        let mut v = self.uncaptured.lock().map_err(|_| GpuError::Run("error log poisoned".into()))?;
+        match v.drain(..).next() {
+            Some(e) => Err(GpuError::Run(e)),
+            None => Ok(()),
+        }
+    }
+}

@@ -1,0 +1,54 @@
+//! The GPU runner: one wgpu device on lavapipe (Mesa's CPU Vulkan driver) per process, and
+//! the conformance kernel built along three independent paths to the driver.
+//!
+//! The glue is thin: [`Gpu::shared`] picks the adapter, [`kernel`] builds pipelines, and
+//! [`Runner`] uploads a batch once and dispatches it on each backend.
+
+mod device;
+mod kernel;
+mod runner;
+
+use std::fmt;
+
+pub use device::Gpu;
+pub use kernel::{Backend, CONFORMANCE_GLSL, CONFORMANCE_WGSL};
+pub use runner::{BackendResults, Batch, Runner};
+
+/// A GPU step that failed, naming the step.
+#[derive(Debug, Clone, PartialEq)]
+pub enum GpuError {
+    /// No Vulkan CPU adapter (lavapipe) was found.
+    NoAdapter(String),
+    /// The device could not be created.
+    Device(String),
+    /// A shader failed to translate or compile.
+    Shader {
+        /// Which backend.
+        backend: &'static str,
+        /// What failed.
+        message: String,
+    },
+    /// An external compiler (glslangValidator) is missing or failed.
+    Tool(String),
+    /// A dispatch, copy or buffer map failed, or the device was lost.
+    Run(String),
+    /// The batch does not fit the device's limits.
+    Limit(String),
+}
+
+impl fmt::Display for GpuError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            GpuError::NoAdapter(m) => write!(f, "no GPU adapter: {m}"),
+            GpuError::Device(m) => write!(f, "creating the GPU device: {m}"),
+            GpuError::Shader { backend, message } => {
+                write!(f, "building the {backend} kernel: {message}")
+            }
+            GpuError::Tool(m) => f.write_str(m),
+            GpuError::Run(m) => write!(f, "running on the GPU: {m}"),
+            GpuError::Limit(m) => write!(f, "device limit: {m}"),
+        }
+    }
+}
+
+impl std::error::Error for GpuError {}

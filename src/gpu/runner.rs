@@ -1,0 +1,240 @@
+//! Uploads a batch of cases once and dispatches it on each backend's pipeline.
+
+use std::time::{Duration, Instant};
+
+use wgpu::util::DeviceExt;
+
+use super::kernel::{self, Backend, WORKGROUP_SIZE};
+use super::{Gpu, GpuError};
+use crate::layout::{GpuCase, GpuDirectionalLight, GpuPointLight, GpuResult, GpuSpotLight};
+use crate::scene::{Fragment, Lights};
+
+/// Cases packed for the GPU: each case names its lights by offset and count into the
+/// three light arrays.
+#[derive(Clone, Debug, Default)]
+pub struct Batch {
+    /// One entry per case.
+    pub cases: Vec<GpuCase>,
+    /// Directional lights of all cases.
+    pub directional: Vec<GpuDirectionalLight>,
+    /// Point lights of all cases.
+    pub point: Vec<GpuPointLight>,
+    /// Spot lights of all cases.
+    pub spot: Vec<GpuSpotLight>,
+}
+
+impl Batch {
+    /// Appends `lights` to the light arrays and returns their offsets.
+    pub fn push_lights(&mut self, lights: &Lights) -> [u32; 3] {
+        let offsets = [self.directional.len() as u32, self.point.len() as u32, self.spot.len() as u32];
+        self.directional.extend(lights.directional.iter().map(GpuDirectionalLight::from));
+        self.point.extend(lights.point.iter().map(GpuPointLight::from));
+        self.spot.extend(lights.spot.iter().map(GpuSpotLight::from));
+        offsets
+    }
+
+    /// The fragments of a scene as cases that share the scene's lights.
+    pub fn from_fragments(lights: &Lights, fragments: &[Fragment]) -> Batch {
+        let mut batch = Batch::default();
+        let offsets = batch.push_lights(lights);
+        batch.cases = fragments.iter().map(|f| GpuCase::new(f, lights, offsets)).collect();
+        batch
+    }
+}
+
+/// A storage buffer that is re-created only when a batch outgrows it.
+struct Growable {
+    label: &'static str,
+    usage: wgpu::BufferUsages,
+    buffer: Option<wgpu::Buffer>,
+}
+
+impl Growable {
+    fn new(label: &'static str, usage: wgpu::BufferUsages) -> Self {
+        Self { label, usage, buffer: None }
+    }
+
+    /// A buffer of at least `size` bytes (at least 16: bindings may not be empty).
+    fn at_least(&mut self, gpu: &Gpu, size: u64) -> &wgpu::Buffer {
+        let size = size.max(16);
+        if self.buffer.as_ref().is_none_or(|b| b.size() < size) {
+            self.buffer = Some(gpu.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(self.label),
+                size,
+                usage: self.usage,
+                mapped_at_creation: false,
+            }));
+        }
+        self.buffer.as_ref().expect("just created")
+    }
+
+    fn upload(&mut self, gpu: &Gpu, bytes: &[u8]) -> &wgpu::Buffer {
+        let buffer = self.at_least(gpu, bytes.len() as u64);
+        if !bytes.is_empty() {
+            gpu.queue.write_buffer(buffer, 0, bytes);
+        }
+        buffer
+    }
+}
+
+/// The conformance kernel on a set of backends, with its buffers.
+pub struct Runner {
+    gpu: &'static Gpu,
+    layout: wgpu::BindGroupLayout,
+    pipelines: Vec<(Backend, wgpu::ComputePipeline)>,
+    inputs: [Growable; 4],
+    results: Growable,
+    readback: Growable,
+}
+
+/// One backend's results for a batch and the time the dispatch and read-back took.
+pub type BackendResults = (Backend, Vec<GpuResult>, Duration);
+
+impl Runner {
+    /// Builds the kernel for each of `backends` on the shared device.
+    pub fn new(backends: &[Backend]) -> Result<Runner, GpuError> {
+        let gpu = Gpu::shared()?;
+        let layout = kernel::bind_group_layout(gpu);
+        let pipelines = backends
+            .iter()
+            .map(|&b| Ok((b, kernel::pipeline(gpu, &layout, b)?)))
+            .collect::<Result<_, GpuError>>()?;
+        gpu.take_uncaptured()?;
+        let storage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST;
+        Ok(Runner {
+            gpu,
+            layout,
+            pipelines,
+            inputs: [
+                Growable::new("cases", storage),
+                Growable::new("directional", storage),
+                Growable::new("point", storage),
+                Growable::new("spot", storage),
+            ],
+            results: Growable::new(
+                "results",
+                wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+            ),
+            readback: Growable::new(
+                "readback",
+                wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            ),
+        })
+    }
+
+    /// The adapter and driver this runner uses.
+    pub fn describe(&self) -> String {
+        self.gpu.describe()
+    }
+
+    /// The largest number of cases one batch may hold on this device.
+    pub fn max_cases(&self) -> usize {
+        let by_dispatch = self.gpu.limits.max_compute_workgroups_per_dimension as u64 * WORKGROUP_SIZE as u64;
+        let by_binding = self.gpu.limits.max_storage_buffer_binding_size
+            / std::mem::size_of::<GpuCase>() as u64;
+        by_dispatch.min(by_binding) as usize
+    }
+
+    fn check_limits(&self, batch: &Batch) -> Result<(), GpuError> {
+        if batch.cases.len() > self.max_cases() {
+            return Err(GpuError::Limit(format!(
+                "{} cases in one batch, the device takes at most {}",
+                batch.cases.len(),
+                self.max_cases()
+            )));
+        }
+        let max = self.gpu.limits.max_storage_buffer_binding_size;
+        for (name, bytes) in [
+            ("directional lights", std::mem::size_of_val(batch.directional.as_slice())),
+            ("point lights", std::mem::size_of_val(batch.point.as_slice())),
+            ("spot lights", std::mem::size_of_val(batch.spot.as_slice())),
+        ] {
+            if bytes as u64 > max {
+                return Err(GpuError::Limit(format!(
+                    "{bytes} bytes of {name} in one batch, max_storage_buffer_binding_size is {max}"
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// Runs `batch` on every backend of this runner, in order.
+    pub fn run(&mut self, batch: &Batch) -> Result<Vec<BackendResults>, GpuError> {
+        self.check_limits(batch)?;
+        let n = batch.cases.len();
+        if n == 0 {
+            return Ok(self.pipelines.iter().map(|(b, _)| (*b, Vec::new(), Duration::ZERO)).collect());
+        }
+        let gpu = self.gpu;
+        let params = gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("params"),
+            contents: bytemuck::cast_slice(&[n as u32, 0, 0, 0]),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let [cases, directional, point, spot] = &mut self.inputs;
+        let cases = cases.upload(gpu, bytemuck::cast_slice(&batch.cases)).clone();
+        let directional = directional.upload(gpu, bytemuck::cast_slice(&batch.directional)).clone();
+        let point = point.upload(gpu, bytemuck::cast_slice(&batch.point)).clone();
+        let spot = spot.upload(gpu, bytemuck::cast_slice(&batch.spot)).clone();
+        let result_bytes = (n * std::mem::size_of::<GpuResult>()) as u64;
+        let results = self.results.at_least(gpu, result_bytes).clone();
+        let readback = self.readback.at_least(gpu, result_bytes).clone();
+        let bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("conformance"),
+            layout: &self.layout,
+            entries: &[
+                params.as_entire_binding(),
+                cases.as_entire_binding(),
+                directional.as_entire_binding(),
+                point.as_entire_binding(),
+                spot.as_entire_binding(),
+                results.as_entire_binding(),
+            ]
+            .into_iter()
+            .enumerate()
+            .map(|(i, resource)| wgpu::BindGroupEntry { binding: i as u32, resource })
+            .collect::<Vec<_>>(),
+        });
+        let workgroups = (n as u32).div_ceil(WORKGROUP_SIZE);
+        let mut out = Vec::with_capacity(self.pipelines.len());
+        for (backend, pipeline) in &self.pipelines {
+            let start = Instant::now();
+            let mut encoder = gpu.device.create_command_encoder(&Default::default());
+            {
+                let mut pass = encoder.begin_compute_pass(&Default::default());
+                pass.set_pipeline(pipeline);
+                pass.set_bind_group(0, &bind_group, &[]);
+                pass.dispatch_workgroups(workgroups, 1, 1);
+            }
+            encoder.copy_buffer_to_buffer(&results, 0, &readback, 0, result_bytes);
+            gpu.queue.submit([encoder.finish()]);
+            let values = read(gpu, &readback, result_bytes)?;
+            gpu.take_uncaptured()?;
+            out.push((*backend, values, start.elapsed()));
+        }
+        Ok(out)
+    }
+}
+
+/// Maps the first `bytes` of `buffer` and copies them out as results.
+fn read(gpu: &Gpu, buffer: &wgpu::Buffer, bytes: u64) -> Result<Vec<GpuResult>, GpuError> {
+    let slice = buffer.slice(0..bytes);
+    let (tx, rx) = std::sync::mpsc::channel();
+    slice.map_async(wgpu::MapMode::Read, move |r| {
+        let _ = tx.send(r);
+    });
+    gpu.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| GpuError::Run(format!("waiting for the dispatch: {e}")))?;
+    rx.recv()
+        .map_err(|_| GpuError::Run("the buffer map callback never ran".into()))?
+        .map_err(|e| GpuError::Run(format!("mapping the results: {e}")))?;
+    let values = {
+        let view = slice
+            .get_mapped_range()
+            .map_err(|e| GpuError::Run(format!("reading the mapped results: {e}")))?;
+        bytemuck::pod_collect_to_vec::<u8, GpuResult>(&view)
+    };
+    buffer.unmap();
+    Ok(values)
+}
