@@ -1,6 +1,11 @@
 //! The `phongkit` binary: see `phongkit --help`.
 
 fn main() {
+    // Mesa's device-select layer prints `XDG_RUNTIME_DIR is invalid` once per instance
+    // without it. SAFETY: nothing else runs yet, so no thread reads the environment.
+    if std::env::var_os("NODEVICE_SELECT").is_none() {
+        unsafe { std::env::set_var("NODEVICE_SELECT", "1") };
+    }
     if let Err(e) = phongkit::cli::run(std::env::args_os()) {
         eprintln!("phongkit: {e}");
         std::process::exit(e.exit_code());

@@ -17,8 +17,9 @@ pub(super) struct BackendList(pub Vec<Backend>);
 pub(super) fn parse_backends(text: &str) -> Result<BackendList, String> {
     let mut out = Vec::new();
     for name in text.split(',').map(str::trim) {
-        let b = Backend::from_name(name)
-            .ok_or_else(|| format!("unknown backend `{name}`, expected a list of wgsl, spirv, glsl"))?;
+        let b = Backend::from_name(name).ok_or_else(|| {
+            format!("unknown backend `{name}`, expected a list of wgsl, spirv, glsl")
+        })?;
         if !out.contains(&b) {
             out.push(b);
         }
@@ -68,7 +69,9 @@ pub fn run(args: &ConformArgs) -> Result<(), CliError> {
     let tolerance = Tolerance::DEFAULT;
     if let Some(text) = &args.case {
         let (id, case, expect) = conformance::find(args.seed, text).ok_or_else(|| {
-            CliError::Input(format!("--case {text}: not a case index or a catalogue name"))
+            CliError::Input(format!(
+                "--case {text}: not a case index or a catalogue name"
+            ))
         })?;
         let out = conformance::explain(args.seed, id, &case, expect, &backends, tolerance)
             .map_err(|e| CliError::Internal(e.to_string()))?;
@@ -103,6 +106,8 @@ pub fn run(args: &ConformArgs) -> Result<(), CliError> {
     if report.passed {
         Ok(())
     } else {
-        Err(CliError::Internal("conformance failed: see the worst cases above".into()))
+        Err(CliError::Internal(
+            "conformance failed: see the worst cases above".into(),
+        ))
     }
 }

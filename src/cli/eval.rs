@@ -5,6 +5,7 @@ use std::io::Write;
 use clap::{Args, ValueEnum};
 
 use super::CliError;
+use crate::gpu::{Backend, Batch, GpuError, Runner};
 use crate::reference;
 use crate::scene::{self, Scene};
 
@@ -15,6 +16,23 @@ pub enum EvalBackend {
     Reference,
     /// The f64 oracle.
     Oracle,
+    /// The WGSL kernel on lavapipe.
+    Wgsl,
+    /// naga's SPIR-V of the kernel on lavapipe (passthrough).
+    Spirv,
+    /// The exported GLSL 450 include, compiled by glslangValidator, on lavapipe.
+    Glsl,
+}
+
+impl EvalBackend {
+    fn gpu(self) -> Option<Backend> {
+        match self {
+            EvalBackend::Reference | EvalBackend::Oracle => None,
+            EvalBackend::Wgsl => Some(Backend::Wgsl),
+            EvalBackend::Spirv => Some(Backend::Spirv),
+            EvalBackend::Glsl => Some(Backend::Glsl),
+        }
+    }
 }
 
 /// Arguments of `phongkit eval`.
@@ -31,20 +49,37 @@ pub struct EvalArgs {
     unclamped: bool,
 }
 
-/// Shades every fragment; colours as f64 (exact for the f32 backends).
-pub fn colors(scene: &Scene, backend: EvalBackend, unclamped: bool) -> Vec<[f64; 3]> {
+/// Shades every fragment on the CPU; colours as f64 (exact for the f32 reference).
+fn cpu_colors(scene: &Scene, backend: EvalBackend, unclamped: bool) -> Vec<[f64; 3]> {
     let lights = &scene.lights;
     scene
         .fragments
         .iter()
         .map(|f| match (backend, unclamped) {
-            (EvalBackend::Reference, false) => reference::f32::shade(lights, f).as_dvec3(),
-            (EvalBackend::Reference, true) => reference::f32::shade_unclamped(lights, f).as_dvec3(),
             (EvalBackend::Oracle, false) => reference::f64::shade(lights, f),
             (EvalBackend::Oracle, true) => reference::f64::shade_unclamped(lights, f),
+            (_, false) => reference::f32::shade(lights, f).as_dvec3(),
+            (_, true) => reference::f32::shade_unclamped(lights, f).as_dvec3(),
         })
         .map(|c| c.to_array())
         .collect()
+}
+
+/// Shades every fragment with the conformance kernel of `backend`, in batches the device
+/// can hold.
+fn gpu_colors(scene: &Scene, backend: Backend, unclamped: bool) -> Result<Vec<[f64; 3]>, GpuError> {
+    let mut runner = Runner::new(&[backend])?;
+    let mut out = Vec::with_capacity(scene.fragments.len());
+    for chunk in scene.fragments.chunks(runner.max_cases().max(1)) {
+        let batch = Batch::from_fragments(&scene.lights, chunk);
+        for (_, results, _) in runner.run(&batch)? {
+            out.extend(results.iter().map(|r| {
+                let c = if unclamped { r.unclamped } else { r.clamped };
+                [c[0], c[1], c[2]].map(f64::from)
+            }));
+        }
+    }
+    Ok(out)
 }
 
 #[derive(serde::Serialize)]
@@ -57,7 +92,7 @@ struct Output<T> {
 fn to_json(colors: Vec<[f64; 3]>, backend: EvalBackend) -> Result<String, serde_json::Error> {
     match backend {
         EvalBackend::Oracle => serde_json::to_string(&Output { colors }),
-        EvalBackend::Reference => serde_json::to_string(&Output {
+        _ => serde_json::to_string(&Output {
             colors: colors.iter().map(|c| c.map(|x| x as f32)).collect(),
         }),
     }
@@ -66,7 +101,12 @@ fn to_json(colors: Vec<[f64; 3]>, backend: EvalBackend) -> Result<String, serde_
 /// Runs `phongkit eval`.
 pub fn run(args: &EvalArgs) -> Result<(), CliError> {
     let scene = scene::file::read(&args.scene).map_err(|e| CliError::Input(e.to_string()))?;
-    let json = to_json(colors(&scene, args.backend, args.unclamped), args.backend)
+    let colors = match args.backend.gpu() {
+        Some(gpu) => gpu_colors(&scene, gpu, args.unclamped)
+            .map_err(|e| CliError::Internal(e.to_string()))?,
+        None => cpu_colors(&scene, args.backend, args.unclamped),
+    };
+    let json = to_json(colors, args.backend)
         .map_err(|e| CliError::Internal(format!("cannot format colours: {e}")))?;
     writeln!(std::io::stdout().lock(), "{json}")
         .map_err(|e| CliError::Internal(format!("cannot write to stdout: {e}")))

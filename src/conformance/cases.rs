@@ -7,9 +7,7 @@
 use glam::{DVec3, Vec3, vec3};
 
 use crate::reference::f64 as oracle;
-use crate::scene::{
-    DirectionalLight, Fragment, LightRef, Lights, Material, PointLight, SpotLight,
-};
+use crate::scene::{DirectionalLight, Fragment, LightRef, Lights, Material, PointLight, SpotLight};
 
 /// One fragment and everything that lights it.
 #[derive(Clone, Debug, PartialEq)]
@@ -153,8 +151,16 @@ fn random_attenuation(rng: &mut Rng) -> Vec3 {
     if rng.chance(0.3) {
         return Vec3::X;
     }
-    let c = if rng.chance(0.2) { 0.0 } else { rng.range(0.05, 2.0) };
-    vec3(c, rng.range(0.0, 1.0), rng.range(if c == 0.0 { 0.01 } else { 0.0 }, 0.5))
+    let c = if rng.chance(0.2) {
+        0.0
+    } else {
+        rng.range(0.05, 2.0)
+    };
+    vec3(
+        c,
+        rng.range(0.0, 1.0),
+        rng.range(if c == 0.0 { 0.01 } else { 0.0 }, 0.5),
+    )
 }
 
 fn random_light_position(rng: &mut Rng, fragment: Vec3) -> Vec3 {
@@ -164,7 +170,11 @@ fn random_light_position(rng: &mut Rng, fragment: Vec3) -> Vec3 {
 /// Adds one random light of a random type to `lights`.
 fn push_random_light(rng: &mut Rng, lights: &mut Lights, fragment: &Fragment) {
     let color = rng.color(4.0);
-    let specular = if rng.chance(0.3) { color } else { rng.color(4.0) };
+    let specular = if rng.chance(0.3) {
+        color
+    } else {
+        rng.color(4.0)
+    };
     match rng.below(3) {
         0 => lights.directional.push(DirectionalLight {
             direction: rng.direction(),
@@ -182,7 +192,11 @@ fn push_random_light(rng: &mut Rng, lights: &mut Lights, fragment: &Fragment) {
             // Aim near the fragment, so the cone matters.
             let aim = (fragment.position - position).normalize() + rng.vec(-0.5, 0.5);
             let inner = rng.range(0.0, 60.0) as f64;
-            let outer = if rng.chance(0.2) { inner } else { inner + rng.range(0.5, 30.0) as f64 };
+            let outer = if rng.chance(0.2) {
+                inner
+            } else {
+                inner + rng.range(0.5, 30.0) as f64
+            };
             let (cos_inner, cos_outer) = SpotLight::cutoff_cosines(inner, outer);
             lights.spot.push(SpotLight {
                 position,
@@ -217,9 +231,17 @@ pub fn random_case(seed: u64, index: u64) -> Case {
     let mut rng = Rng::for_case(seed, index);
     let diffuse = rng.color(1.0);
     let material = Material {
-        ambient: if rng.chance(0.5) { diffuse } else { rng.color(1.0) },
+        ambient: if rng.chance(0.5) {
+            diffuse
+        } else {
+            rng.color(1.0)
+        },
         diffuse,
-        specular: if rng.chance(0.2) { Vec3::ZERO } else { rng.color(1.0) },
+        specular: if rng.chance(0.2) {
+            Vec3::ZERO
+        } else {
+            rng.color(1.0)
+        },
         shininess: rng.log_range(0.5, 1000.0),
     };
     let fragment = Fragment {
@@ -235,7 +257,11 @@ pub fn random_case(seed: u64, index: u64) -> Case {
     let count = rng.below(MAX_RANDOM_LIGHTS + 1);
     for _ in 0..count {
         for _attempt in 0..64 {
-            let before = (lights.directional.len(), lights.point.len(), lights.spot.len());
+            let before = (
+                lights.directional.len(),
+                lights.point.len(),
+                lights.spot.len(),
+            );
             push_random_light(&mut rng, &mut lights, &fragment);
             if !last_light_is_near_a_branch(&lights, &fragment) {
                 break;
@@ -373,7 +399,12 @@ pub fn catalogue() -> Vec<CatalogueCase> {
     let mut out = Vec::new();
     let mut add = |name, about, case: Case, expect: fn(&Case) -> Expect| {
         let expect = expect(&case);
-        out.push(CatalogueCase { name, about, case, expect });
+        out.push(CatalogueCase {
+            name,
+            about,
+            case,
+            expect,
+        });
     };
     add(
         "lecture-example-1",
@@ -393,7 +424,10 @@ pub fn catalogue() -> Vec<CatalogueCase> {
         lecture_case(
             vec3(0.0, 1.0, 0.0),
             1.0,
-            PointLight { specular: Vec3::splat(1e6), ..LECTURE_LIGHT },
+            PointLight {
+                specular: Vec3::splat(1e6),
+                ..LECTURE_LIGHT
+            },
         ),
         |_| Expect::Exact(Vec3::ONE),
     );
@@ -406,20 +440,29 @@ pub fn catalogue() -> Vec<CatalogueCase> {
     add(
         "light-behind-surface",
         "a point light below the surface: N.L < 0",
-        up_case(shiny(), |l| l.point.push(point_at(vec3(1.0, -3.0, 0.5), Vec3::splat(4.0)))),
+        up_case(shiny(), |l| {
+            l.point
+                .push(point_at(vec3(1.0, -3.0, 0.5), Vec3::splat(4.0)))
+        }),
         ambient_only,
     );
     add(
         "reflection-beyond-90-degrees",
         "N.L > 0 but R.V < 0: diffuse only, the specular term is exactly 0",
-        up_case(Material { shininess: 1.0, ..shiny() }, |l| {
-            l.camera = vec3(10.0, 2.0, 0.0);
-            l.directional.push(DirectionalLight {
-                direction: vec3(-1.0, -1.0, 0.0),
-                color: Vec3::splat(0.5),
-                specular: Vec3::splat(4.0),
-            });
-        }),
+        up_case(
+            Material {
+                shininess: 1.0,
+                ..shiny()
+            },
+            |l| {
+                l.camera = vec3(10.0, 2.0, 0.0);
+                l.directional.push(DirectionalLight {
+                    direction: vec3(-1.0, -1.0, 0.0),
+                    color: Vec3::splat(0.5),
+                    specular: Vec3::splat(4.0),
+                });
+            },
+        ),
         without_specular,
     );
     add(
@@ -436,9 +479,21 @@ pub fn catalogue() -> Vec<CatalogueCase> {
         without_specular,
     );
     for (name, color, about) in [
-        ("overflow-one-channel", vec3(4.0, 0.3, 0.2), "red overflows and clamps to exactly 1"),
-        ("overflow-two-channels", vec3(4.0, 4.0, 0.2), "red and green clamp to exactly 1"),
-        ("overflow-three-channels", vec3(4.0, 4.0, 4.0), "every channel clamps to exactly 1"),
+        (
+            "overflow-one-channel",
+            vec3(4.0, 0.3, 0.2),
+            "red overflows and clamps to exactly 1",
+        ),
+        (
+            "overflow-two-channels",
+            vec3(4.0, 4.0, 0.2),
+            "red and green clamp to exactly 1",
+        ),
+        (
+            "overflow-three-channels",
+            vec3(4.0, 4.0, 4.0),
+            "every channel clamps to exactly 1",
+        ),
     ] {
         add(
             name,
@@ -456,7 +511,9 @@ pub fn catalogue() -> Vec<CatalogueCase> {
     add(
         "light-at-fragment",
         "a point light exactly at the fragment contributes nothing",
-        up_case(shiny(), |l| l.point.push(point_at(Vec3::ZERO, Vec3::splat(4.0)))),
+        up_case(shiny(), |l| {
+            l.point.push(point_at(Vec3::ZERO, Vec3::splat(4.0)))
+        }),
         ambient_only,
     );
     add(
@@ -464,7 +521,8 @@ pub fn catalogue() -> Vec<CatalogueCase> {
         "V is the zero vector: no specular",
         up_case(shiny(), |l| {
             l.camera = Vec3::ZERO;
-            l.point.push(point_at(vec3(1.0, 3.0, 0.0), Vec3::splat(0.7)));
+            l.point
+                .push(point_at(vec3(1.0, 3.0, 0.0), Vec3::splat(0.7)));
         }),
         without_specular,
     );
@@ -472,7 +530,10 @@ pub fn catalogue() -> Vec<CatalogueCase> {
         "zero-normal",
         "a zero normal: ambient only",
         {
-            let mut c = up_case(shiny(), |l| l.point.push(point_at(vec3(1.0, 3.0, 0.0), Vec3::splat(4.0))));
+            let mut c = up_case(shiny(), |l| {
+                l.point
+                    .push(point_at(vec3(1.0, 3.0, 0.0), Vec3::splat(4.0)))
+            });
             c.fragment.normal = Vec3::ZERO;
             c
         },
@@ -483,7 +544,10 @@ pub fn catalogue() -> Vec<CatalogueCase> {
         "theta = 1 exactly on a hard edge at cos = 1: lit (theta >= cos_outer)",
         spot_above(1.0, 1.0, 0.0),
         |c| {
-            assert!(oracle::shade(&c.lights, &c.fragment).x > 0.2, "the edge case is lit");
+            assert!(
+                oracle::shade(&c.lights, &c.fragment).x > 0.2,
+                "the edge case is lit"
+            );
             Expect::Oracle
         },
     );
@@ -502,38 +566,56 @@ pub fn catalogue() -> Vec<CatalogueCase> {
     add(
         "shininess-1000",
         "a huge exponent: a tiny, sharp highlight seen near the mirror direction",
-        up_case(Material { shininess: 1000.0, ..shiny() }, |l| {
-            l.camera = vec3(3.0, 4.01, 0.0);
-            l.directional.push(DirectionalLight {
-                direction: vec3(3.0, -4.0, 0.0),
-                color: Vec3::splat(0.3),
-                specular: Vec3::splat(0.3),
-            });
-        }),
+        up_case(
+            Material {
+                shininess: 1000.0,
+                ..shiny()
+            },
+            |l| {
+                l.camera = vec3(3.0, 4.01, 0.0);
+                l.directional.push(DirectionalLight {
+                    direction: vec3(3.0, -4.0, 0.0),
+                    color: Vec3::splat(0.3),
+                    specular: Vec3::splat(0.3),
+                });
+            },
+        ),
         |_| Expect::Oracle,
     );
     add(
         "shininess-0.01",
         "a tiny exponent: (R.V)^0.01 is nearly 1 wherever R.V > 0",
-        up_case(Material { shininess: 0.01, ..shiny() }, |l| {
-            l.directional.push(DirectionalLight {
-                direction: vec3(1.0, -3.0, 0.5),
-                color: Vec3::splat(0.2),
-                specular: Vec3::splat(0.2),
-            });
-        }),
+        up_case(
+            Material {
+                shininess: 0.01,
+                ..shiny()
+            },
+            |l| {
+                l.directional.push(DirectionalLight {
+                    direction: vec3(1.0, -3.0, 0.5),
+                    color: Vec3::splat(0.2),
+                    specular: Vec3::splat(0.2),
+                });
+            },
+        ),
         |_| Expect::Oracle,
     );
     add(
         "distant-point-light",
         "a point light 1e6 away: L is accurate although |position - p| is large",
-        up_case(shiny(), |l| l.point.push(point_at(vec3(3e5, 1e6, -2e5), Vec3::splat(0.5)))),
+        up_case(shiny(), |l| {
+            l.point
+                .push(point_at(vec3(3e5, 1e6, -2e5), Vec3::splat(0.5)))
+        }),
         |_| Expect::Oracle,
     );
     add(
         "near-point-light",
         "a point light 1e-4 away: strong, unattenuated (attenuation (1,0,0))",
-        up_case(shiny(), |l| l.point.push(point_at(vec3(3e-5, 1e-4, 0.0), Vec3::splat(0.3)))),
+        up_case(shiny(), |l| {
+            l.point
+                .push(point_at(vec3(3e-5, 1e-4, 0.0), Vec3::splat(0.3)))
+        }),
         |_| Expect::Oracle,
     );
     out
@@ -549,7 +631,10 @@ mod tests {
             let a = random_case(7, i);
             assert_eq!(a, random_case(7, i));
             assert!(a.lights.count() <= MAX_RANDOM_LIGHTS as usize);
-            let scene = crate::scene::Scene { lights: a.lights.clone(), fragments: vec![a.fragment] };
+            let scene = crate::scene::Scene {
+                lights: a.lights.clone(),
+                fragments: vec![a.fragment],
+            };
             scene.validate().unwrap();
         }
         assert_ne!(random_case(7, 1), random_case(8, 1));
@@ -566,13 +651,21 @@ mod tests {
             d += c.lights.directional.len();
             p += c.lights.point.len();
             s += c.lights.spot.len();
-            hard += c.lights.spot.iter().filter(|l| l.cos_inner == l.cos_outer).count();
+            hard += c
+                .lights
+                .spot
+                .iter()
+                .filter(|l| l.cos_inner == l.cos_outer)
+                .count();
             if oracle::shade_unclamped(&c.lights, &c.fragment).max_element() > 1.0 {
                 overflow += 1;
             }
         }
         assert!(counts.iter().all(|&n| n > 300), "{counts:?}");
-        assert!(d > 3000 && p > 3000 && s > 3000 && hard > 300, "{d} {p} {s} {hard}");
+        assert!(
+            d > 3000 && p > 3000 && s > 3000 && hard > 300,
+            "{d} {p} {s} {hard}"
+        );
         assert!(overflow > 1000, "overflow in {overflow} of 4000");
     }
 
@@ -602,15 +695,24 @@ mod tests {
         ] {
             let c = &get(name).case;
             let u = oracle::shade_unclamped(&c.lights, &c.fragment);
-            assert_eq!(u.to_array().iter().filter(|&&x| x > 1.0).count(), channels, "{name}: {u}");
+            assert_eq!(
+                u.to_array().iter().filter(|&&x| x > 1.0).count(),
+                channels,
+                "{name}: {u}"
+            );
         }
         let mut names: Vec<_> = cat.iter().map(|c| c.name).collect();
         names.sort();
         names.dedup();
         assert_eq!(names.len(), cat.len(), "names are unique");
         for c in &cat {
-            let scene = crate::scene::Scene { lights: c.case.lights.clone(), fragments: vec![c.case.fragment] };
-            scene.validate().unwrap_or_else(|e| panic!("{}: {e}", c.name));
+            let scene = crate::scene::Scene {
+                lights: c.case.lights.clone(),
+                fragments: vec![c.case.fragment],
+            };
+            scene
+                .validate()
+                .unwrap_or_else(|e| panic!("{}: {e}", c.name));
         }
     }
 
@@ -621,7 +723,11 @@ mod tests {
             match c.expect {
                 Expect::Exact(want) => assert_eq!(got, want, "{}", c.name),
                 Expect::Close(want) => {
-                    assert!((got.as_dvec3() - want).abs().max_element() < 1e-5, "{}: {got} vs {want}", c.name)
+                    assert!(
+                        (got.as_dvec3() - want).abs().max_element() < 1e-5,
+                        "{}: {got} vs {want}",
+                        c.name
+                    )
                 }
                 Expect::Saturated(mask) => {
                     for ch in 0..3 {

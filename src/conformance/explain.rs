@@ -15,7 +15,11 @@ use crate::scene::LightRef;
 /// Finds a case by `--case` text: a catalogue name or a random case index.
 pub fn find(seed: u64, text: &str) -> Option<(CaseId, Case, Expect)> {
     if let Ok(i) = text.parse::<u64>() {
-        return Some((CaseId::Random(i), cases::random_case(seed, i), Expect::Oracle));
+        return Some((
+            CaseId::Random(i),
+            cases::random_case(seed, i),
+            Expect::Oracle,
+        ));
     }
     cases::catalogue()
         .into_iter()
@@ -31,14 +35,30 @@ fn light_contribution(light: LightRef<'_>, case: &Case) -> (Vec3, glam::DVec3) {
     let (p, n) = (f.position, f.normal);
     let (p64, n64) = (p.as_dvec3(), n.as_dvec3());
     match light {
-        LightRef::Directional(l) => (r32::directional(l, m, n, view), r64::directional(l, m, n64, view64)),
-        LightRef::Point(l) => (r32::point(l, m, p, n, view), r64::point(l, m, p64, n64, view64)),
-        LightRef::Spot(l) => (r32::spot(l, m, p, n, view), r64::spot(l, m, p64, n64, view64)),
+        LightRef::Directional(l) => (
+            r32::directional(l, m, n, view),
+            r64::directional(l, m, n64, view64),
+        ),
+        LightRef::Point(l) => (
+            r32::point(l, m, p, n, view),
+            r64::point(l, m, p64, n64, view64),
+        ),
+        LightRef::Spot(l) => (
+            r32::spot(l, m, p, n, view),
+            r64::spot(l, m, p64, n64, view64),
+        ),
     }
 }
 
 /// Describes case `text` of `seed` and its result on each backend.
-pub fn explain(seed: u64, id: CaseId, case: &Case, expect: Expect, backends: &[Backend], tol: Tolerance) -> Result<String, GpuError> {
+pub fn explain(
+    seed: u64,
+    id: CaseId,
+    case: &Case,
+    expect: Expect,
+    backends: &[Backend],
+    tol: Tolerance,
+) -> Result<String, GpuError> {
     let mut t = String::new();
     let f = &case.fragment;
     let l = &case.lights;
@@ -46,7 +66,11 @@ pub fn explain(seed: u64, id: CaseId, case: &Case, expect: Expect, backends: &[B
     let _ = writeln!(t, "fragment: position {} normal {}", f.position, f.normal);
     let _ = writeln!(t, "material: {:?}", f.material);
     let _ = writeln!(t, "camera {} ambient light {}", l.camera, l.ambient_light);
-    let _ = writeln!(t, "ambient term: {}", r32::ambient(l.ambient_light, &f.material));
+    let _ = writeln!(
+        t,
+        "ambient term: {}",
+        r32::ambient(l.ambient_light, &f.material)
+    );
     for (k, light) in l.iter().enumerate() {
         let g = Geometry::of(light, f, l.camera);
         let (c32, c64) = light_contribution(light, case);
@@ -57,7 +81,11 @@ pub fn explain(seed: u64, id: CaseId, case: &Case, expect: Expect, backends: &[B
             g.l, g.n, g.v, g.distance, g.n_dot_l, g.r_dot_v, g.theta
         );
         if let LightRef::Point(p) = light {
-            let _ = writeln!(t, "  attenuation {:e}", r64::attenuation(g.distance, p.attenuation.as_dvec3()));
+            let _ = writeln!(
+                t,
+                "  attenuation {:e}",
+                r64::attenuation(g.distance, p.attenuation.as_dvec3())
+            );
         }
         if let LightRef::Spot(s) = light {
             let _ = writeln!(
@@ -71,9 +99,16 @@ pub fn explain(seed: u64, id: CaseId, case: &Case, expect: Expect, backends: &[B
     }
     let oracle = r64::shade_unclamped(l, f);
     let reference_unclamped = r32::shade_unclamped(l, f);
-    let reference = Output { unclamped: reference_unclamped, clamped: r32::saturate(reference_unclamped) };
+    let reference = Output {
+        unclamped: reference_unclamped,
+        clamped: r32::saturate(reference_unclamped),
+    };
     let _ = writeln!(t, "expected: {expect:?}");
-    let _ = writeln!(t, "oracle    unclamped {oracle} clamped {}", r64::saturate(oracle));
+    let _ = writeln!(
+        t,
+        "oracle    unclamped {oracle} clamped {}",
+        r64::saturate(oracle)
+    );
     let mut outputs = vec![("reference".to_string(), reference)];
     if !backends.is_empty() {
         let mut runner = Runner::new(backends)?;
@@ -81,7 +116,10 @@ pub fn explain(seed: u64, id: CaseId, case: &Case, expect: Expect, backends: &[B
             let r = &results[0];
             outputs.push((
                 b.name().to_string(),
-                Output { unclamped: Vec3::from_slice(&r.unclamped[..3]), clamped: Vec3::from_slice(&r.clamped[..3]) },
+                Output {
+                    unclamped: Vec3::from_slice(&r.unclamped[..3]),
+                    clamped: Vec3::from_slice(&r.clamped[..3]),
+                },
             ));
         }
     }

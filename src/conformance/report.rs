@@ -96,8 +96,8 @@ impl BackendStats {
         self.max_abs_error_vs_oracle = self.max_abs_error_vs_oracle.max(v.abs_error);
         self.max_abs_error_vs_reference = self.max_abs_error_vs_reference.max(vs_reference);
         self.max_ratio = self.max_ratio.max(v.ratio);
-        let worse_than_kept = self.worst.len() < WORST_KEPT
-            || self.worst.last().is_some_and(|w| v.ratio > w.ratio);
+        let worse_than_kept =
+            self.worst.len() < WORST_KEPT || self.worst.last().is_some_and(|w| v.ratio > w.ratio);
         if worse_than_kept {
             self.worst.push(Worst {
                 case: id,
@@ -132,13 +132,21 @@ pub struct Report {
 }
 
 impl Report {
-    pub(super) fn new(options: &Options, adapter: String, stats: Vec<BackendStats>, elapsed: Duration) -> Report {
+    pub(super) fn new(
+        options: &Options,
+        adapter: String,
+        stats: Vec<BackendStats>,
+        elapsed: Duration,
+    ) -> Report {
         Report {
             cases: options.cases,
             seed: options.seed,
             passed: stats.iter().all(|s| s.failures == 0),
             adapter,
-            tolerance: BTreeMap::from([("atol", options.tolerance.atol), ("rtol", options.tolerance.rtol)]),
+            tolerance: BTreeMap::from([
+                ("atol", options.tolerance.atol),
+                ("rtol", options.tolerance.rtol),
+            ]),
             seconds: elapsed.as_secs_f64(),
             backends: stats.into_iter().map(|s| (s.name.clone(), s)).collect(),
         }

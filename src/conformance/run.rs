@@ -40,7 +40,9 @@ pub fn pack(cases: &[Case]) -> Batch {
     batch.cases.reserve(cases.len());
     for c in cases {
         let offsets = batch.push_lights(&c.lights);
-        batch.cases.push(GpuCase::new(&c.fragment, &c.lights, offsets));
+        batch
+            .cases
+            .push(GpuCase::new(&c.fragment, &c.lights, offsets));
     }
     batch
 }
@@ -61,7 +63,10 @@ fn prepare(ids: Vec<CaseId>, cases: Vec<Case>, expect: Vec<Expect>) -> Prepared 
         .iter()
         .map(|c| {
             let unclamped = reference::f32::shade_unclamped(&c.lights, &c.fragment);
-            Output { unclamped, clamped: reference::f32::saturate(unclamped) }
+            Output {
+                unclamped,
+                clamped: reference::f32::saturate(unclamped),
+            }
         })
         .collect();
     let reference_time = start.elapsed();
@@ -69,7 +74,14 @@ fn prepare(ids: Vec<CaseId>, cases: Vec<Case>, expect: Vec<Expect>) -> Prepared 
         .iter()
         .map(|c| reference::f64::shade_unclamped(&c.lights, &c.fragment))
         .collect();
-    Prepared { ids, expect, oracle, reference, batch: pack(&cases), reference_time }
+    Prepared {
+        ids,
+        expect,
+        oracle,
+        reference,
+        batch: pack(&cases),
+        reference_time,
+    }
 }
 
 /// The catalogue as one batch.
@@ -129,7 +141,12 @@ pub fn run(options: &Options, mut progress: impl FnMut(u64)) -> Result<Report, G
         }
         Ok(())
     })?;
-    Ok(Report::new(options, runner.describe(), stats, start.elapsed()))
+    Ok(Report::new(
+        options,
+        runner.describe(),
+        stats,
+        start.elapsed(),
+    ))
 }
 
 fn judge_batch(
@@ -140,17 +157,18 @@ fn judge_batch(
 ) {
     let (reference_stats, gpu_stats) = stats.split_first_mut().expect("reference row");
     reference_stats.add_time(p.reference_time);
-    for i in 0..p.ids.len() {
-        let v = verdict::judge(p.reference[i], p.oracle[i], p.expect[i], tol);
-        reference_stats.record(p.ids[i], &v, 0.0);
+    let cases = || p.ids.iter().zip(&p.oracle).zip(&p.expect).zip(&p.reference);
+    for (((&id, &oracle), &expect), &reference) in cases() {
+        let v = verdict::judge(reference, oracle, expect, tol);
+        reference_stats.record(id, &v, 0.0);
     }
     for ((_, results, time), s) in gpu.iter().zip(gpu_stats) {
         s.add_time(*time);
-        for i in 0..p.ids.len() {
-            let got = to_output(&results[i]);
-            let v = verdict::judge(got, p.oracle[i], p.expect[i], tol);
-            let vs_reference = (got.clamped - p.reference[i].clamped).abs().max_element() as f64;
-            s.record(p.ids[i], &v, vs_reference);
+        for ((((&id, &oracle), &expect), reference), result) in cases().zip(results) {
+            let got = to_output(result);
+            let v = verdict::judge(got, oracle, expect, tol);
+            let vs_reference = (got.clamped - reference.clamped).abs().max_element() as f64;
+            s.record(id, &v, vs_reference);
         }
     }
 }

@@ -60,6 +60,20 @@ impl Verdict {
     }
 }
 
+/// Whether `err` is within `allowed`; a NaN error never is.
+fn within(err: f64, allowed: f64) -> bool {
+    matches!(
+        err.partial_cmp(&allowed),
+        Some(std::cmp::Ordering::Less | std::cmp::Ordering::Equal)
+    )
+}
+
+/// err / allowed, with NaN counted as infinitely wrong.
+fn ratio_of(err: f64, allowed: f64) -> f64 {
+    let r = err / allowed;
+    if r.is_nan() { f64::INFINITY } else { r }
+}
+
 fn channel_name(ch: usize) -> &'static str {
     ["r", "g", "b"][ch]
 }
@@ -82,29 +96,35 @@ pub fn judge(got: Output, oracle: DVec3, expect: Expect, tol: Tolerance) -> Verd
         let overflowed = o >= f64::from(f32::MAX) && (u.is_infinite() || u >= f64::from(f32::MAX));
         let err_u = (u - o).abs();
         if !overflowed {
-            let r = err_u / tol.allowed(o);
-            ratio = ratio.max(if r.is_nan() { f64::INFINITY } else { r });
-            if !(err_u <= tol.allowed(o)) {
-                fail(format!("unclamped {name} = {u:e}, oracle {o:e}, error {err_u:e} > {:e}", tol.allowed(o)));
+            ratio = ratio.max(ratio_of(err_u, tol.allowed(o)));
+            if !within(err_u, tol.allowed(o)) {
+                fail(format!(
+                    "unclamped {name} = {u:e}, oracle {o:e}, error {err_u:e} > {:e}",
+                    tol.allowed(o)
+                ));
             }
         }
         // After the clamp.
         let oc = o.clamp(0.0, 1.0);
         let err_c = (c - oc).abs();
-        abs_error = abs_error.max(if err_c.is_nan() { f64::INFINITY } else { err_c });
+        abs_error = abs_error.max(ratio_of(err_c, 1.0));
         if o - 1.0 > tol.allowed(o) {
             if c != 1.0 {
-                fail(format!("clamped {name} = {c:e}, must be exactly 1 (oracle {o:e})"));
+                fail(format!(
+                    "clamped {name} = {c:e}, must be exactly 1 (oracle {o:e})"
+                ));
             }
         } else if o == 0.0 {
             if c != 0.0 || u != 0.0 {
                 fail(format!("{name} = {u:e} / {c:e}, must be exactly 0"));
             }
         } else {
-            let r = err_c / tol.allowed(oc);
-            ratio = ratio.max(if r.is_nan() { f64::INFINITY } else { r });
-            if !(err_c <= tol.allowed(oc)) {
-                fail(format!("clamped {name} = {c:e}, oracle {oc:e}, error {err_c:e} > {:e}", tol.allowed(oc)));
+            ratio = ratio.max(ratio_of(err_c, tol.allowed(oc)));
+            if !within(err_c, tol.allowed(oc)) {
+                fail(format!(
+                    "clamped {name} = {c:e}, oracle {oc:e}, error {err_c:e} > {:e}",
+                    tol.allowed(oc)
+                ));
             }
         }
     }
@@ -113,25 +133,41 @@ pub fn judge(got: Output, oracle: DVec3, expect: Expect, tol: Tolerance) -> Verd
         Expect::Close(want) => {
             for ch in 0..3 {
                 let err = (f64::from(got.clamped[ch]) - want[ch]).abs();
-                if !(err <= tol.allowed(want[ch])) {
-                    fail(format!("{} = {}, expected {} (catalogue)", channel_name(ch), got.clamped[ch], want[ch]));
+                if !within(err, tol.allowed(want[ch])) {
+                    fail(format!(
+                        "{} = {}, expected {} (catalogue)",
+                        channel_name(ch),
+                        got.clamped[ch],
+                        want[ch]
+                    ));
                 }
             }
         }
         Expect::Exact(want) => {
             if got.clamped != want {
-                fail(format!("colour {}, expected exactly {want} (catalogue)", got.clamped));
+                fail(format!(
+                    "colour {}, expected exactly {want} (catalogue)",
+                    got.clamped
+                ));
             }
         }
         Expect::Saturated(mask) => {
             for ch in (0..3).filter(|&ch| mask[ch]) {
                 if got.clamped[ch] != 1.0 {
-                    fail(format!("{} = {}, expected exactly 1 (catalogue)", channel_name(ch), got.clamped[ch]));
+                    fail(format!(
+                        "{} = {}, expected exactly 1 (catalogue)",
+                        channel_name(ch),
+                        got.clamped[ch]
+                    ));
                 }
             }
         }
     }
-    Verdict { abs_error, ratio, failure }
+    Verdict {
+        abs_error,
+        ratio,
+        failure,
+    }
 }
 
 #[cfg(test)]
@@ -140,7 +176,10 @@ mod tests {
 
     fn out(u: [f32; 3]) -> Output {
         let u = Vec3::from_array(u);
-        Output { unclamped: u, clamped: u.clamp(Vec3::ZERO, Vec3::ONE) }
+        Output {
+            unclamped: u,
+            clamped: u.clamp(Vec3::ZERO, Vec3::ONE),
+        }
     }
 
     const TOL: Tolerance = Tolerance::DEFAULT;

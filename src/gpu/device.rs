@@ -96,7 +96,10 @@ impl Gpu {
 
     /// Fails with the first error wgpu reported outside an error scope, if any.
     pub(super) fn take_uncaptured(&self) -> Result<(), GpuError> {
-        let mut v = self.uncaptured.lock().map_err(|_| GpuError::Run("error log poisoned".into()))?;
+        let mut v = self
+            .uncaptured
+            .lock()
+            .map_err(|_| GpuError::Run("error log poisoned".into()))?;
         match v.drain(..).next() {
             Some(e) => Err(GpuError::Run(e)),
             None => Ok(()),

@@ -65,7 +65,8 @@ fn kernel_wgsl() -> String {
 pub fn spirv_from_wgsl() -> Result<Vec<u32>, GpuError> {
     let err = shader_error(Backend::Spirv);
     let source = kernel_wgsl();
-    let module = naga::front::wgsl::parse_str(&source).map_err(|e| err(e.emit_to_string(&source)))?;
+    let module =
+        naga::front::wgsl::parse_str(&source).map_err(|e| err(e.emit_to_string(&source)))?;
     let info = naga::valid::Validator::new(
         naga::valid::ValidationFlags::all(),
         naga::valid::Capabilities::empty(),
@@ -81,19 +82,32 @@ pub fn spirv_from_wgsl() -> Result<Vec<u32>, GpuError> {
         shader_stage: naga::ShaderStage::Compute,
         entry_point: ENTRY_POINT.to_string(),
     };
-    naga::back::spv::write_vec(&module, &info, &options, Some(&pipeline)).map_err(|e| err(e.to_string()))
+    naga::back::spv::write_vec(&module, &info, &options, Some(&pipeline))
+        .map_err(|e| err(e.to_string()))
 }
 
-/// glslangValidator's SPIR-V of the GLSL kernel and the committed 450 include.
+/// glslangValidator's SPIR-V of the GLSL kernel and the committed 450 include, compiled
+/// once per process.
 pub fn spirv_from_glsl() -> Result<Vec<u32>, GpuError> {
-    let dir = std::env::temp_dir().join(format!("phongkit-glsl-kernel-{}", std::process::id()));
-    let result = compile_glsl_in(&dir);
-    let _ = std::fs::remove_dir_all(&dir);
-    result
+    static SPIRV: std::sync::OnceLock<Result<Vec<u32>, GpuError>> = std::sync::OnceLock::new();
+    SPIRV
+        .get_or_init(|| {
+            let dir =
+                std::env::temp_dir().join(format!("phongkit-glsl-kernel-{}", std::process::id()));
+            let result = compile_glsl_in(&dir);
+            let _ = std::fs::remove_dir_all(&dir);
+            result
+        })
+        .clone()
 }
 
 fn compile_glsl_in(dir: &std::path::Path) -> Result<Vec<u32>, GpuError> {
-    let io = |e: std::io::Error| GpuError::Tool(format!("preparing the GLSL kernel in {}: {e}", dir.display()));
+    let io = |e: std::io::Error| {
+        GpuError::Tool(format!(
+            "preparing the GLSL kernel in {}: {e}",
+            dir.display()
+        ))
+    };
     std::fs::create_dir_all(dir).map_err(io)?;
     std::fs::write(dir.join("phong-450.glsl"), PHONG_450).map_err(io)?;
     let src = dir.join("conformance.comp");
@@ -112,14 +126,24 @@ fn compile_glsl_in(dir: &std::path::Path) -> Result<Vec<u32>, GpuError> {
         })?;
     if !out.status.success() {
         let text = String::from_utf8_lossy(&out.stdout);
-        let first_error = text.lines().find(|l| l.contains("ERROR")).unwrap_or("failed");
-        return Err(shader_error(Backend::Glsl)(format!("glslangValidator: {first_error}")));
+        let first_error = text
+            .lines()
+            .find(|l| l.contains("ERROR"))
+            .unwrap_or("failed");
+        return Err(shader_error(Backend::Glsl)(format!(
+            "glslangValidator: {first_error}"
+        )));
     }
     let bytes = std::fs::read(&spv).map_err(io)?;
     if bytes.len() % 4 != 0 {
-        return Err(shader_error(Backend::Glsl)("SPIR-V size is not a multiple of 4".into()));
+        return Err(shader_error(Backend::Glsl)(
+            "SPIR-V size is not a multiple of 4".into(),
+        ));
     }
-    Ok(bytes.chunks_exact(4).map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect())
+    Ok(bytes
+        .chunks_exact(4)
+        .map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+        .collect())
 }
 
 /// The bind group layout every backend's pipeline shares (see `wgsl/conformance.wgsl`).
@@ -144,17 +168,18 @@ pub(super) fn bind_group_layout(gpu: &Gpu) -> wgpu::BindGroupLayout {
         },
         count: None,
     };
-    gpu.device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: Some("conformance"),
-        entries: &[
-            uniform,
-            storage(1, true),
-            storage(2, true),
-            storage(3, true),
-            storage(4, true),
-            storage(5, false),
-        ],
-    })
+    gpu.device
+        .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("conformance"),
+            entries: &[
+                uniform,
+                storage(1, true),
+                storage(2, true),
+                storage(3, true),
+                storage(4, true),
+                storage(5, false),
+            ],
+        })
 }
 
 /// The compute pipeline of one backend.
@@ -171,9 +196,17 @@ pub(super) fn pipeline(
             source: wgpu::ShaderSource::Wgsl(Cow::Owned(kernel_wgsl())),
         }),
         Backend::Spirv | Backend::Glsl => {
-            let words = if backend == Backend::Spirv { spirv_from_wgsl()? } else { spirv_from_glsl()? };
+            let words = if backend == Backend::Spirv {
+                spirv_from_wgsl()?
+            } else {
+                spirv_from_glsl()?
+            };
             let entry = [wgpu::PassthroughShaderEntryPoint {
-                name: Cow::Borrowed(if backend == Backend::Spirv { ENTRY_POINT } else { "main" }),
+                name: Cow::Borrowed(if backend == Backend::Spirv {
+                    ENTRY_POINT
+                } else {
+                    "main"
+                }),
                 workgroup_size: (WORKGROUP_SIZE, 1, 1),
             }];
             // SAFETY: the SPIR-V comes from naga or glslang, was validated by them, and
@@ -197,7 +230,11 @@ pub(super) fn pipeline(
         label: Some(backend.name()),
         layout: Some(&pipeline_layout),
         module: &module,
-        entry_point: Some(if backend == Backend::Glsl { "main" } else { ENTRY_POINT }),
+        entry_point: Some(if backend == Backend::Glsl {
+            "main"
+        } else {
+            ENTRY_POINT
+        }),
         compilation_options: Default::default(),
         cache: None,
     });

@@ -26,9 +26,15 @@ pub struct Batch {
 impl Batch {
     /// Appends `lights` to the light arrays and returns their offsets.
     pub fn push_lights(&mut self, lights: &Lights) -> [u32; 3] {
-        let offsets = [self.directional.len() as u32, self.point.len() as u32, self.spot.len() as u32];
-        self.directional.extend(lights.directional.iter().map(GpuDirectionalLight::from));
-        self.point.extend(lights.point.iter().map(GpuPointLight::from));
+        let offsets = [
+            self.directional.len() as u32,
+            self.point.len() as u32,
+            self.spot.len() as u32,
+        ];
+        self.directional
+            .extend(lights.directional.iter().map(GpuDirectionalLight::from));
+        self.point
+            .extend(lights.point.iter().map(GpuPointLight::from));
         self.spot.extend(lights.spot.iter().map(GpuSpotLight::from));
         offsets
     }
@@ -37,7 +43,10 @@ impl Batch {
     pub fn from_fragments(lights: &Lights, fragments: &[Fragment]) -> Batch {
         let mut batch = Batch::default();
         let offsets = batch.push_lights(lights);
-        batch.cases = fragments.iter().map(|f| GpuCase::new(f, lights, offsets)).collect();
+        batch.cases = fragments
+            .iter()
+            .map(|f| GpuCase::new(f, lights, offsets))
+            .collect();
         batch
     }
 }
@@ -51,12 +60,17 @@ struct Growable {
 
 impl Growable {
     fn new(label: &'static str, usage: wgpu::BufferUsages) -> Self {
-        Self { label, usage, buffer: None }
+        Self {
+            label,
+            usage,
+            buffer: None,
+        }
     }
 
-    /// A buffer of at least `size` bytes (at least 16: bindings may not be empty).
+    /// A buffer of at least `size` bytes, and at least one element of the largest struct
+    /// bound (an empty light array must still hold one `PhongSpotLight` for the binding).
     fn at_least(&mut self, gpu: &Gpu, size: u64) -> &wgpu::Buffer {
-        let size = size.max(16);
+        let size = size.max(std::mem::size_of::<GpuCase>() as u64);
         if self.buffer.as_ref().is_none_or(|b| b.size() < size) {
             self.buffer = Some(gpu.device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some(self.label),
@@ -129,9 +143,10 @@ impl Runner {
 
     /// The largest number of cases one batch may hold on this device.
     pub fn max_cases(&self) -> usize {
-        let by_dispatch = self.gpu.limits.max_compute_workgroups_per_dimension as u64 * WORKGROUP_SIZE as u64;
-        let by_binding = self.gpu.limits.max_storage_buffer_binding_size
-            / std::mem::size_of::<GpuCase>() as u64;
+        let by_dispatch =
+            self.gpu.limits.max_compute_workgroups_per_dimension as u64 * WORKGROUP_SIZE as u64;
+        let by_binding =
+            self.gpu.limits.max_storage_buffer_binding_size / std::mem::size_of::<GpuCase>() as u64;
         by_dispatch.min(by_binding) as usize
     }
 
@@ -145,8 +160,14 @@ impl Runner {
         }
         let max = self.gpu.limits.max_storage_buffer_binding_size;
         for (name, bytes) in [
-            ("directional lights", std::mem::size_of_val(batch.directional.as_slice())),
-            ("point lights", std::mem::size_of_val(batch.point.as_slice())),
+            (
+                "directional lights",
+                std::mem::size_of_val(batch.directional.as_slice()),
+            ),
+            (
+                "point lights",
+                std::mem::size_of_val(batch.point.as_slice()),
+            ),
             ("spot lights", std::mem::size_of_val(batch.spot.as_slice())),
         ] {
             if bytes as u64 > max {
@@ -163,18 +184,30 @@ impl Runner {
         self.check_limits(batch)?;
         let n = batch.cases.len();
         if n == 0 {
-            return Ok(self.pipelines.iter().map(|(b, _)| (*b, Vec::new(), Duration::ZERO)).collect());
+            return Ok(self
+                .pipelines
+                .iter()
+                .map(|(b, _)| (*b, Vec::new(), Duration::ZERO))
+                .collect());
         }
         let gpu = self.gpu;
-        let params = gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("params"),
-            contents: bytemuck::cast_slice(&[n as u32, 0, 0, 0]),
-            usage: wgpu::BufferUsages::UNIFORM,
-        });
+        let params = gpu
+            .device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("params"),
+                contents: bytemuck::cast_slice(&[n as u32, 0, 0, 0]),
+                usage: wgpu::BufferUsages::UNIFORM,
+            });
         let [cases, directional, point, spot] = &mut self.inputs;
-        let cases = cases.upload(gpu, bytemuck::cast_slice(&batch.cases)).clone();
-        let directional = directional.upload(gpu, bytemuck::cast_slice(&batch.directional)).clone();
-        let point = point.upload(gpu, bytemuck::cast_slice(&batch.point)).clone();
+        let cases = cases
+            .upload(gpu, bytemuck::cast_slice(&batch.cases))
+            .clone();
+        let directional = directional
+            .upload(gpu, bytemuck::cast_slice(&batch.directional))
+            .clone();
+        let point = point
+            .upload(gpu, bytemuck::cast_slice(&batch.point))
+            .clone();
         let spot = spot.upload(gpu, bytemuck::cast_slice(&batch.spot)).clone();
         let result_bytes = (n * std::mem::size_of::<GpuResult>()) as u64;
         let results = self.results.at_least(gpu, result_bytes).clone();
@@ -192,7 +225,10 @@ impl Runner {
             ]
             .into_iter()
             .enumerate()
-            .map(|(i, resource)| wgpu::BindGroupEntry { binding: i as u32, resource })
+            .map(|(i, resource)| wgpu::BindGroupEntry {
+                binding: i as u32,
+                resource,
+            })
             .collect::<Vec<_>>(),
         });
         let workgroups = (n as u32).div_ceil(WORKGROUP_SIZE);

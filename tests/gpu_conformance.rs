@@ -1,0 +1,205 @@
+//! The conformance suite on lavapipe: every catalogue case and 100,000 random cases on
+//! the wgsl, spirv and glsl backends. A missing driver fails these tests; nothing skips.
+
+use std::process::Command;
+
+use glam::Vec3;
+use phongkit::conformance::cases::{self, Expect};
+use phongkit::conformance::run::{self, Options, pack};
+use phongkit::conformance::verdict::{self, Output, Tolerance};
+use phongkit::gpu::{Backend, Runner};
+use phongkit::reference;
+
+fn options(cases: u64, seed: u64) -> Options {
+    Options {
+        cases,
+        seed,
+        backends: Backend::ALL.to_vec(),
+        tolerance: Tolerance::DEFAULT,
+        batch_size: Options::DEFAULT_BATCH,
+    }
+}
+
+#[test]
+fn catalogue_and_100k_random_cases_pass_on_every_backend() {
+    let report = run::run(&options(100_000, 2026), |_| {}).expect("lavapipe runs the suite");
+    let catalogue = cases::catalogue().len() as u64;
+    assert!(report.passed, "{}", report.table());
+    assert_eq!(report.backends.len(), 4, "reference + three GPU backends");
+    for (name, s) in &report.backends {
+        assert_eq!(s.cases, 100_000 + catalogue, "{name}");
+        assert_eq!(s.failures, 0, "{name}");
+        // The errors are real rounding, not zero (which would mean the oracle compared
+        // with itself) and well inside the rule.
+        assert!(
+            s.max_abs_error_vs_oracle > 0.0 && s.max_ratio < 1.0,
+            "{name}: {s:?}"
+        );
+    }
+    assert!(report.adapter.contains("llvmpipe"), "{}", report.adapter);
+}
+
+#[test]
+fn batching_does_not_change_the_results() {
+    let a = run::run(&options(5_000, 9), |_| {}).unwrap();
+    let b = run::run(
+        &Options {
+            batch_size: 777,
+            ..options(5_000, 9)
+        },
+        |_| {},
+    )
+    .unwrap();
+    for (name, s) in &a.backends {
+        let t = &b.backends[name];
+        assert_eq!(
+            s.max_abs_error_vs_oracle, t.max_abs_error_vs_oracle,
+            "{name}"
+        );
+        assert_eq!(s.max_ratio, t.max_ratio, "{name}");
+    }
+}
+
+/// The verdict rejects a GPU result moved just beyond the tolerance: the suite can fail.
+#[test]
+fn a_gpu_result_moved_beyond_the_tolerance_fails() {
+    let cat = cases::catalogue();
+    let all: Vec<_> = cat.iter().map(|c| c.case.clone()).collect();
+    let mut runner = Runner::new(&Backend::ALL).unwrap();
+    for (backend, results, _) in runner.run(&pack(&all)).unwrap() {
+        for (c, r) in cat.iter().zip(&results) {
+            let oracle = reference::f64::shade_unclamped(&c.case.lights, &c.case.fragment);
+            let got = Output {
+                unclamped: Vec3::from_slice(&r.unclamped[..3]),
+                clamped: Vec3::from_slice(&r.clamped[..3]),
+            };
+            let tol = Tolerance::DEFAULT;
+            let v = verdict::judge(got, oracle, c.expect, tol);
+            assert!(v.passed(), "{} on {}: {v:?}", c.name, backend.name());
+            // Move the first channel strictly inside (0, 1) by 1.5x the allowed error.
+            if let Some(ch) = (0..3).find(|&ch| oracle[ch] > 0.01 && oracle[ch] < 0.9) {
+                let mut bad = got;
+                let delta = (1.5 * tol.allowed(oracle[ch])) as f32;
+                bad.unclamped[ch] += delta;
+                bad.clamped[ch] += delta;
+                assert!(
+                    !verdict::judge(bad, oracle, Expect::Oracle, tol).passed(),
+                    "{}",
+                    c.name
+                );
+            }
+        }
+    }
+}
+
+fn phongkit(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_phongkit"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn eval_on_each_gpu_backend_matches_the_reference() {
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/scenes/lecture.json");
+    let parse = |out: std::process::Output| -> Vec<[f64; 3]> {
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        serde_json::from_value(v["colors"].clone()).unwrap()
+    };
+    let want = parse(phongkit(&["eval", "--scene", scene, "--backend", "oracle"]));
+    for backend in ["wgsl", "spirv", "glsl"] {
+        let got = parse(phongkit(&["eval", "--scene", scene, "--backend", backend]));
+        assert_eq!(got.len(), want.len());
+        for (g, w) in got.iter().zip(&want) {
+            for ch in 0..3 {
+                assert!(
+                    (g[ch] - w[ch]).abs() <= Tolerance::DEFAULT.allowed(w[ch]),
+                    "{backend}: {g:?} vs {w:?}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn conform_cli_reports_json_and_reproduces_cases() {
+    let dir = std::env::temp_dir().join(format!("phongkit-conform-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let report = dir.join("report.json");
+    let out = phongkit(&[
+        "conform",
+        "--cases",
+        "3000",
+        "--seed",
+        "5",
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let table = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        table.contains("PASSED") && table.contains("glsl") && table.contains("cases/s"),
+        "{table}"
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    assert_eq!(json["cases"], 3000);
+    assert_eq!(json["seed"], 5);
+    assert_eq!(json["passed"], true);
+    for b in ["wgsl", "spirv", "glsl", "reference"] {
+        for key in [
+            "max_abs_error_vs_oracle",
+            "max_abs_error_vs_reference",
+            "failures",
+            "cases_per_second",
+        ] {
+            assert!(json["backends"][b][key].is_number(), "{b}.{key} in {json}");
+        }
+    }
+    let one = phongkit(&["conform", "--seed", "5", "--case", "17"]);
+    let text = String::from_utf8(one.stdout).unwrap();
+    assert!(
+        text.starts_with("case 17 (seed 5)") && text.contains("glsl") && text.contains("N.L"),
+        "{text}"
+    );
+    let named = phongkit(&[
+        "conform",
+        "--case",
+        "reflection-beyond-90-degrees",
+        "--backends",
+        "wgsl",
+    ]);
+    assert!(String::from_utf8(named.stdout).unwrap().contains("R.V -"));
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn conform_cli_rejects_bad_arguments_with_exit_2() {
+    for args in [
+        vec!["conform", "--cases", "0"],
+        vec!["conform", "--cases", "99999999999999999999999"],
+        vec!["conform", "--backends", "wgsl,metal"],
+        vec!["conform", "--case", "no-such-case"],
+        vec![
+            "conform",
+            "--report",
+            "/nonexistent-dir/r.json",
+            "--cases",
+            "10",
+        ],
+    ] {
+        let out = phongkit(&args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr}");
+    }
+}
