@@ -1,1 +1,72 @@
-fn main() {}
+//! CPU micro-benchmarks of the reference evaluators: one fragment with four attenuated
+//! point lights, f32 reference against the f64 oracle, and a whole random conformance
+//! case. Run with `cargo bench --bench reference`.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use glam::{Vec3, vec3};
+use phongkit::conformance::cases::random_case;
+use phongkit::reference;
+use phongkit::scene::{Fragment, Lights, Material, PointLight};
+
+fn four_point_lights() -> (Lights, Fragment) {
+    let light = |x: f32| PointLight {
+        position: vec3(x, 3.0, 1.0),
+        color: Vec3::splat(0.8),
+        specular: Vec3::splat(0.8),
+        attenuation: vec3(1.0, 0.09, 0.032),
+    };
+    let lights = Lights {
+        ambient_light: Vec3::splat(0.1),
+        camera: vec3(0.0, 2.0, 5.0),
+        point: vec![light(-2.0), light(-1.0), light(1.0), light(2.0)],
+        ..Lights::default()
+    };
+    let fragment = Fragment {
+        position: Vec3::ZERO,
+        normal: vec3(0.1, 1.0, 0.2),
+        material: Material {
+            specular: Vec3::splat(0.5),
+            ..Material::diffuse(vec3(0.6, 0.4, 0.2))
+        },
+    };
+    (lights, fragment)
+}
+
+fn bench(c: &mut Criterion) {
+    let (lights, fragment) = four_point_lights();
+    c.bench_function("f32 reference, 4 point lights", |b| {
+        b.iter(|| {
+            reference::f32::shade(
+                std::hint::black_box(&lights),
+                std::hint::black_box(&fragment),
+            )
+        })
+    });
+    c.bench_function("f64 oracle, 4 point lights", |b| {
+        b.iter(|| {
+            reference::f64::shade(
+                std::hint::black_box(&lights),
+                std::hint::black_box(&fragment),
+            )
+        })
+    });
+    let cases: Vec<_> = (0..1024).map(|i| random_case(1, i)).collect();
+    c.bench_function("f32 reference, 1024 random conformance cases", |b| {
+        b.iter(|| {
+            cases
+                .iter()
+                .map(|c| reference::f32::shade(&c.lights, &c.fragment).x)
+                .sum::<f32>()
+        })
+    });
+    c.bench_function("generate 1024 random conformance cases", |b| {
+        b.iter(|| {
+            (0..1024)
+                .map(|i| random_case(1, std::hint::black_box(i)).lights.count())
+                .sum::<usize>()
+        })
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

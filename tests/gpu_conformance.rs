@@ -6,7 +6,7 @@ use std::process::Command;
 use glam::Vec3;
 use phongkit::conformance::cases::{self, Expect};
 use phongkit::conformance::run::{self, Options, pack};
-use phongkit::conformance::verdict::{self, Output, Tolerance};
+use phongkit::conformance::verdict::{self, Output, Rule};
 use phongkit::gpu::{Backend, Runner};
 use phongkit::reference;
 
@@ -15,7 +15,7 @@ fn options(cases: u64, seed: u64) -> Options {
         cases,
         seed,
         backends: Backend::ALL.to_vec(),
-        tolerance: Tolerance::DEFAULT,
+        rule: Rule::DEFAULT,
         batch_size: Options::DEFAULT_BATCH,
     }
 }
@@ -73,7 +73,7 @@ fn a_gpu_result_moved_beyond_the_tolerance_fails() {
                 unclamped: Vec3::from_slice(&r.unclamped[..3]),
                 clamped: Vec3::from_slice(&r.clamped[..3]),
             };
-            let tol = Tolerance::DEFAULT;
+            let tol = Rule::DEFAULT.tolerance(c.case.fragment.material.shininess);
             let v = verdict::judge(got, oracle, c.expect, tol);
             assert!(v.passed(), "{} on {}: {v:?}", c.name, backend.name());
             // Move the first channel strictly inside (0, 1) by 1.5x the allowed error.
@@ -118,7 +118,7 @@ fn eval_on_each_gpu_backend_matches_the_reference() {
         for (g, w) in got.iter().zip(&want) {
             for ch in 0..3 {
                 assert!(
-                    (g[ch] - w[ch]).abs() <= Tolerance::DEFAULT.allowed(w[ch]),
+                    (g[ch] - w[ch]).abs() <= Rule::DEFAULT.tolerance(20.0).allowed(w[ch]),
                     "{backend}: {g:?} vs {w:?}"
                 );
             }

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::CliError;
-use crate::conformance::{self, run::Options, verdict::Tolerance};
+use crate::conformance::{self, run::Options, verdict::Rule};
 use crate::gpu::Backend;
 
 /// A comma-separated list of GPU backends.
@@ -66,14 +66,14 @@ fn progress_bar(total: u64) -> Option<indicatif::ProgressBar> {
 /// Runs `phongkit conform`.
 pub fn run(args: &ConformArgs) -> Result<(), CliError> {
     let backends = args.backends.0.clone();
-    let tolerance = Tolerance::DEFAULT;
+    let rule = Rule::DEFAULT;
     if let Some(text) = &args.case {
         let (id, case, expect) = conformance::find(args.seed, text).ok_or_else(|| {
             CliError::Input(format!(
                 "--case {text}: not a case index or a catalogue name"
             ))
         })?;
-        let out = conformance::explain(args.seed, id, &case, expect, &backends, tolerance)
+        let out = conformance::explain(args.seed, id, &case, expect, &backends, rule)
             .map_err(|e| CliError::Internal(e.to_string()))?;
         print!("{out}");
         return Ok(());
@@ -82,7 +82,7 @@ pub fn run(args: &ConformArgs) -> Result<(), CliError> {
         cases: args.cases,
         seed: args.seed,
         backends,
-        tolerance,
+        rule,
         batch_size: args.batch_size as usize,
     };
     let catalogue = conformance::cases::catalogue().len() as u64;

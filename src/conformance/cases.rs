@@ -82,8 +82,9 @@ impl Rng {
 pub const MAX_RANDOM_LIGHTS: u64 = 8;
 
 /// How close a random case may come to a discontinuity of the model (N.L = 0, R.V = 0,
-/// a hard spot edge). Nearer than this, f32 rounding can flip the branch and the f64
-/// oracle is no measure of the f32 result; the catalogue tests those edges exactly.
+/// a spot's outer edge). Nearer than this, f32 rounding can flip the branch (or is
+/// amplified without bound) and a fixed tolerance against the f64 oracle is no measure
+/// of the f32 result; the catalogue tests those edges with exact geometry instead.
 const BRANCH_MARGIN: f64 = 1e-3;
 
 /// The f64 geometry of one light at one fragment, as `wgsl/phong.wgsl` computes it.
@@ -133,17 +134,19 @@ impl Geometry {
         }
     }
 
-    /// Whether f32 rounding could flip one of the model's branches for this light.
+    /// Whether f32 rounding could flip one of the model's branches for this light, or
+    /// the spot cone is ill-conditioned: just inside a smooth outer edge the spot factor
+    /// (theta - cos_outer) / (cos_inner - cos_outer) has a relative condition number of
+    /// about 1 / (theta - cos_outer), so f32's rounding of theta is amplified past any
+    /// fixed relative tolerance. (A hard edge is a discontinuity there.)
     fn near_a_branch(&self, light: LightRef<'_>) -> bool {
-        let hard_edge = match light {
-            LightRef::Spot(s) if s.cos_inner <= s.cos_outer => {
-                (self.theta - f64::from(s.cos_outer)).abs() < BRANCH_MARGIN
-            }
+        let near_cone_edge = match light {
+            LightRef::Spot(s) => (self.theta - f64::from(s.cos_outer)).abs() < BRANCH_MARGIN,
             _ => false,
         };
         self.n_dot_l.abs() < BRANCH_MARGIN
             || (self.n_dot_l > 0.0 && self.r_dot_v.abs() < BRANCH_MARGIN)
-            || hard_edge
+            || near_cone_edge
     }
 }
 

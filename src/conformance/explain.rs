@@ -7,7 +7,7 @@ use glam::Vec3;
 use super::cases::{self, Case, Expect, Geometry};
 use super::report::CaseId;
 use super::run::pack;
-use super::verdict::{self, Output, Tolerance};
+use super::verdict::{self, Output, Rule};
 use crate::gpu::{Backend, GpuError, Runner};
 use crate::reference::{f32 as r32, f64 as r64};
 use crate::scene::LightRef;
@@ -57,7 +57,7 @@ pub fn explain(
     case: &Case,
     expect: Expect,
     backends: &[Backend],
-    tol: Tolerance,
+    rule: Rule,
 ) -> Result<String, GpuError> {
     let mut t = String::new();
     let f = &case.fragment;
@@ -98,12 +98,13 @@ pub fn explain(
         let _ = writeln!(t, "  contribution f32 {c32} f64 {c64}");
     }
     let oracle = r64::shade_unclamped(l, f);
+    let tol = rule.tolerance(f.material.shininess);
     let reference_unclamped = r32::shade_unclamped(l, f);
     let reference = Output {
         unclamped: reference_unclamped,
         clamped: r32::saturate(reference_unclamped),
     };
-    let _ = writeln!(t, "expected: {expect:?}");
+    let _ = writeln!(t, "expected: {expect:?}; tolerance {tol:?}");
     let _ = writeln!(
         t,
         "oracle    unclamped {oracle} clamped {}",

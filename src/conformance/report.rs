@@ -144,8 +144,9 @@ impl Report {
             passed: stats.iter().all(|s| s.failures == 0),
             adapter,
             tolerance: BTreeMap::from([
-                ("atol", options.tolerance.atol),
-                ("rtol", options.tolerance.rtol),
+                ("atol", options.rule.atol),
+                ("rtol", options.rule.rtol),
+                ("rtol_per_shininess", options.rule.rtol_per_shininess),
             ]),
             seconds: elapsed.as_secs_f64(),
             backends: stats.into_iter().map(|s| (s.name.clone(), s)).collect(),
@@ -157,8 +158,13 @@ impl Report {
         let mut t = String::new();
         let _ = writeln!(
             t,
-            "{} random cases + catalogue, seed {}, on {}; rule |err| <= {:e} + {:e} |oracle|",
-            self.cases, self.seed, self.adapter, self.tolerance["atol"], self.tolerance["rtol"]
+            "{} random cases + catalogue, seed {}, on {}; rule |err| <= {:e} + ({:e} + {:e} shininess) |oracle|",
+            self.cases,
+            self.seed,
+            self.adapter,
+            self.tolerance["atol"],
+            self.tolerance["rtol"],
+            self.tolerance["rtol_per_shininess"]
         );
         let _ = writeln!(
             t,

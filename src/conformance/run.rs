@@ -9,7 +9,7 @@ use glam::{DVec3, Vec3};
 
 use super::cases::{self, Case, Expect};
 use super::report::{BackendStats, CaseId, Report};
-use super::verdict::{self, Output, Tolerance};
+use super::verdict::{self, Output, Rule, Tolerance};
 use crate::gpu::{Backend, Batch, GpuError, Runner};
 use crate::layout::GpuCase;
 use crate::reference;
@@ -24,7 +24,7 @@ pub struct Options {
     /// GPU backends to check.
     pub backends: Vec<Backend>,
     /// The acceptance rule.
-    pub tolerance: Tolerance,
+    pub rule: Rule,
     /// Cases per GPU batch.
     pub batch_size: usize,
 }
@@ -50,6 +50,7 @@ pub fn pack(cases: &[Case]) -> Batch {
 /// One batch, ready for the GPU, with the CPU's answers.
 struct Prepared {
     ids: Vec<CaseId>,
+    tolerance: Vec<Tolerance>,
     expect: Vec<Expect>,
     oracle: Vec<DVec3>,
     reference: Vec<Output>,
@@ -57,7 +58,11 @@ struct Prepared {
     reference_time: Duration,
 }
 
-fn prepare(ids: Vec<CaseId>, cases: Vec<Case>, expect: Vec<Expect>) -> Prepared {
+fn prepare(ids: Vec<CaseId>, cases: Vec<Case>, expect: Vec<Expect>, rule: Rule) -> Prepared {
+    let tolerance = cases
+        .iter()
+        .map(|c| rule.tolerance(c.fragment.material.shininess))
+        .collect();
     let start = Instant::now();
     let reference = cases
         .iter()
@@ -76,6 +81,7 @@ fn prepare(ids: Vec<CaseId>, cases: Vec<Case>, expect: Vec<Expect>) -> Prepared 
         .collect();
     Prepared {
         ids,
+        tolerance,
         expect,
         oracle,
         reference,
@@ -85,18 +91,18 @@ fn prepare(ids: Vec<CaseId>, cases: Vec<Case>, expect: Vec<Expect>) -> Prepared 
 }
 
 /// The catalogue as one batch.
-fn catalogue_batch() -> Prepared {
+fn catalogue_batch(rule: Rule) -> Prepared {
     let cat = cases::catalogue();
     let ids = cat.iter().map(|c| CaseId::Catalogue(c.name)).collect();
     let expect = cat.iter().map(|c| c.expect).collect();
-    prepare(ids, cat.into_iter().map(|c| c.case).collect(), expect)
+    prepare(ids, cat.into_iter().map(|c| c.case).collect(), expect, rule)
 }
 
-fn random_batch(seed: u64, range: std::ops::Range<u64>) -> Prepared {
+fn random_batch(seed: u64, range: std::ops::Range<u64>, rule: Rule) -> Prepared {
     let ids = range.clone().map(CaseId::Random).collect();
     let cases: Vec<Case> = range.map(|i| cases::random_case(seed, i)).collect();
     let expect = vec![Expect::Oracle; cases.len()];
-    prepare(ids, cases, expect)
+    prepare(ids, cases, expect, rule)
 }
 
 fn to_output(r: &crate::layout::GpuResult) -> Output {
@@ -117,16 +123,16 @@ pub fn run(options: &Options, mut progress: impl FnMut(u64)) -> Result<Report, G
         .map(BackendStats::new)
         .collect();
     let (tx, rx) = mpsc::sync_channel::<Prepared>(1);
-    let (seed, total) = (options.seed, options.cases);
+    let (seed, total, rule) = (options.seed, options.cases, options.rule);
     std::thread::scope(|scope| -> Result<(), GpuError> {
         scope.spawn(move || {
-            if tx.send(catalogue_batch()).is_err() {
+            if tx.send(catalogue_batch(rule)).is_err() {
                 return;
             }
             let mut next = 0;
             while next < total {
                 let end = (next + batch_size).min(total);
-                if tx.send(random_batch(seed, next..end)).is_err() {
+                if tx.send(random_batch(seed, next..end, rule)).is_err() {
                     return;
                 }
                 next = end;
@@ -135,7 +141,7 @@ pub fn run(options: &Options, mut progress: impl FnMut(u64)) -> Result<Report, G
         let mut done = 0;
         for prepared in rx {
             let gpu = runner.run(&prepared.batch)?;
-            judge_batch(&prepared, &gpu, options.tolerance, &mut stats);
+            judge_batch(&prepared, &gpu, &mut stats);
             done += prepared.ids.len() as u64;
             progress(done);
         }
@@ -149,22 +155,22 @@ pub fn run(options: &Options, mut progress: impl FnMut(u64)) -> Result<Report, G
     ))
 }
 
-fn judge_batch(
-    p: &Prepared,
-    gpu: &[crate::gpu::BackendResults],
-    tol: Tolerance,
-    stats: &mut [BackendStats],
-) {
+fn judge_batch(p: &Prepared, gpu: &[crate::gpu::BackendResults], stats: &mut [BackendStats]) {
     let (reference_stats, gpu_stats) = stats.split_first_mut().expect("reference row");
     reference_stats.add_time(p.reference_time);
-    let cases = || p.ids.iter().zip(&p.oracle).zip(&p.expect).zip(&p.reference);
-    for (((&id, &oracle), &expect), &reference) in cases() {
+    let cases = || {
+        let judged = p.ids.iter().zip(&p.tolerance).zip(&p.oracle).zip(&p.expect);
+        judged
+            .map(|(((id, tol), oracle), expect)| (*id, *tol, *oracle, *expect))
+            .zip(&p.reference)
+    };
+    for ((id, tol, oracle, expect), &reference) in cases() {
         let v = verdict::judge(reference, oracle, expect, tol);
         reference_stats.record(id, &v, 0.0);
     }
     for ((_, results, time), s) in gpu.iter().zip(gpu_stats) {
         s.add_time(*time);
-        for ((((&id, &oracle), &expect), reference), result) in cases().zip(results) {
+        for (((id, tol, oracle, expect), reference), result) in cases().zip(results) {
             let got = to_output(result);
             let v = verdict::judge(got, oracle, expect, tol);
             let vs_reference = (got.clamped - reference.clamped).abs().max_element() as f64;

@@ -9,7 +9,38 @@ use glam::{DVec3, Vec3};
 
 use super::cases::Expect;
 
-/// The absolute and relative parts of the acceptance rule.
+/// The acceptance rule: per channel `|got - oracle| <= atol + rtol_s * |oracle|`, where
+/// the relative part grows with the case's exponent, because pow multiplies the relative
+/// rounding error of R.V by the exponent: `rtol_s = rtol + rtol_per_shininess *
+/// shininess`. The constants are measured (README, "Conformance").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rule {
+    /// Absolute part.
+    pub atol: f64,
+    /// Relative part, independent of the exponent.
+    pub rtol: f64,
+    /// Relative part per unit of shininess.
+    pub rtol_per_shininess: f64,
+}
+
+impl Rule {
+    /// The default rule.
+    pub const DEFAULT: Rule = Rule {
+        atol: 1e-5,
+        rtol: 4e-4,
+        rtol_per_shininess: 6e-7,
+    };
+
+    /// The tolerance of a case whose material has `shininess`.
+    pub fn tolerance(&self, shininess: f32) -> Tolerance {
+        Tolerance {
+            atol: self.atol,
+            rtol: self.rtol + self.rtol_per_shininess * f64::from(shininess),
+        }
+    }
+}
+
+/// The tolerance of one case: `|got - oracle| <= atol + rtol * |oracle|`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tolerance {
     /// Absolute part.
@@ -19,14 +50,6 @@ pub struct Tolerance {
 }
 
 impl Tolerance {
-    /// The default, justified by measurement in the README: f32 rounding of the inputs
-    /// and of ~40 operations gives a few 1e-7 relative; pow multiplies the relative error
-    /// of R.V by the exponent (up to 1000 here), which is where rtol comes from.
-    pub const DEFAULT: Tolerance = Tolerance {
-        atol: 1e-5,
-        rtol: 2.5e-4,
-    };
-
     /// The error allowed around `oracle`.
     pub fn allowed(&self, oracle: f64) -> f64 {
         self.atol + self.rtol * oracle.abs()
@@ -182,7 +205,10 @@ mod tests {
         }
     }
 
-    const TOL: Tolerance = Tolerance::DEFAULT;
+    const TOL: Tolerance = Tolerance {
+        atol: 1e-5,
+        rtol: 1e-4,
+    };
 
     #[test]
     fn accepts_rounding_and_rejects_a_few_ulp_beyond_the_tolerance() {
