@@ -1,21 +1,32 @@
 # phongkit: the two commands a new user needs.
-#   make run   the main job: evaluate the lecture's worked examples
+#   make run   the main job: the lecture's worked examples, the GLSL export, and a
+#              1,000,000-case GPU-vs-CPU conformance run on lavapipe
 #   make test  formatting, lints and the whole test suite (what CI runs)
+#   make bench the conformance throughput target (10M cases) and the CPU micro-benchmarks
 
 CARGO ?= cargo
+PHONGKIT := target/release/phongkit
 # Quiet, cache-free lavapipe runs (see shared/toolchain-notes.md).
 export NODEVICE_SELECT := 1
 export MESA_SHADER_CACHE_DISABLE := true
 
-.PHONY: setup run test
+.PHONY: setup run test bench
 
 setup:
 	bash scripts/setup-system.sh
 
 run: setup
-	$(CARGO) run --release --quiet -- eval --scene docs/scenes/lecture.json
+	$(CARGO) build --release --quiet
+	$(PHONGKIT) eval --scene docs/scenes/lecture.json
+	$(PHONGKIT) export --all --out-dir glsl
+	$(PHONGKIT) conform --cases 1000000
 
 test: setup
 	$(CARGO) fmt --check
 	$(CARGO) clippy --all-targets --quiet -- -D warnings
 	$(CARGO) test
+
+bench: setup
+	$(CARGO) build --release --quiet
+	$(PHONGKIT) conform --cases 10000000 --report docs/conform-10m.json
+	$(CARGO) bench --bench reference

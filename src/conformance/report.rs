@@ -127,6 +127,8 @@ pub struct Report {
     pub tolerance: BTreeMap<&'static str, f64>,
     /// Wall-clock seconds of the whole run.
     pub seconds: f64,
+    /// Peak resident memory of the process in MiB (Linux `VmHWM`), when known.
+    pub peak_memory_mib: Option<f64>,
     /// Per backend (and `reference`, the f32 CPU evaluator).
     pub backends: BTreeMap<String, BackendStats>,
 }
@@ -149,6 +151,7 @@ impl Report {
                 ("rtol_per_shininess", options.rule.rtol_per_shininess),
             ]),
             seconds: elapsed.as_secs_f64(),
+            peak_memory_mib: peak_memory_mib(),
             backends: stats.into_iter().map(|s| (s.name.clone(), s)).collect(),
         }
     }
@@ -195,13 +198,24 @@ impl Report {
                 .collect();
             let _ = writeln!(t, "worst {}: {}", s.name, worst.join(", "));
         }
+        let memory = self
+            .peak_memory_mib
+            .map_or(String::new(), |m| format!(", peak memory {m:.0} MiB"));
         let _ = writeln!(
             t,
-            "{} in {:.1} s; reproduce a case with `phongkit conform --seed {} --case CASE`",
+            "{} in {:.1} s{memory}; reproduce a case with `phongkit conform --seed {} --case CASE`",
             if self.passed { "PASSED" } else { "FAILED" },
             self.seconds,
             self.seed
         );
         t
     }
+}
+
+/// The process's peak resident set size from `/proc/self/status`, in MiB.
+fn peak_memory_mib() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib / 1024.0)
 }
