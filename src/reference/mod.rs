@@ -175,6 +175,8 @@ macro_rules! phong_evaluator {
     };
 }
 
+pub mod interval;
+
 /// The f32 reference evaluator, mirroring `wgsl/phong.wgsl` operation by operation.
 pub mod f32 {
     phong_evaluator!(f32, glam::Vec3, |v: glam::Vec3| v);
