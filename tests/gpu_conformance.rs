@@ -6,7 +6,7 @@ use std::process::Command;
 use glam::Vec3;
 use phongkit::conformance::cases::{self, Expect};
 use phongkit::conformance::run::{self, Options, pack};
-use phongkit::conformance::verdict::{self, Output, Rule};
+use phongkit::conformance::verdict::{self, Kind, Output, Rule};
 use phongkit::gpu::{Backend, Runner};
 use phongkit::reference;
 
@@ -15,6 +15,7 @@ fn options(cases: u64, seed: u64) -> Options {
         cases,
         seed,
         backends: Backend::ALL.to_vec(),
+        verdict: Kind::Intervals,
         rule: Rule::DEFAULT,
         batch_size: Options::DEFAULT_BATCH,
     }
@@ -60,9 +61,9 @@ fn batching_does_not_change_the_results() {
     }
 }
 
-/// The verdict rejects a GPU result moved just beyond the tolerance: the suite can fail.
+/// Both verdicts reject a GPU result moved just beyond its bound: the suite can fail.
 #[test]
-fn a_gpu_result_moved_beyond_the_tolerance_fails() {
+fn a_gpu_result_moved_beyond_its_bound_fails() {
     let cat = cases::catalogue();
     let all: Vec<_> = cat.iter().map(|c| c.case.clone()).collect();
     let mut runner = Runner::new(&Backend::ALL).unwrap();
@@ -201,5 +202,63 @@ fn conform_cli_rejects_bad_arguments_with_exit_2() {
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
         assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr}");
+    }
+}
+
+/// Judges `library` (a copy of wgsl/phong.wgsl) on 2000 random cases with the interval
+/// verdict; returns the number of failures per backend.
+fn interval_failures(library: &str) -> Vec<(Backend, usize)> {
+    use phongkit::reference::interval;
+    let cases: Vec<cases::Case> = (0..2000).map(|i| cases::random_case(31, i)).collect();
+    let mut runner = Runner::with_library(&[Backend::Wgsl, Backend::Spirv], library).unwrap();
+    let tol = Rule::DEFAULT.tolerance(1.0);
+    runner
+        .run(&pack(&cases))
+        .unwrap()
+        .into_iter()
+        .map(|(b, results, _)| {
+            let failures = cases
+                .iter()
+                .zip(&results)
+                .filter(|(c, r)| {
+                    let got = Output {
+                        unclamped: Vec3::from_slice(&r.unclamped[..3]),
+                        clamped: Vec3::from_slice(&r.clamped[..3]),
+                    };
+                    let bounds = interval::shade_unclamped(&c.lights, &c.fragment).to_array();
+                    let oracle = reference::f64::shade_unclamped(&c.lights, &c.fragment);
+                    !verdict::judge_intervals(got, bounds, oracle, Expect::Oracle, tol).passed()
+                })
+                .count();
+            (b, failures)
+        })
+        .collect()
+}
+
+#[test]
+fn a_kernel_with_a_missing_normalize_fails_the_interval_verdict() {
+    // Control: the library itself, through the same path, passes every case.
+    for (b, failures) in interval_failures(phongkit::WGSL) {
+        assert_eq!(failures, 0, "{}", b.name());
+    }
+    // The mutant: point lights use the raw, non-unit normal.
+    let line = "    let n = phong_safe_normalize(normal);\n    let v = phong_safe_normalize(view_dir);\n    let to_light = light.position - position;";
+    assert_eq!(
+        phongkit::WGSL.matches(line).count(),
+        2,
+        "phong_point and phong_spot"
+    );
+    let mutant = phongkit::WGSL.replacen(
+        line,
+        &line.replace("phong_safe_normalize(normal)", "normal"),
+        1,
+    );
+    for (b, failures) in interval_failures(&mutant) {
+        // Random normals have lengths in [0.1, 10]; most lit point-light cases change.
+        assert!(
+            failures > 500,
+            "{}: only {failures} of 2000 cases caught",
+            b.name()
+        );
     }
 }

@@ -6,7 +6,8 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::CliError;
-use crate::conformance::{self, run::Options, verdict::Rule};
+use crate::conformance::verdict::{Kind, Rule};
+use crate::conformance::{self, run::Options};
 use crate::gpu::Backend;
 
 /// A comma-separated list of GPU backends.
@@ -25,6 +26,15 @@ pub(super) fn parse_backends(text: &str) -> Result<BackendList, String> {
         }
     }
     Ok(BackendList(out))
+}
+
+/// The verdict, by its command-line name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum VerdictArg {
+    /// Each result inside the interval WGSL's accuracy rules allow for the case.
+    Intervals,
+    /// |result - oracle| <= atol + rtol |oracle| with the constants in the README.
+    Tolerance,
 }
 
 /// Arguments of `phongkit conform`.
@@ -46,6 +56,9 @@ pub struct ConformArgs {
     /// and intermediate.
     #[arg(long)]
     case: Option<String>,
+    /// How results are judged.
+    #[arg(long, value_enum, default_value_t = VerdictArg::Intervals)]
+    verdict: VerdictArg,
     /// Cases per GPU batch.
     #[arg(long, default_value_t = Options::DEFAULT_BATCH as u64, value_parser = clap::value_parser!(u64).range(1..=4_194_240))]
     batch_size: u64,
@@ -67,13 +80,17 @@ fn progress_bar(total: u64) -> Option<indicatif::ProgressBar> {
 pub fn run(args: &ConformArgs) -> Result<(), CliError> {
     let backends = args.backends.0.clone();
     let rule = Rule::DEFAULT;
+    let verdict = match args.verdict {
+        VerdictArg::Intervals => Kind::Intervals,
+        VerdictArg::Tolerance => Kind::Tolerance,
+    };
     if let Some(text) = &args.case {
         let (id, case, expect) = conformance::find(args.seed, text).ok_or_else(|| {
             CliError::Input(format!(
                 "--case {text}: not a case index or a catalogue name"
             ))
         })?;
-        let out = conformance::explain(args.seed, id, &case, expect, &backends, rule)
+        let out = conformance::explain(args.seed, id, &case, expect, &backends, verdict, rule)
             .map_err(|e| CliError::Internal(e.to_string()))?;
         print!("{out}");
         return Ok(());
@@ -82,6 +99,7 @@ pub fn run(args: &ConformArgs) -> Result<(), CliError> {
         cases: args.cases,
         seed: args.seed,
         backends,
+        verdict,
         rule,
         batch_size: args.batch_size as usize,
     };

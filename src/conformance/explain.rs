@@ -7,8 +7,9 @@ use glam::Vec3;
 use super::cases::{self, Case, Expect, Geometry};
 use super::report::CaseId;
 use super::run::pack;
-use super::verdict::{self, Output, Rule};
+use super::verdict::{self, Kind, Output, Rule};
 use crate::gpu::{Backend, GpuError, Runner};
+use crate::reference::interval;
 use crate::reference::{f32 as r32, f64 as r64};
 use crate::scene::LightRef;
 
@@ -50,13 +51,15 @@ fn light_contribution(light: LightRef<'_>, case: &Case) -> (Vec3, glam::DVec3) {
     }
 }
 
-/// Describes case `text` of `seed` and its result on each backend.
+/// Describes one case: its inputs, per-light intermediates, its intervals, and the result
+/// and verdict of the f32 reference and of each backend.
 pub fn explain(
     seed: u64,
     id: CaseId,
     case: &Case,
     expect: Expect,
     backends: &[Backend],
+    kind: Kind,
     rule: Rule,
 ) -> Result<String, GpuError> {
     let mut t = String::new();
@@ -99,12 +102,27 @@ pub fn explain(
     }
     let oracle = r64::shade_unclamped(l, f);
     let tol = rule.tolerance(f.material.shininess);
+    let bounds = interval::shade_unclamped(l, f).to_array();
+    for (ch, b) in bounds.iter().enumerate() {
+        let _ = writeln!(
+            t,
+            "interval {}: [{:.9e}, {:.9e}] (half-width {:.3e})",
+            ["r", "g", "b"][ch],
+            b.lo,
+            b.hi,
+            b.half_width()
+        );
+    }
     let reference_unclamped = r32::shade_unclamped(l, f);
     let reference = Output {
         unclamped: reference_unclamped,
         clamped: r32::saturate(reference_unclamped),
     };
-    let _ = writeln!(t, "expected: {expect:?}; tolerance {tol:?}");
+    let _ = writeln!(
+        t,
+        "expected: {expect:?}; verdict {}; tolerance {tol:?}",
+        kind.name()
+    );
     let _ = writeln!(
         t,
         "oracle    unclamped {oracle} clamped {}",
@@ -125,7 +143,10 @@ pub fn explain(
         }
     }
     for (name, out) in outputs {
-        let v = verdict::judge(out, oracle, expect, tol);
+        let v = match kind {
+            Kind::Intervals => verdict::judge_intervals(out, bounds, oracle, expect, tol),
+            Kind::Tolerance => verdict::judge(out, oracle, expect, tol),
+        };
         let _ = writeln!(
             t,
             "{name:<9} unclamped {} clamped {}: {} (ratio {:.3})",

@@ -58,8 +58,11 @@ pub struct BackendStats {
     pub max_abs_error_vs_oracle: f64,
     /// Largest |clamped - f32 reference| (0 for the reference itself).
     pub max_abs_error_vs_reference: f64,
-    /// Largest error / allowed error.
+    /// Largest error / allowed error (tolerance verdict), or |result - oracle| / interval
+    /// half-width (interval verdict): how tight the accepted results sit.
     pub max_ratio: f64,
+    /// Cases with some channel whose interval is unbounded (any result legal there).
+    pub unbounded_cases: u64,
     /// Cases per second of the backend's own work (dispatch + read-back, or CPU time).
     pub cases_per_second: f64,
     /// The worst cases, worst first.
@@ -78,6 +81,7 @@ impl BackendStats {
             max_abs_error_vs_oracle: 0.0,
             max_abs_error_vs_reference: 0.0,
             max_ratio: 0.0,
+            unbounded_cases: 0,
             cases_per_second: 0.0,
             worst: Vec::new(),
             busy: Duration::ZERO,
@@ -93,6 +97,7 @@ impl BackendStats {
     pub fn record(&mut self, id: CaseId, v: &Verdict, vs_reference: f64) {
         self.cases += 1;
         self.failures += u64::from(!v.passed());
+        self.unbounded_cases += u64::from(v.unbounded);
         self.max_abs_error_vs_oracle = self.max_abs_error_vs_oracle.max(v.abs_error);
         self.max_abs_error_vs_reference = self.max_abs_error_vs_reference.max(vs_reference);
         self.max_ratio = self.max_ratio.max(v.ratio);
@@ -105,7 +110,11 @@ impl BackendStats {
                 abs_error: v.abs_error,
                 failure: v.failure.clone(),
             });
-            self.worst.sort_by(|a, b| b.ratio.total_cmp(&a.ratio));
+            self.worst.sort_by(|a, b| {
+                (b.failure.is_some(), b.ratio)
+                    .partial_cmp(&(a.failure.is_some(), a.ratio))
+                    .unwrap_or(std::cmp::Ordering::Equal)
+            });
             self.worst.truncate(WORST_KEPT);
         }
         self.cases_per_second = self.cases as f64 / self.busy.as_secs_f64().max(1e-9);
@@ -123,7 +132,9 @@ pub struct Report {
     pub passed: bool,
     /// The adapter the GPU backends ran on.
     pub adapter: String,
-    /// The acceptance rule's constants.
+    /// The verdict: `intervals` or `tolerance`.
+    pub verdict: &'static str,
+    /// The tolerance rule's constants.
     pub tolerance: BTreeMap<&'static str, f64>,
     /// Wall-clock seconds of the whole run.
     pub seconds: f64,
@@ -145,6 +156,7 @@ impl Report {
             seed: options.seed,
             passed: stats.iter().all(|s| s.failures == 0),
             adapter,
+            verdict: options.verdict.name(),
             tolerance: BTreeMap::from([
                 ("atol", options.rule.atol),
                 ("rtol", options.rule.rtol),
@@ -159,30 +171,42 @@ impl Report {
     /// The table printed by `phongkit conform`, with the worst cases of each backend.
     pub fn table(&self) -> String {
         let mut t = String::new();
+        let rule = match self.verdict {
+            "tolerance" => format!(
+                "|err| <= {:e} + ({:e} + {:e} shininess) |oracle|",
+                self.tolerance["atol"],
+                self.tolerance["rtol"],
+                self.tolerance["rtol_per_shininess"]
+            ),
+            _ => "result inside the WGSL accuracy interval".to_string(),
+        };
         let _ = writeln!(
             t,
-            "{} random cases + catalogue, seed {}, on {}; rule |err| <= {:e} + ({:e} + {:e} shininess) |oracle|",
-            self.cases,
-            self.seed,
-            self.adapter,
-            self.tolerance["atol"],
-            self.tolerance["rtol"],
-            self.tolerance["rtol_per_shininess"]
+            "{} random cases + catalogue, seed {}, on {}; verdict {}: {rule}",
+            self.cases, self.seed, self.adapter, self.verdict
         );
         let _ = writeln!(
             t,
-            "{:<10} {:>10} {:>14} {:>14} {:>10} {:>9} {:>12}",
-            "backend", "cases", "max|err| orcl", "max|err| ref", "max ratio", "failures", "cases/s"
+            "{:<10} {:>10} {:>14} {:>14} {:>10} {:>10} {:>9} {:>12}",
+            "backend",
+            "cases",
+            "max|err| orcl",
+            "max|err| ref",
+            "max ratio",
+            "unbounded",
+            "failures",
+            "cases/s"
         );
         for s in self.backends.values() {
             let _ = writeln!(
                 t,
-                "{:<10} {:>10} {:>14.3e} {:>14.3e} {:>10.3} {:>9} {:>12.0}",
+                "{:<10} {:>10} {:>14.3e} {:>14.3e} {:>10.3} {:>10} {:>9} {:>12.0}",
                 s.name,
                 s.cases,
                 s.max_abs_error_vs_oracle,
                 s.max_abs_error_vs_reference,
                 s.max_ratio,
+                s.unbounded_cases,
                 s.failures,
                 s.cases_per_second
             );

@@ -9,10 +9,11 @@ use glam::{DVec3, Vec3};
 
 use super::cases::{self, Case, Expect};
 use super::report::{BackendStats, CaseId, Report};
-use super::verdict::{self, Output, Rule, Tolerance};
+use super::verdict::{self, Kind, Output, Rule, Tolerance, Verdict};
 use crate::gpu::{Backend, Batch, GpuError, Runner};
 use crate::layout::GpuCase;
 use crate::reference;
+use crate::reference::interval::{self, Interval};
 
 /// What to run.
 #[derive(Clone, Debug)]
@@ -23,7 +24,10 @@ pub struct Options {
     pub seed: u64,
     /// GPU backends to check.
     pub backends: Vec<Backend>,
-    /// The acceptance rule.
+    /// Which verdict judges the results.
+    pub verdict: Kind,
+    /// The tolerance rule (the verdict when `verdict` is `Tolerance`; for the catalogue's
+    /// lecture values either way).
     pub rule: Rule,
     /// Cases per GPU batch.
     pub batch_size: usize,
@@ -51,6 +55,8 @@ pub fn pack(cases: &[Case]) -> Batch {
 struct Prepared {
     ids: Vec<CaseId>,
     tolerance: Vec<Tolerance>,
+    /// The interval of each unclamped channel (empty for the tolerance verdict).
+    bounds: Vec<[Interval; 3]>,
     expect: Vec<Expect>,
     oracle: Vec<DVec3>,
     reference: Vec<Output>,
@@ -58,7 +64,17 @@ struct Prepared {
     reference_time: Duration,
 }
 
-fn prepare(ids: Vec<CaseId>, cases: Vec<Case>, expect: Vec<Expect>, rule: Rule) -> Prepared {
+fn prepare(
+    ids: Vec<CaseId>,
+    cases: Vec<Case>,
+    expect: Vec<Expect>,
+    rule: Rule,
+    kind: Kind,
+) -> Prepared {
+    let bounds = match kind {
+        Kind::Intervals => intervals(&cases),
+        Kind::Tolerance => Vec::new(),
+    };
     let tolerance = cases
         .iter()
         .map(|c| rule.tolerance(c.fragment.material.shininess))
@@ -82,6 +98,7 @@ fn prepare(ids: Vec<CaseId>, cases: Vec<Case>, expect: Vec<Expect>, rule: Rule) 
     Prepared {
         ids,
         tolerance,
+        bounds,
         expect,
         oracle,
         reference,
@@ -90,19 +107,48 @@ fn prepare(ids: Vec<CaseId>, cases: Vec<Case>, expect: Vec<Expect>, rule: Rule) 
     }
 }
 
+/// The intervals of every case, on every core: the interval evaluator is the most
+/// expensive CPU part of a run (about 10x the f64 oracle).
+fn intervals(cases: &[Case]) -> Vec<[Interval; 3]> {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let chunk = cases.len().div_ceil(threads).max(1);
+    std::thread::scope(|scope| {
+        let parts: Vec<_> = cases
+            .chunks(chunk)
+            .map(|part| {
+                scope.spawn(move || {
+                    part.iter()
+                        .map(|c| interval::shade_unclamped(&c.lights, &c.fragment).to_array())
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        parts
+            .into_iter()
+            .flat_map(|p| p.join().expect("interval evaluation does not panic"))
+            .collect()
+    })
+}
+
 /// The catalogue as one batch.
-fn catalogue_batch(rule: Rule) -> Prepared {
+fn catalogue_batch(rule: Rule, kind: Kind) -> Prepared {
     let cat = cases::catalogue();
     let ids = cat.iter().map(|c| CaseId::Catalogue(c.name)).collect();
     let expect = cat.iter().map(|c| c.expect).collect();
-    prepare(ids, cat.into_iter().map(|c| c.case).collect(), expect, rule)
+    prepare(
+        ids,
+        cat.into_iter().map(|c| c.case).collect(),
+        expect,
+        rule,
+        kind,
+    )
 }
 
-fn random_batch(seed: u64, range: std::ops::Range<u64>, rule: Rule) -> Prepared {
+fn random_batch(seed: u64, range: std::ops::Range<u64>, rule: Rule, kind: Kind) -> Prepared {
     let ids = range.clone().map(CaseId::Random).collect();
     let cases: Vec<Case> = range.map(|i| cases::random_case(seed, i)).collect();
     let expect = vec![Expect::Oracle; cases.len()];
-    prepare(ids, cases, expect, rule)
+    prepare(ids, cases, expect, rule, kind)
 }
 
 fn to_output(r: &crate::layout::GpuResult) -> Output {
@@ -123,16 +169,16 @@ pub fn run(options: &Options, mut progress: impl FnMut(u64)) -> Result<Report, G
         .map(BackendStats::new)
         .collect();
     let (tx, rx) = mpsc::sync_channel::<Prepared>(1);
-    let (seed, total, rule) = (options.seed, options.cases, options.rule);
+    let (seed, total, rule, kind) = (options.seed, options.cases, options.rule, options.verdict);
     std::thread::scope(|scope| -> Result<(), GpuError> {
         scope.spawn(move || {
-            if tx.send(catalogue_batch(rule)).is_err() {
+            if tx.send(catalogue_batch(rule, kind)).is_err() {
                 return;
             }
             let mut next = 0;
             while next < total {
                 let end = (next + batch_size).min(total);
-                if tx.send(random_batch(seed, next..end, rule)).is_err() {
+                if tx.send(random_batch(seed, next..end, rule, kind)).is_err() {
                     return;
                 }
                 next = end;
@@ -155,26 +201,31 @@ pub fn run(options: &Options, mut progress: impl FnMut(u64)) -> Result<Report, G
     ))
 }
 
+impl Prepared {
+    /// The verdict on output `got` for case `i`.
+    fn judge(&self, i: usize, got: Output) -> Verdict {
+        let (oracle, expect, tol) = (self.oracle[i], self.expect[i], self.tolerance[i]);
+        match self.bounds.get(i) {
+            Some(&bounds) => verdict::judge_intervals(got, bounds, oracle, expect, tol),
+            None => verdict::judge(got, oracle, expect, tol),
+        }
+    }
+}
+
 fn judge_batch(p: &Prepared, gpu: &[crate::gpu::BackendResults], stats: &mut [BackendStats]) {
     let (reference_stats, gpu_stats) = stats.split_first_mut().expect("reference row");
     reference_stats.add_time(p.reference_time);
-    let cases = || {
-        let judged = p.ids.iter().zip(&p.tolerance).zip(&p.oracle).zip(&p.expect);
-        judged
-            .map(|(((id, tol), oracle), expect)| (*id, *tol, *oracle, *expect))
-            .zip(&p.reference)
-    };
-    for ((id, tol, oracle, expect), &reference) in cases() {
-        let v = verdict::judge(reference, oracle, expect, tol);
-        reference_stats.record(id, &v, 0.0);
+    for (i, (&id, &reference)) in p.ids.iter().zip(&p.reference).enumerate() {
+        reference_stats.record(id, &p.judge(i, reference), 0.0);
     }
     for ((_, results, time), s) in gpu.iter().zip(gpu_stats) {
         s.add_time(*time);
-        for (((id, tol, oracle, expect), reference), result) in cases().zip(results) {
+        for (i, ((&id, reference), result)) in
+            p.ids.iter().zip(&p.reference).zip(results).enumerate()
+        {
             let got = to_output(result);
-            let v = verdict::judge(got, oracle, expect, tol);
             let vs_reference = (got.clamped - reference.clamped).abs().max_element() as f64;
-            s.record(id, &v, vs_reference);
+            s.record(id, &p.judge(i, got), vs_reference);
         }
     }
 }

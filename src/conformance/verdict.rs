@@ -1,13 +1,19 @@
-//! Verdicts: does one implementation's colour for a case agree with the f64 oracle?
+//! Verdicts: is one implementation's colour for a case legal?
 //!
-//! The rule (until per-case accuracy intervals exist) is, per channel, before and after
-//! the clamp: `|got - oracle| <= atol + rtol * |oracle|`. Clamped outputs whose value the
-//! model fixes are compared exactly: a channel whose oracle overflows past the tolerance
-//! must be exactly 1.0, and a channel the oracle computes as exactly 0 must be exactly 0.
+//! Two rules, chosen by [`Kind`]:
+//! - intervals (the default): every channel, before and after the clamp, lies in the
+//!   interval of results that WGSL's accuracy rules allow for the case
+//!   ([`crate::reference::interval`]);
+//! - tolerance: per channel, before and after the clamp, `|got - oracle| <= atol + rtol *
+//!   |oracle|`, and clamped outputs whose value the model fixes are exact (a channel whose
+//!   oracle overflows must be exactly 1.0, one the oracle computes as exactly 0 must be 0).
+//!
+//! Either way a catalogue case's own [`Expect`]ation is checked too.
 
 use glam::{DVec3, Vec3};
 
 use super::cases::Expect;
+use crate::reference::interval::{self, Interval};
 
 /// The acceptance rule: per channel `|got - oracle| <= atol + rtol_s * |oracle|`, where
 /// the relative part grows with the case's exponent, because pow multiplies the relative
@@ -56,6 +62,25 @@ impl Tolerance {
     }
 }
 
+/// Which rule judges the results.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// Per-case intervals from WGSL's accuracy rules.
+    Intervals,
+    /// The fixed [`Rule`] against the f64 oracle.
+    Tolerance,
+}
+
+impl Kind {
+    /// The command-line name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Intervals => "intervals",
+            Kind::Tolerance => "tolerance",
+        }
+    }
+}
+
 /// What one implementation produced for one case.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Output {
@@ -70,8 +95,12 @@ pub struct Output {
 pub struct Verdict {
     /// Largest |clamped - oracle clamped| over the channels.
     pub abs_error: f64,
-    /// Largest error / allowed error over every check (above 1 fails).
+    /// How close to its bound the result sits, the largest over every check: error /
+    /// allowed error for the tolerance rule, |got - oracle| / interval half-width for
+    /// intervals.
     pub ratio: f64,
+    /// Whether some channel's interval was unbounded (any result legal there).
+    pub unbounded: bool,
     /// Why it failed, if it did.
     pub failure: Option<String>,
 }
@@ -151,6 +180,18 @@ pub fn judge(got: Output, oracle: DVec3, expect: Expect, tol: Tolerance) -> Verd
             }
         }
     }
+    check_expectation(got, expect, tol, &mut fail);
+    Verdict {
+        abs_error,
+        ratio,
+        unbounded: false,
+        failure,
+    }
+}
+
+/// A catalogue case's own expectation. `Close` values (the lecture's printed numbers) are
+/// compared with the tolerance `tol`.
+fn check_expectation(got: Output, expect: Expect, tol: Tolerance, fail: &mut impl FnMut(String)) {
     match expect {
         Expect::Oracle => {}
         Expect::Close(want) => {
@@ -186,9 +227,55 @@ pub fn judge(got: Output, oracle: DVec3, expect: Expect, tol: Tolerance) -> Verd
             }
         }
     }
+}
+
+/// Judges `got` against the per-channel intervals of the unclamped colour (`bounds`); the
+/// clamped colour must lie in the clamped intervals. `oracle` is only measured against
+/// (tightness and error); `tol` serves the catalogue's `Close` values.
+pub fn judge_intervals(
+    got: Output,
+    bounds: [Interval; 3],
+    oracle: DVec3,
+    expect: Expect,
+    tol: Tolerance,
+) -> Verdict {
+    let mut ratio: f64 = 0.0;
+    let mut abs_error: f64 = 0.0;
+    let mut unbounded = false;
+    let mut failure = None;
+    let mut fail = |msg: String| {
+        if failure.is_none() {
+            failure = Some(msg);
+        }
+    };
+    for (ch, b) in bounds.into_iter().enumerate() {
+        let name = channel_name(ch);
+        let (u, c) = (f64::from(got.unclamped[ch]), f64::from(got.clamped[ch]));
+        let bc = interval::clamp(b, 0.0, 1.0);
+        abs_error = abs_error.max(ratio_of((c - oracle[ch].clamp(0.0, 1.0)).abs(), 1.0));
+        if !b.is_bounded() {
+            unbounded = true;
+        } else {
+            ratio = ratio.max(ratio_of((u - oracle[ch]).abs(), b.half_width()));
+        }
+        if !b.contains(u) {
+            fail(format!(
+                "unclamped {name} = {u:e} outside [{:e}, {:e}]",
+                b.lo, b.hi
+            ));
+        }
+        if !bc.contains(c) {
+            fail(format!(
+                "clamped {name} = {c:e} outside [{:e}, {:e}]",
+                bc.lo, bc.hi
+            ));
+        }
+    }
+    check_expectation(got, expect, tol, &mut fail);
     Verdict {
         abs_error,
         ratio,
+        unbounded,
         failure,
     }
 }
@@ -255,5 +342,76 @@ mod tests {
         assert!(!judge(g, o, Expect::Exact(Vec3::new(0.5, 0.5, 0.50000006)), TOL).passed());
         assert!(!judge(g, o, Expect::Close(DVec3::splat(0.6)), TOL).passed());
         assert!(!judge(g, o, Expect::Saturated([true, false, false]), TOL).passed());
+    }
+}
+
+#[cfg(test)]
+mod interval_tests {
+    use super::*;
+
+    const TOL: Tolerance = Tolerance {
+        atol: 1e-5,
+        rtol: 1e-4,
+    };
+
+    fn out(u: [f32; 3]) -> Output {
+        let u = Vec3::from_array(u);
+        Output {
+            unclamped: u,
+            clamped: u.clamp(Vec3::ZERO, Vec3::ONE),
+        }
+    }
+
+    #[test]
+    fn a_few_ulp_beyond_the_interval_fails() {
+        let b = Interval {
+            lo: 0.25,
+            hi: f64::from(0.5f32.next_up().next_up()),
+        };
+        let bounds = [b, b, b];
+        let o = DVec3::splat(0.5);
+        let v = judge_intervals(
+            out([0.5, 0.5f32.next_up(), 0.25]),
+            bounds,
+            o,
+            Expect::Oracle,
+            TOL,
+        );
+        assert!(v.passed() && !v.unbounded, "{v:?}");
+        let beyond = 0.5f32.next_up().next_up().next_up();
+        let v = judge_intervals(out([0.5, beyond, 0.5]), bounds, o, Expect::Oracle, TOL);
+        assert!(
+            !v.passed() && v.failure.as_deref().unwrap().contains("unclamped g"),
+            "{v:?}"
+        );
+    }
+
+    #[test]
+    fn clamped_overflow_must_be_one() {
+        let b = Interval { lo: 2.0, hi: 3.0 };
+        let mut g = out([2.5, 2.5, 2.5]);
+        assert!(judge_intervals(g, [b; 3], DVec3::splat(2.5), Expect::Oracle, TOL).passed());
+        g.clamped.y = 0.99999994;
+        assert!(!judge_intervals(g, [b; 3], DVec3::splat(2.5), Expect::Oracle, TOL).passed());
+    }
+
+    #[test]
+    fn unbounded_accepts_anything_but_says_so() {
+        let v = judge_intervals(
+            out([123.0, 0.0, 0.0]),
+            [Interval::ANY; 3],
+            DVec3::ZERO,
+            Expect::Oracle,
+            TOL,
+        );
+        assert!(v.passed() && v.unbounded);
+        let v = judge_intervals(
+            out([f32::NAN, 0.0, 0.0]),
+            [Interval::ANY; 3],
+            DVec3::ZERO,
+            Expect::Oracle,
+            TOL,
+        );
+        assert!(!v.passed(), "NaN is in no interval");
     }
 }

@@ -57,14 +57,14 @@ fn shader_error(backend: Backend) -> impl Fn(String) -> GpuError {
 }
 
 /// Library + kernel, the WGSL the `wgsl` and `spirv` backends start from.
-fn kernel_wgsl() -> String {
-    format!("{}\n{}", crate::WGSL, CONFORMANCE_WGSL)
+fn kernel_wgsl(library: &str) -> String {
+    format!("{library}\n{CONFORMANCE_WGSL}")
 }
 
-/// naga's SPIR-V of the WGSL kernel.
-pub fn spirv_from_wgsl() -> Result<Vec<u32>, GpuError> {
+/// naga's SPIR-V of the WGSL kernel on `library` (the WGSL source of the Phong functions).
+pub fn spirv_from_wgsl(library: &str) -> Result<Vec<u32>, GpuError> {
     let err = shader_error(Backend::Spirv);
-    let source = kernel_wgsl();
+    let source = kernel_wgsl(library);
     let module =
         naga::front::wgsl::parse_str(&source).map_err(|e| err(e.emit_to_string(&source)))?;
     let info = naga::valid::Validator::new(
@@ -182,22 +182,30 @@ pub(super) fn bind_group_layout(gpu: &Gpu) -> wgpu::BindGroupLayout {
         })
 }
 
-/// The compute pipeline of one backend.
+/// The compute pipeline of one backend, on `library` (the WGSL Phong functions). The
+/// `glsl` backend always runs the committed `glsl/phong-450.glsl`, so it takes only
+/// phongkit's own library.
 pub(super) fn pipeline(
     gpu: &Gpu,
     layout: &wgpu::BindGroupLayout,
     backend: Backend,
+    library: &str,
 ) -> Result<wgpu::ComputePipeline, GpuError> {
+    if backend == Backend::Glsl && library != crate::WGSL {
+        return Err(shader_error(backend)(
+            "the glsl backend runs the committed glsl/phong-450.glsl, not another library".into(),
+        ));
+    }
     let device = &gpu.device;
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let module = match backend {
         Backend::Wgsl => device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("conformance-wgsl"),
-            source: wgpu::ShaderSource::Wgsl(Cow::Owned(kernel_wgsl())),
+            source: wgpu::ShaderSource::Wgsl(Cow::Owned(kernel_wgsl(library))),
         }),
         Backend::Spirv | Backend::Glsl => {
             let words = if backend == Backend::Spirv {
-                spirv_from_wgsl()?
+                spirv_from_wgsl(library)?
             } else {
                 spirv_from_glsl()?
             };

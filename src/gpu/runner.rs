@@ -107,11 +107,18 @@ pub type BackendResults = (Backend, Vec<GpuResult>, Duration);
 impl Runner {
     /// Builds the kernel for each of `backends` on the shared device.
     pub fn new(backends: &[Backend]) -> Result<Runner, GpuError> {
+        Runner::with_library(backends, crate::WGSL)
+    }
+
+    /// Builds the kernel around another WGSL library with the same public functions (a
+    /// variant, or a deliberately broken copy in a mutation test). Only the `wgsl` and
+    /// `spirv` backends take it.
+    pub fn with_library(backends: &[Backend], library: &str) -> Result<Runner, GpuError> {
         let gpu = Gpu::shared()?;
         let layout = kernel::bind_group_layout(gpu);
         let pipelines = backends
             .iter()
-            .map(|&b| Ok((b, kernel::pipeline(gpu, &layout, b)?)))
+            .map(|&b| Ok((b, kernel::pipeline(gpu, &layout, b, library)?)))
             .collect::<Result<_, GpuError>>()?;
         gpu.take_uncaptured()?;
         let storage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST;

@@ -76,7 +76,11 @@ impl Interval {
     /// An f32 input: exact, and also 0 when it is subnormal (flush-to-zero is allowed).
     pub fn input(x: f32) -> Interval {
         let i = Interval::exact(f64::from(x));
-        if x != 0.0 && x.is_subnormal() { i.hull(Interval::ZERO) } else { i }
+        if x != 0.0 && x.is_subnormal() {
+            i.hull(Interval::ZERO)
+        } else {
+            i
+        }
     }
 
     /// Whether every value is allowed.
@@ -190,7 +194,10 @@ pub fn add(a: Interval, b: Interval) -> Interval {
 
 /// Exact `-a`.
 pub fn neg(a: Interval) -> Interval {
-    Interval { lo: -a.hi, hi: -a.lo }
+    Interval {
+        lo: -a.hi,
+        hi: -a.lo,
+    }
 }
 
 /// Correctly rounded `a - b`.
@@ -425,33 +432,65 @@ pub fn diffuse(n: IVec3, l: IVec3, kd: IVec3, light_color: IVec3) -> IVec3 {
 }
 
 /// Mirrors `phong_specular`.
-pub fn specular(n: IVec3, l: IVec3, v: IVec3, ks: IVec3, shininess: Interval, light_specular: IVec3) -> IVec3 {
+pub fn specular(
+    n: IVec3,
+    l: IVec3,
+    v: IVec3,
+    ks: IVec3,
+    shininess: Interval,
+    light_specular: IVec3,
+) -> IVec3 {
     let n_dot_l = n.dot(l);
     let lit = || {
-        let r = n.scale(mul(Interval::exact(2.0), n_dot_l.positive())).sub(l);
+        let r = n
+            .scale(mul(Interval::exact(2.0), n_dot_l.positive()))
+            .sub(l);
         let r_dot_v = r.dot(v);
         let toward = || {
             let base = r_dot_v.positive();
             // pow(x, y) with x in the subnormal range may see x flushed to 0, and
             // log2(0) is outside the domain.
-            let p = if base.lo < MIN_NORMAL { Interval::ANY } else { pow(base, shininess) };
+            let p = if base.lo < MIN_NORMAL {
+                Interval::ANY
+            } else {
+                pow(base, shininess)
+            };
             ks.mul(light_specular).scale(p)
         };
-        branch(le(r_dot_v, Interval::ZERO), || IVec3::ZERO, toward, IVec3::hull)
+        branch(
+            le(r_dot_v, Interval::ZERO),
+            || IVec3::ZERO,
+            toward,
+            IVec3::hull,
+        )
     };
-    branch(le(n_dot_l, Interval::ZERO), || IVec3::ZERO, lit, IVec3::hull)
+    branch(
+        le(n_dot_l, Interval::ZERO),
+        || IVec3::ZERO,
+        lit,
+        IVec3::hull,
+    )
 }
 
 /// Mirrors `phong_attenuation`.
 pub fn attenuation(distance: Interval, c: IVec3) -> Interval {
-    let denominator = add(add(c.x, mul(c.y, distance)), mul(mul(c.z, distance), distance));
-    div(Interval::exact(1.0), max(denominator, Interval::exact(MIN_NORMAL)))
+    let denominator = add(
+        add(c.x, mul(c.y, distance)),
+        mul(mul(c.z, distance), distance),
+    );
+    div(
+        Interval::exact(1.0),
+        max(denominator, Interval::exact(MIN_NORMAL)),
+    )
 }
 
 /// Mirrors `phong_spot_factor`.
 pub fn spot_factor(light: &SpotLight, l: IVec3) -> Interval {
     let theta = l.neg().dot(safe_normalize(IVec3::input(light.direction)));
-    let (ci, co) = (Interval::input(light.cos_inner), Interval::input(light.cos_outer));
+    let (ci, co) = (
+        Interval::input(light.cos_inner),
+        Interval::input(light.cos_outer),
+    );
     let lit = Interval::exact(1.0);
     branch(
         le(ci, co),
@@ -461,7 +500,14 @@ pub fn spot_factor(light: &SpotLight, l: IVec3) -> Interval {
     )
 }
 
-fn light_terms(n: IVec3, l: IVec3, v: IVec3, m: &Material, color: Vec3, specular_color: Vec3) -> IVec3 {
+fn light_terms(
+    n: IVec3,
+    l: IVec3,
+    v: IVec3,
+    m: &Material,
+    color: Vec3,
+    specular_color: Vec3,
+) -> IVec3 {
     diffuse(n, l, IVec3::input(m.diffuse), IVec3::input(color)).add(specular(
         n,
         l,
@@ -473,17 +519,40 @@ fn light_terms(n: IVec3, l: IVec3, v: IVec3, m: &Material, color: Vec3, specular
 }
 
 /// Mirrors `phong_directional`.
-pub fn directional(light: &DirectionalLight, m: &Material, normal: IVec3, view_dir: IVec3) -> IVec3 {
-    let n = safe_normalize(normal);
-    let v = safe_normalize(view_dir);
+pub fn directional(
+    light: &DirectionalLight,
+    m: &Material,
+    normal: IVec3,
+    view_dir: IVec3,
+) -> IVec3 {
+    directional_unit(light, m, safe_normalize(normal), safe_normalize(view_dir))
+}
+
+/// `phong_directional` after its first two lines (`n`, `v` already normalised).
+fn directional_unit(light: &DirectionalLight, m: &Material, n: IVec3, v: IVec3) -> IVec3 {
     let l = safe_normalize(IVec3::input(light.direction).neg());
     light_terms(n, l, v, m, light.color, light.specular)
 }
 
 /// Mirrors `phong_point`.
-pub fn point(light: &PointLight, m: &Material, position: IVec3, normal: IVec3, view_dir: IVec3) -> IVec3 {
-    let n = safe_normalize(normal);
-    let v = safe_normalize(view_dir);
+pub fn point(
+    light: &PointLight,
+    m: &Material,
+    position: IVec3,
+    normal: IVec3,
+    view_dir: IVec3,
+) -> IVec3 {
+    point_unit(
+        light,
+        m,
+        position,
+        safe_normalize(normal),
+        safe_normalize(view_dir),
+    )
+}
+
+/// `phong_point` after its first two lines.
+fn point_unit(light: &PointLight, m: &Material, position: IVec3, n: IVec3, v: IVec3) -> IVec3 {
     let to_light = IVec3::input(light.position).sub(position);
     let l = safe_normalize(to_light);
     let a = attenuation(to_light.length(), IVec3::input(light.attenuation));
@@ -491,12 +560,30 @@ pub fn point(light: &PointLight, m: &Material, position: IVec3, normal: IVec3, v
 }
 
 /// Mirrors `phong_spot`.
-pub fn spot(light: &SpotLight, m: &Material, position: IVec3, normal: IVec3, view_dir: IVec3) -> IVec3 {
-    let n = safe_normalize(normal);
-    let v = safe_normalize(view_dir);
+pub fn spot(
+    light: &SpotLight,
+    m: &Material,
+    position: IVec3,
+    normal: IVec3,
+    view_dir: IVec3,
+) -> IVec3 {
+    spot_unit(
+        light,
+        m,
+        position,
+        safe_normalize(normal),
+        safe_normalize(view_dir),
+    )
+}
+
+/// `phong_spot` after its first two lines.
+fn spot_unit(light: &SpotLight, m: &Material, position: IVec3, n: IVec3, v: IVec3) -> IVec3 {
     let to_light = IVec3::input(light.position).sub(position);
     let l = safe_normalize(to_light);
-    let factor = mul(spot_factor(light, l), attenuation(to_light.length(), IVec3::input(light.attenuation)));
+    let factor = mul(
+        spot_factor(light, l),
+        attenuation(to_light.length(), IVec3::input(light.attenuation)),
+    );
     light_terms(n, l, v, m, light.color, light.specular).scale(factor)
 }
 
@@ -506,21 +593,23 @@ pub fn saturate(color: IVec3) -> IVec3 {
 }
 
 /// The interval of every legal unclamped colour of one fragment: mirrors the light loop
-/// of `wgsl/conformance.wgsl` (and `reference::f32::shade_unclamped`).
+/// of `wgsl/conformance.wgsl` (and `reference::f32::shade_unclamped`). Every light
+/// function normalises the same normal and view vector; their intervals are computed
+/// once, which gives the same intervals faster.
 pub fn shade_unclamped(lights: &Lights, fragment: &Fragment) -> IVec3 {
     let position = IVec3::input(fragment.position);
-    let normal = IVec3::input(fragment.normal);
-    let view_dir = IVec3::input(lights.camera).sub(position);
+    let n = safe_normalize(IVec3::input(fragment.normal));
+    let v = safe_normalize(IVec3::input(lights.camera).sub(position));
     let m = &fragment.material;
     let mut color = ambient(IVec3::input(lights.ambient_light), m);
     for light in &lights.directional {
-        color = color.add(directional(light, m, normal, view_dir));
+        color = color.add(directional_unit(light, m, n, v));
     }
     for light in &lights.point {
-        color = color.add(point(light, m, position, normal, view_dir));
+        color = color.add(point_unit(light, m, position, n, v));
     }
     for light in &lights.spot {
-        color = color.add(spot(light, m, position, normal, view_dir));
+        color = color.add(spot_unit(light, m, position, n, v));
     }
     color
 }
@@ -531,7 +620,9 @@ mod tests {
 
     /// Deterministic f32 samples: every `stride`-th f32 bit pattern in [lo, hi).
     fn every(lo: f32, hi: f32, stride: u32) -> impl Iterator<Item = f32> {
-        (lo.to_bits()..hi.to_bits()).step_by(stride as usize).map(f32::from_bits)
+        (lo.to_bits()..hi.to_bits())
+            .step_by(stride as usize)
+            .map(f32::from_bits)
     }
 
     fn ulps_away(x: f32, n: i32) -> f32 {
@@ -545,7 +636,10 @@ mod tests {
     fn assert_holds_neighbours(i: Interval, x: f32, n: i32, what: &str) {
         for k in -n..=n {
             let y = ulps_away(x, k);
-            assert!(i.contains(f64::from(y)), "{what}: {y:e} ({k} ULP from {x:e}) not in {i:?}");
+            assert!(
+                i.contains(f64::from(y)),
+                "{what}: {y:e} ({k} ULP from {x:e}) not in {i:?}"
+            );
         }
     }
 
@@ -555,13 +649,28 @@ mod tests {
         for &a in &xs {
             for &b in &xs {
                 for (name, i, r) in [
-                    ("add", add(Interval::exact(a.into()), Interval::exact(b.into())), a + b),
-                    ("sub", sub(Interval::exact(a.into()), Interval::exact((-b).into())), a + b),
-                    ("mul", mul(Interval::exact(a.into()), Interval::exact(b.into())), a * b),
+                    (
+                        "add",
+                        add(Interval::exact(a.into()), Interval::exact(b.into())),
+                        a + b,
+                    ),
+                    (
+                        "sub",
+                        sub(Interval::exact(a.into()), Interval::exact((-b).into())),
+                        a + b,
+                    ),
+                    (
+                        "mul",
+                        mul(Interval::exact(a.into()), Interval::exact(b.into())),
+                        a * b,
+                    ),
                 ] {
                     assert!(i.contains(r.into()), "{name} {a} {b}: {r} not in {i:?}");
                     // At most the two f32 neighbours of the exact result.
-                    assert!(i.hi - i.lo <= 2.0 * ulp(r.into()), "{name} {a} {b}: {i:?} too wide");
+                    assert!(
+                        i.hi - i.lo <= 2.0 * ulp(r.into()),
+                        "{name} {a} {b}: {i:?} too wide"
+                    );
                 }
             }
         }
@@ -573,7 +682,10 @@ mod tests {
             for b in every(0.01, 100.0, 7_000_001) {
                 let i = div(Interval::exact(a.into()), Interval::exact(b.into()));
                 assert_holds_neighbours(i, a / b, 2, "div");
-                assert!(!i.contains(ulps_away(a / b, 5).into()), "div {a}/{b} too wide: {i:?}");
+                assert!(
+                    !i.contains(ulps_away(a / b, 5).into()),
+                    "div {a}/{b} too wide: {i:?}"
+                );
             }
         }
         assert!(div(Interval::exact(1.0), Interval::exact(1e-39)).is_any());
@@ -584,7 +696,12 @@ mod tests {
     fn inverse_sqrt_holds_two_ulp() {
         for x in every(1e-30, 1e30, 1_000_003) {
             let want = (1.0 / f64::from(x).sqrt()) as f32;
-            assert_holds_neighbours(inverse_sqrt(Interval::exact(x.into())), want, 2, "inverseSqrt");
+            assert_holds_neighbours(
+                inverse_sqrt(Interval::exact(x.into())),
+                want,
+                2,
+                "inverseSqrt",
+            );
         }
         assert!(inverse_sqrt(Interval::ZERO).is_any());
     }
@@ -596,8 +713,14 @@ mod tests {
             let i = log2(Interval::exact(x.into()));
             let exact = f64::from(x).log2();
             let e = 2f64.powi(-21);
-            assert!(i.contains(exact - e) && i.contains(exact + e), "log2 {x}: {i:?}");
-            assert!(i.hi - i.lo <= 2.0 * e + 4.0 * ulp(exact), "log2 {x} too wide: {i:?}");
+            assert!(
+                i.contains(exact - e) && i.contains(exact + e),
+                "log2 {x}: {i:?}"
+            );
+            assert!(
+                i.hi - i.lo <= 2.0 * e + 4.0 * ulp(exact),
+                "log2 {x} too wide: {i:?}"
+            );
         }
         for x in every(2.0, 1e30, 1_000_003).chain(every(1e-30, 0.5, 1_000_003)) {
             let want = f64::from(x).log2() as f32;
@@ -613,8 +736,14 @@ mod tests {
             let n = 3 + 2 * x.abs().floor() as i32;
             assert_holds_neighbours(exp2(Interval::exact(x.into())), want, n, "exp2");
         }
-        assert!(exp2(Interval::exact(200.0)).is_any(), "overflow is outside the domain");
-        assert!(exp2(Interval::exact(-140.0)).contains(0.0), "a subnormal result may flush");
+        assert!(
+            exp2(Interval::exact(200.0)).is_any(),
+            "overflow is outside the domain"
+        );
+        assert!(
+            exp2(Interval::exact(-140.0)).contains(0.0),
+            "a subnormal result may flush"
+        );
     }
 
     #[test]
@@ -622,7 +751,11 @@ mod tests {
         for x in every(0.01, 1.0, 1_000_003) {
             for s in [0.01f32, 0.5, 1.0, 20.0, 256.0, 1000.0] {
                 let i = pow(Interval::exact(x.into()), Interval::exact(s.into()));
-                assert!(i.contains(x.powf(s).into()), "pow({x}, {s}) = {} not in {i:?}", x.powf(s));
+                assert!(
+                    i.contains(x.powf(s).into()),
+                    "pow({x}, {s}) = {} not in {i:?}",
+                    x.powf(s)
+                );
             }
         }
     }
@@ -633,13 +766,19 @@ mod tests {
         let tiny = f32::from_bits(5);
         assert!(Interval::input(tiny).contains(0.0) && Interval::input(tiny).contains(tiny.into()));
         let sub = mul(Interval::exact(1e-20), Interval::exact(1e-20));
-        assert!(sub.contains(0.0), "a subnormal product may be flushed: {sub:?}");
+        assert!(
+            sub.contains(0.0),
+            "a subnormal product may be flushed: {sub:?}"
+        );
     }
 
     #[test]
     fn normalize_and_branches() {
         let v = safe_normalize(IVec3::input(Vec3::new(3.0, 4.0, 0.0)));
-        assert!(v.x.contains(0.6) && v.y.contains(0.8) && v.z.contains(0.0), "{v:?}");
+        assert!(
+            v.x.contains(0.6) && v.y.contains(0.8) && v.z.contains(0.0),
+            "{v:?}"
+        );
         // sqrt (1 / inverseSqrt: 2 + 2.5 ULP) then the division (2.5 ULP): about 7 ULP of
         // 0.6 either side; 0 / length may be any subnormal within 2.5 ULP of 0.
         assert!(v.x.hi - v.x.lo < 24.0 * ulp(0.6), "{v:?}");
@@ -648,8 +787,14 @@ mod tests {
         // length(0) is outside inverseSqrt's domain: the spec allows any length, so
         // either branch.
         assert!(z.x.is_any());
-        assert_eq!(ge(Interval { lo: 0.0, hi: 1.0 }, Interval::exact(0.5)), Truth::Both);
-        assert_eq!(le(Interval { lo: -2.0, hi: -1.0 }, Interval::ZERO), Truth::True);
+        assert_eq!(
+            ge(Interval { lo: 0.0, hi: 1.0 }, Interval::exact(0.5)),
+            Truth::Both
+        );
+        assert_eq!(
+            le(Interval { lo: -2.0, hi: -1.0 }, Interval::ZERO),
+            Truth::True
+        );
     }
 
     #[test]
@@ -660,8 +805,18 @@ mod tests {
             let f32_ref = crate::reference::f32::shade_unclamped(&c.lights, &c.fragment);
             let oracle = crate::reference::f64::shade_unclamped(&c.lights, &c.fragment);
             for ch in 0..3 {
-                assert!(bounds[ch].contains(f32_ref[ch].into()), "case {i} ch {ch}: f32 {} not in {:?}", f32_ref[ch], bounds[ch]);
-                assert!(bounds[ch].contains(oracle[ch]), "case {i} ch {ch}: oracle {} not in {:?}", oracle[ch], bounds[ch]);
+                assert!(
+                    bounds[ch].contains(f32_ref[ch].into()),
+                    "case {i} ch {ch}: f32 {} not in {:?}",
+                    f32_ref[ch],
+                    bounds[ch]
+                );
+                assert!(
+                    bounds[ch].contains(oracle[ch]),
+                    "case {i} ch {ch}: oracle {} not in {:?}",
+                    oracle[ch],
+                    bounds[ch]
+                );
             }
         }
     }
