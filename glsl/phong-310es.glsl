@@ -66,45 +66,59 @@ float phong_attenuation(float distance_, vec3 coefficients) {
     return (1.0 / max(denominator, 1.1754944e-38));
 }
 
-float phong_spot_factor(PhongSpotLight light, vec3 l_2) {
+float phong_spot_theta(PhongSpotLight light, vec3 l_2) {
     vec3 _e4 = phong_safe_normalize(light.direction);
-    float theta = dot(-(l_2), _e4);
-    if ((light.cos_inner <= light.cos_outer)) {
-        return ((theta >= light.cos_outer) ? 1.0 : 0.0);
-    }
-    return clamp(((theta - light.cos_outer) / (light.cos_inner - light.cos_outer)), 0.0, 1.0);
+    return dot(-(l_2), _e4);
 }
 
-vec3 phong_directional(PhongDirectionalLight light_1, PhongMaterial m_1, vec3 normal, vec3 view_dir) {
+float phong_spot_cone_hard(float theta, float cos_outer) {
+    return ((theta >= cos_outer) ? 1.0 : 0.0);
+}
+
+float phong_spot_cone_smooth(float theta_1, float cos_inner, float cos_outer_1) {
+    return clamp(((theta_1 - cos_outer_1) / (cos_inner - cos_outer_1)), 0.0, 1.0);
+}
+
+float phong_spot_factor(PhongSpotLight light_1, vec3 l_3) {
+    float _e2 = phong_spot_theta(light_1, l_3);
+    if ((light_1.cos_inner <= light_1.cos_outer)) {
+        float _e7 = phong_spot_cone_hard(_e2, light_1.cos_outer);
+        return _e7;
+    }
+    float _e10 = phong_spot_cone_smooth(_e2, light_1.cos_inner, light_1.cos_outer);
+    return _e10;
+}
+
+vec3 phong_directional(PhongDirectionalLight light_2, PhongMaterial m_1, vec3 normal, vec3 view_dir) {
     vec3 _e4 = phong_safe_normalize(normal);
     vec3 _e5 = phong_safe_normalize(view_dir);
-    vec3 _e8 = phong_safe_normalize(-(light_1.direction));
-    vec3 _e11 = phong_diffuse(_e4, _e8, m_1.diffuse, light_1.color);
-    vec3 _e15 = phong_specular(_e4, _e8, _e5, m_1.specular, m_1.shininess, light_1.specular);
+    vec3 _e8 = phong_safe_normalize(-(light_2.direction));
+    vec3 _e11 = phong_diffuse(_e4, _e8, m_1.diffuse, light_2.color);
+    vec3 _e15 = phong_specular(_e4, _e8, _e5, m_1.specular, m_1.shininess, light_2.specular);
     return (_e11 + _e15);
 }
 
-vec3 phong_point(PhongPointLight light_2, PhongMaterial m_2, vec3 position, vec3 normal_1, vec3 view_dir_1) {
+vec3 phong_point(PhongPointLight light_3, PhongMaterial m_2, vec3 position, vec3 normal_1, vec3 view_dir_1) {
     vec3 _e5 = phong_safe_normalize(normal_1);
     vec3 _e6 = phong_safe_normalize(view_dir_1);
-    vec3 to_light = (light_2.position - position);
+    vec3 to_light = (light_3.position - position);
     vec3 _e9 = phong_safe_normalize(to_light);
-    float _e12 = phong_attenuation(length(to_light), light_2.attenuation);
-    vec3 _e15 = phong_diffuse(_e5, _e9, m_2.diffuse, light_2.color);
-    vec3 _e19 = phong_specular(_e5, _e9, _e6, m_2.specular, m_2.shininess, light_2.specular);
+    float _e12 = phong_attenuation(length(to_light), light_3.attenuation);
+    vec3 _e15 = phong_diffuse(_e5, _e9, m_2.diffuse, light_3.color);
+    vec3 _e19 = phong_specular(_e5, _e9, _e6, m_2.specular, m_2.shininess, light_3.specular);
     return (_e12 * (_e15 + _e19));
 }
 
-vec3 phong_spot(PhongSpotLight light_3, PhongMaterial m_3, vec3 position_1, vec3 normal_2, vec3 view_dir_2) {
+vec3 phong_spot(PhongSpotLight light_4, PhongMaterial m_3, vec3 position_1, vec3 normal_2, vec3 view_dir_2) {
     vec3 _e5 = phong_safe_normalize(normal_2);
     vec3 _e6 = phong_safe_normalize(view_dir_2);
-    vec3 to_light_1 = (light_3.position - position_1);
+    vec3 to_light_1 = (light_4.position - position_1);
     vec3 _e9 = phong_safe_normalize(to_light_1);
-    float _e10 = phong_spot_factor(light_3, _e9);
-    float _e13 = phong_attenuation(length(to_light_1), light_3.attenuation);
+    float _e10 = phong_spot_factor(light_4, _e9);
+    float _e13 = phong_attenuation(length(to_light_1), light_4.attenuation);
     float factor = (_e10 * _e13);
-    vec3 _e17 = phong_diffuse(_e5, _e9, m_3.diffuse, light_3.color);
-    vec3 _e21 = phong_specular(_e5, _e9, _e6, m_3.specular, m_3.shininess, light_3.specular);
+    vec3 _e17 = phong_diffuse(_e5, _e9, m_3.diffuse, light_4.color);
+    vec3 _e21 = phong_specular(_e5, _e9, _e6, m_3.specular, m_3.shininess, light_4.specular);
     return (factor * (_e17 + _e21));
 }
 

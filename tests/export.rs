@@ -64,6 +64,7 @@ const CALL_EVERYTHING: &str = r#"
         + phong_diffuse(n, n, m.diffuse, d.color)
         + phong_specular(n, n, n, m.specular, m.shininess, d.specular)
         + vec3(phong_attenuation(1.0, p.attenuation) * phong_spot_factor(s, n))
+        + vec3(phong_spot_cone_hard(phong_spot_theta(s, n), 0.5) + phong_spot_cone_smooth(0.7, 0.9, 0.5))
         + phong_directional(d, m, n, n)
         + phong_point(p, m, vec3(0.0), n, n)
         + phong_spot(s, m, vec3(0.0), n, n);

@@ -88,15 +88,31 @@ fn phong_attenuation(distance: f32, coefficients: vec3f) -> f32 {
     return 1.0 / max(denominator, 1.17549435e-38);
 }
 
-// The spot cone for the unit vector l from the fragment to the light: 1 inside the inner
-// cone, 0 outside the outer cone, linear in the cosine between them; a hard edge
-// (1 when theta >= cos_outer, else 0) when the two cut-offs are equal.
+// theta = -L . aim, the cosine between the spot's aim and the direction from the light
+// to the fragment, for the unit vector l from the fragment to the light.
+fn phong_spot_theta(light: PhongSpotLight, l: vec3f) -> f32 {
+    return dot(-l, phong_safe_normalize(light.direction));
+}
+
+// A hard-edged cone: 1 when theta >= cos_outer, else 0.
+fn phong_spot_cone_hard(theta: f32, cos_outer: f32) -> f32 {
+    return select(0.0, 1.0, theta >= cos_outer);
+}
+
+// A smooth cone: 1 inside the inner cone, 0 outside the outer cone, linear in the cosine
+// between them. Needs cos_inner > cos_outer.
+fn phong_spot_cone_smooth(theta: f32, cos_inner: f32, cos_outer: f32) -> f32 {
+    return clamp((theta - cos_outer) / (cos_inner - cos_outer), 0.0, 1.0);
+}
+
+// The spot cone for the unit vector l from the fragment to the light: smooth between the
+// cut-offs, or a hard edge when the two cut-offs are equal.
 fn phong_spot_factor(light: PhongSpotLight, l: vec3f) -> f32 {
-    let theta = dot(-l, phong_safe_normalize(light.direction));
+    let theta = phong_spot_theta(light, l);
     if (light.cos_inner <= light.cos_outer) {
-        return select(0.0, 1.0, theta >= light.cos_outer);
+        return phong_spot_cone_hard(theta, light.cos_outer);
     }
-    return clamp((theta - light.cos_outer) / (light.cos_inner - light.cos_outer), 0.0, 1.0);
+    return phong_spot_cone_smooth(theta, light.cos_inner, light.cos_outer);
 }
 
 // Diffuse + specular of one directional light, unclamped.

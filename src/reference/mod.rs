@@ -70,15 +70,30 @@ macro_rules! phong_evaluator {
             1.0 / denominator.max(MIN_DENOMINATOR)
         }
 
+        /// Mirrors `phong_spot_theta`: -L . normalize(aim).
+        pub fn spot_theta(light: &SpotLight, l: $v) -> $s {
+            (-l).dot(safe_normalize(w(light.direction)))
+        }
+
+        /// Mirrors `phong_spot_cone_hard`.
+        pub fn spot_cone_hard(theta: $s, cos_outer: $s) -> $s {
+            if theta >= cos_outer { 1.0 } else { 0.0 }
+        }
+
+        /// Mirrors `phong_spot_cone_smooth`.
+        pub fn spot_cone_smooth(theta: $s, cos_inner: $s, cos_outer: $s) -> $s {
+            ((theta - cos_outer) / (cos_inner - cos_outer)).clamp(0.0, 1.0)
+        }
+
         /// Mirrors `phong_spot_factor` for the unit vector l towards the light.
         pub fn spot_factor(light: &SpotLight, l: $v) -> $s {
-            let theta = (-l).dot(safe_normalize(w(light.direction)));
+            let theta = spot_theta(light, l);
             let cos_inner = <$s>::from(light.cos_inner);
             let cos_outer = <$s>::from(light.cos_outer);
             if cos_inner <= cos_outer {
-                return if theta >= cos_outer { 1.0 } else { 0.0 };
+                return spot_cone_hard(theta, cos_outer);
             }
-            ((theta - cos_outer) / (cos_inner - cos_outer)).clamp(0.0, 1.0)
+            spot_cone_smooth(theta, cos_inner, cos_outer)
         }
 
         /// Mirrors `phong_directional`: diffuse + specular of one light, unclamped.
