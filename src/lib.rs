@@ -18,6 +18,7 @@ pub mod gpu;
 pub mod layout;
 pub mod reference;
 pub mod scene;
+pub mod specialise;
 
 /// The WGSL source of the Phong library: structs and pure functions, no bindings and no
 /// entry point. Prepend it to a shader (or concatenate it into one) to call

@@ -7,6 +7,7 @@ use clap::Args;
 
 use super::CliError;
 use crate::export::{self, Exported, GlslVersion, Target};
+use crate::specialise::{SceneFeatures, Stage};
 
 fn parse_target(name: &str) -> Result<Target, String> {
     Target::from_name(name).ok_or_else(|| {
@@ -34,6 +35,39 @@ pub struct ExportArgs {
     /// Directory for --all (must exist).
     #[arg(long, requires = "all")]
     out_dir: Option<PathBuf>,
+    /// Write the scene shader specialised for this scene file instead of the library.
+    #[arg(long, requires = "target", conflicts_with_all = ["all", "generic"])]
+    scene: Option<String>,
+    /// Write the generic scene shader (every light type, runtime counts).
+    #[arg(long, requires = "target", conflicts_with = "all")]
+    generic: bool,
+    /// Entry point of a scene shader.
+    #[arg(long, value_enum, default_value_t = StageArg::Fragment)]
+    stage: StageArg,
+    /// With --scene: leave the colour unclamped (HDR output).
+    #[arg(long, requires = "scene")]
+    hdr: bool,
+}
+
+/// A scene shader's stage, by its command-line name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum StageArg {
+    /// `phong_fragment_main`, for renderers.
+    Fragment,
+    /// `phong_compute_main`, for conformance and benchmarks.
+    Compute,
+}
+
+/// The scene features asked for, if a scene shader is asked for.
+fn scene_features(args: &ExportArgs) -> Result<Option<SceneFeatures>, CliError> {
+    if args.generic {
+        return Ok(Some(SceneFeatures::GENERIC));
+    }
+    let Some(path) = &args.scene else { return Ok(None) };
+    let scene = crate::scene::file::read(path).map_err(|e| CliError::Input(e.to_string()))?;
+    let mut features = SceneFeatures::of_scene(&scene);
+    features.clamped = !args.hdr;
+    Ok(Some(features))
 }
 
 fn internal(e: export::ExportError) -> CliError {
@@ -66,7 +100,18 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
             "--disassemble: only valid with --target spirv".into(),
         ));
     }
-    let bytes = match export::export(target).map_err(internal)? {
+    let stage = match args.stage {
+        StageArg::Fragment => Stage::Fragment,
+        StageArg::Compute => Stage::Compute,
+    };
+    let exported = match scene_features(args)? {
+        Some(features) => export::scene_shader(&features, target, stage).map_err(|e| match e {
+            export::ExportError::Unsupported(m) => CliError::Input(m),
+            e => internal(e),
+        })?,
+        None => export::export(target).map_err(internal)?,
+    };
+    let bytes = match exported {
         Exported::Text(text) => text.into_bytes(),
         Exported::Spirv(words) if args.disassemble => {
             export::disassemble(&words).map_err(internal)?.into_bytes()

@@ -6,12 +6,14 @@
 
 mod front;
 mod glsl;
+mod scene;
 mod spirv;
 mod text;
 
 use std::fmt;
 
 pub use glsl::{GlslVersion, INCLUDE_GUARD, NAGA_VERSION, to_glsl};
+pub use scene::{scene_module, scene_shader};
 pub use spirv::{disassemble, to_bytes as spirv_bytes, to_spirv};
 pub use text::{to_hlsl, to_msl, to_wgsl};
 
@@ -36,6 +38,8 @@ pub enum ExportError {
     },
     /// An external tool (spirv-dis) is missing or failed.
     Tool(String),
+    /// The target cannot express the request (e.g. a compute shader in GLSL 330).
+    Unsupported(String),
 }
 
 impl fmt::Display for ExportError {
@@ -47,7 +51,7 @@ impl fmt::Display for ExportError {
                 f,
                 "{target}: public name `{name}` is not in naga's output verbatim (renamed by the backend?)"
             ),
-            ExportError::Tool(m) => f.write_str(m),
+            ExportError::Tool(m) | ExportError::Unsupported(m) => f.write_str(m),
         }
     }
 }

@@ -1,0 +1,132 @@
+//! What a scene has, and so what its shader must contain.
+
+use crate::scene::{Lights, Scene};
+
+/// How many lights of one type a shader handles.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LightCount {
+    /// Exactly this many, fixed at compile time (0: the type is absent from the shader).
+    Exactly(u32),
+    /// A runtime count from the scene uniform, at most this many.
+    UpTo(u32),
+}
+
+impl LightCount {
+    /// Whether the shader has any code for this light type.
+    pub fn present(self) -> bool {
+        !matches!(self, LightCount::Exactly(0))
+    }
+}
+
+/// The spot-cone edges a shader handles.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SpotEdge {
+    /// Every spot light has a hard edge (inner == outer cut-off).
+    Hard,
+    /// Every spot light has a smooth edge (inner < outer).
+    Smooth,
+    /// Either, decided per light at run time (`phong_spot_factor`).
+    Either,
+}
+
+/// Everything a scene shader is specialised on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SceneFeatures {
+    /// Directional lights.
+    pub directional: LightCount,
+    /// Point lights.
+    pub point: LightCount,
+    /// Spot lights.
+    pub spot: LightCount,
+    /// Whether any material is specular (otherwise no `pow` is emitted).
+    pub specular: bool,
+    /// Whether any point or spot light is attenuated (otherwise attenuation is 1).
+    pub attenuation: bool,
+    /// Which spot edges occur.
+    pub spot_edge: SpotEdge,
+    /// Whether the output is clamped to [0, 1] (false: HDR, unclamped).
+    pub clamped: bool,
+}
+
+/// The documented maxima of the generic shader's runtime light counts.
+pub mod generic_limits {
+    /// Directional lights.
+    pub const DIRECTIONAL: u32 = 16;
+    /// Point lights.
+    pub const POINT: u32 = 256;
+    /// Spot lights.
+    pub const SPOT: u32 = 64;
+}
+
+impl SceneFeatures {
+    /// The generic shader: every light type with runtime counts up to
+    /// [`generic_limits`], specular, attenuation, either spot edge, clamped.
+    pub const GENERIC: SceneFeatures = SceneFeatures {
+        directional: LightCount::UpTo(generic_limits::DIRECTIONAL),
+        point: LightCount::UpTo(generic_limits::POINT),
+        spot: LightCount::UpTo(generic_limits::SPOT),
+        specular: true,
+        attenuation: true,
+        spot_edge: SpotEdge::Either,
+        clamped: true,
+    };
+
+    /// The features of `lights` shading materials that are (`specular`) or are not
+    /// specular: exact light counts, attenuation only where a light is attenuated, the
+    /// spot edges that occur; clamped output.
+    pub fn of_lights(lights: &Lights, specular: bool) -> SceneFeatures {
+        let unattenuated = glam::Vec3::X;
+        let attenuation = lights.point.iter().any(|l| l.attenuation != unattenuated)
+            || lights.spot.iter().any(|l| l.attenuation != unattenuated);
+        let hard = lights.spot.iter().filter(|l| l.cos_inner <= l.cos_outer).count();
+        let spot_edge = match (hard, lights.spot.len()) {
+            (0, _) => SpotEdge::Smooth,
+            (h, n) if h == n => SpotEdge::Hard,
+            _ => SpotEdge::Either,
+        };
+        SceneFeatures {
+            directional: LightCount::Exactly(lights.directional.len() as u32),
+            point: LightCount::Exactly(lights.point.len() as u32),
+            spot: LightCount::Exactly(lights.spot.len() as u32),
+            specular,
+            attenuation,
+            spot_edge,
+            clamped: true,
+        }
+    }
+
+    /// The features of a scene: specular when any fragment's material is.
+    pub fn of_scene(scene: &Scene) -> SceneFeatures {
+        let specular = scene
+            .fragments
+            .iter()
+            .any(|f| f.material.specular != glam::Vec3::ZERO);
+        SceneFeatures::of_lights(&scene.lights, specular)
+    }
+
+    /// Whether `lights` fit this shader (counts within its limits, edges it handles).
+    pub fn admits(&self, lights: &Lights) -> Result<(), String> {
+        for (name, count, n) in [
+            ("directional", self.directional, lights.directional.len()),
+            ("point", self.point, lights.point.len()),
+            ("spot", self.spot, lights.spot.len()),
+        ] {
+            let ok = match count {
+                LightCount::Exactly(k) => n == k as usize,
+                LightCount::UpTo(k) => n <= k as usize,
+            };
+            if !ok {
+                return Err(format!("{n} {name} lights, the shader takes {count:?}"));
+            }
+        }
+        let edge_ok = |hard: bool| match self.spot_edge {
+            SpotEdge::Either => true,
+            SpotEdge::Hard => hard,
+            SpotEdge::Smooth => !hard,
+        };
+        if let Some(i) = lights.spot.iter().position(|l| !edge_ok(l.cos_inner <= l.cos_outer)) {
+            return Err(format!("spot light {i} has an edge the shader ({:?}) does not handle", self.spot_edge));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,225 @@
+//! Scene shaders as WGSL: the library (`wgsl/phong.wgsl`) followed by bindings, a
+//! `phong_shade_scene` composed of the library's functions for exactly what the scene
+//! has, and entry points. `naga::compact` (in [`crate::export::scene_shader`]) then drops
+//! every library function and struct the scene does not reach.
+//!
+//! Bindings (group 0), the documented layout:
+//!
+//! | binding | resource | WGSL type | present |
+//! |---|---|---|---|
+//! | 0 | uniform | `PhongSceneUniform` (ambient light, camera, runtime counts; 48 bytes) | always |
+//! | 1 | uniform | `PhongMaterial` (48 bytes) | always |
+//! | 2 | uniform | `array<PhongDirectionalLight, N>` (48 bytes each) | directional lights |
+//! | 3 | uniform | `array<PhongPointLight, N>` (64 bytes each) | point lights |
+//! | 4 | uniform | `array<PhongSpotLight, N>` (96 bytes each) | spot lights |
+//! | 5 | storage, read | `array<PhongFragment>` (position, normal; 32 bytes each) | compute stage |
+//! | 6 | storage, read_write | `array<vec4f>` (colours, alpha 1) | compute stage |
+//!
+//! `N` is the exact count, or the maximum of an "up to" count (the uniform then holds the
+//! runtime count). Light arrays are uniform buffers so that GLSL 330 and ES 300, which
+//! have no storage buffers, take the same shader. The fragment stage reads `@location(0)` world position and `@location(1)` normal and
+//! writes `@location(0)`. Rust mirrors: [`crate::layout::GpuSceneUniform`],
+//! [`crate::layout::GpuFragment`].
+
+use std::fmt::Write as _;
+
+use super::features::{LightCount, SceneFeatures, SpotEdge};
+
+/// Which entry point a scene shader has.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// `phong_fragment_main`, for renderers.
+    Fragment,
+    /// `phong_compute_main`, one invocation per fragment of binding 5 (conformance and
+    /// benchmarks).
+    Compute,
+}
+
+impl Stage {
+    /// The entry point's name.
+    pub fn entry_point(self) -> &'static str {
+        match self {
+            Stage::Fragment => "phong_fragment_main",
+            Stage::Compute => "phong_compute_main",
+        }
+    }
+
+    /// naga's stage.
+    pub fn naga(self) -> naga::ShaderStage {
+        match self {
+            Stage::Fragment => naga::ShaderStage::Fragment,
+            Stage::Compute => naga::ShaderStage::Compute,
+        }
+    }
+}
+
+/// Workgroup size of the compute entry point.
+pub const WORKGROUP_SIZE: u32 = 64;
+
+const UNIFORMS: &str = "
+struct PhongSceneUniform {
+    ambient_light: vec3f,
+    directional_count: u32,
+    camera: vec3f,
+    point_count: u32,
+    spot_count: u32,
+}
+
+@group(0) @binding(0) var<uniform> phong_scene: PhongSceneUniform;
+@group(0) @binding(1) var<uniform> phong_material: PhongMaterial;
+";
+
+/// The loop bound of a light type: a constant, or the runtime count capped at the maximum.
+fn bound(count: LightCount, runtime: &str) -> String {
+    match count {
+        LightCount::Exactly(n) => format!("{n}u"),
+        LightCount::UpTo(n) => format!("min(phong_scene.{runtime}, {n}u)"),
+    }
+}
+
+/// `c = diffuse [+ specular]` of the light `light` for unit `n`, `l`, `v`.
+fn terms(f: &SceneFeatures) -> String {
+    let mut s = String::from("        var c = phong_diffuse(n, l, m.diffuse, light.color);\n");
+    if f.specular {
+        s.push_str(
+            "        if (shiny) {\n            c += phong_specular(n, l, v, m.specular, m.shininess, light.specular);\n        }\n",
+        );
+    }
+    s
+}
+
+fn cone(f: &SceneFeatures) -> &'static str {
+    match f.spot_edge {
+        SpotEdge::Hard => "phong_spot_cone_hard(phong_spot_theta(light, l), light.cos_outer)",
+        SpotEdge::Smooth => {
+            "phong_spot_cone_smooth(phong_spot_theta(light, l), light.cos_inner, light.cos_outer)"
+        }
+        SpotEdge::Either => "phong_spot_factor(light, l)",
+    }
+}
+
+/// The body of `phong_shade_scene` and the bindings it reads.
+fn shade_function(f: &SceneFeatures) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "// The colour of one fragment lit by the scene's lights.");
+    let _ = writeln!(s, "fn phong_shade_scene(position: vec3f, normal: vec3f, camera: vec3f) -> vec3f {{");
+    let _ = writeln!(s, "    let m = phong_material;");
+    let _ = writeln!(s, "    let n = phong_safe_normalize(normal);");
+    let _ = writeln!(s, "    let v = phong_safe_normalize(camera - position);");
+    let _ = writeln!(s, "    var color = phong_ambient(phong_scene.ambient_light, m);");
+    if f.specular {
+        // Per-fragment skip: a material without specular pays no pow.
+        let _ = writeln!(s, "    let shiny = any(m.specular != vec3f(0.0));");
+    }
+    if f.directional.present() {
+        let _ = writeln!(s, "    for (var i = 0u; i < {}; i++) {{", bound(f.directional, "directional_count"));
+        s.push_str("        let light = phong_directional_lights[i];\n");
+        s.push_str("        let l = phong_safe_normalize(-light.direction);\n");
+        s.push_str(&terms(f));
+        s.push_str("        color += c;\n    }\n");
+    }
+    if f.point.present() {
+        let _ = writeln!(s, "    for (var i = 0u; i < {}; i++) {{", bound(f.point, "point_count"));
+        s.push_str("        let light = phong_point_lights[i];\n");
+        s.push_str("        let to_light = light.position - position;\n");
+        s.push_str("        let l = phong_safe_normalize(to_light);\n");
+        s.push_str(&terms(f));
+        if f.attenuation {
+            s.push_str("        c = phong_attenuation(length(to_light), light.attenuation) * c;\n");
+        }
+        s.push_str("        color += c;\n    }\n");
+    }
+    if f.spot.present() {
+        let _ = writeln!(s, "    for (var i = 0u; i < {}; i++) {{", bound(f.spot, "spot_count"));
+        s.push_str("        let light = phong_spot_lights[i];\n");
+        s.push_str("        let to_light = light.position - position;\n");
+        s.push_str("        let l = phong_safe_normalize(to_light);\n");
+        // Per-fragment skip: outside the cone, no other work.
+        let _ = writeln!(s, "        let cone = {};", cone(f));
+        s.push_str("        if (cone <= 0.0) {\n            continue;\n        }\n");
+        s.push_str(&terms(f));
+        if f.attenuation {
+            s.push_str("        color += (cone * phong_attenuation(length(to_light), light.attenuation)) * c;\n");
+        } else {
+            s.push_str("        color += cone * c;\n");
+        }
+        s.push_str("    }\n");
+    }
+    if f.clamped {
+        s.push_str("    return phong_saturate(color);\n}\n");
+    } else {
+        s.push_str("    return color;\n}\n");
+    }
+    s
+}
+
+/// The size of a light type's uniform array.
+pub fn array_len(count: LightCount) -> u32 {
+    match count {
+        LightCount::Exactly(n) | LightCount::UpTo(n) => n,
+    }
+}
+
+fn light_bindings(f: &SceneFeatures) -> String {
+    let mut s = String::new();
+    for (count, binding, name, ty) in [
+        (f.directional, 2, "phong_directional_lights", "PhongDirectionalLight"),
+        (f.point, 3, "phong_point_lights", "PhongPointLight"),
+        (f.spot, 4, "phong_spot_lights", "PhongSpotLight"),
+    ] {
+        if count.present() {
+            let n = array_len(count);
+            let _ = writeln!(s, "@group(0) @binding({binding}) var<uniform> {name}: array<{ty}, {n}>;");
+        }
+    }
+    s
+}
+
+fn entry_point(stage: Stage) -> String {
+    match stage {
+        Stage::Fragment => "
+struct PhongFragmentInput {
+    @location(0) world_position: vec3f,
+    @location(1) normal: vec3f,
+}
+
+@fragment
+fn phong_fragment_main(input: PhongFragmentInput) -> @location(0) vec4f {
+    return vec4f(phong_shade_scene(input.world_position, input.normal, phong_scene.camera), 1.0);
+}
+"
+        .to_string(),
+        Stage::Compute => format!(
+            "
+struct PhongFragment {{
+    position: vec3f,
+    normal: vec3f,
+}}
+
+@group(0) @binding(5) var<storage, read> phong_fragments: array<PhongFragment>;
+@group(0) @binding(6) var<storage, read_write> phong_colors: array<vec4f>;
+
+@compute @workgroup_size({WORKGROUP_SIZE})
+fn phong_compute_main(@builtin(global_invocation_id) id: vec3u) {{
+    let i = id.x;
+    if (i >= arrayLength(&phong_fragments)) {{
+        return;
+    }}
+    let f = phong_fragments[i];
+    phong_colors[i] = vec4f(phong_shade_scene(f.position, f.normal, phong_scene.camera), 1.0);
+}}
+"
+        ),
+    }
+}
+
+/// The scene shader's WGSL before compaction: the library, then the scene's part.
+pub fn scene_wgsl(features: &SceneFeatures, stage: Stage) -> String {
+    format!(
+        "{}\n// ---- scene shader generated by phongkit for {features:?} ----\n{UNIFORMS}{}\n{}{}",
+        crate::WGSL,
+        light_bindings(features),
+        shade_function(features),
+        entry_point(stage)
+    )
+}

@@ -1,0 +1,10 @@
+//! Scene specialisation: a scene's [`SceneFeatures`], the scene shader generated for
+//! them ([`scene_wgsl`]), and the CPU plan that does the same work ([`ScenePlan`]).
+
+mod features;
+mod generate;
+mod plan;
+
+pub use features::{LightCount, SceneFeatures, SpotEdge, generic_limits};
+pub use generate::{Stage, WORKGROUP_SIZE, array_len, scene_wgsl};
+pub use plan::ScenePlan;

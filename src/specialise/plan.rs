@@ -1,0 +1,76 @@
+//! The CPU side of specialisation: a plan built once per scene that mirrors the generated
+//! `phong_shade_scene` (src/specialise/generate.rs) operation by operation, so a
+//! directional-only scene does no point or spot work and a matte one no `pow`.
+
+use glam::Vec3;
+
+use super::features::{SceneFeatures, SpotEdge};
+use crate::reference::f32 as r;
+use crate::scene::{Fragment, Lights, SpotLight};
+
+/// A scene's lights with the work its features need, and nothing else.
+#[derive(Clone, Debug)]
+pub struct ScenePlan<'a> {
+    lights: &'a Lights,
+    features: SceneFeatures,
+}
+
+impl<'a> ScenePlan<'a> {
+    /// Plans `lights` for `features`; fails when the lights do not fit them.
+    pub fn new(lights: &'a Lights, features: SceneFeatures) -> Result<ScenePlan<'a>, String> {
+        features.admits(lights)?;
+        Ok(ScenePlan { lights, features })
+    }
+
+    fn cone(&self, light: &SpotLight, l: Vec3) -> f32 {
+        match self.features.spot_edge {
+            SpotEdge::Hard => r::spot_cone_hard(r::spot_theta(light, l), light.cos_outer),
+            SpotEdge::Smooth => r::spot_cone_smooth(r::spot_theta(light, l), light.cos_inner, light.cos_outer),
+            SpotEdge::Either => r::spot_factor(light, l),
+        }
+    }
+
+    /// Mirrors `phong_shade_scene` for one fragment (the material is the fragment's).
+    pub fn shade(&self, fragment: &Fragment) -> Vec3 {
+        let f = &self.features;
+        let m = &fragment.material;
+        let position = fragment.position;
+        let n = r::safe_normalize(fragment.normal);
+        let v = r::safe_normalize(self.lights.camera - position);
+        let mut color = r::ambient(self.lights.ambient_light, m);
+        let shiny = f.specular && m.specular != Vec3::ZERO;
+        let terms = |l: Vec3, color: Vec3, specular: Vec3| {
+            let mut c = r::diffuse(n, l, m.diffuse, color);
+            if shiny {
+                c += r::specular(n, l, v, m.specular, m.shininess, specular);
+            }
+            c
+        };
+        for light in &self.lights.directional {
+            color += terms(r::safe_normalize(-light.direction), light.color, light.specular);
+        }
+        for light in &self.lights.point {
+            let to_light = light.position - position;
+            let mut c = terms(r::safe_normalize(to_light), light.color, light.specular);
+            if f.attenuation {
+                c = r::attenuation(to_light.length(), light.attenuation) * c;
+            }
+            color += c;
+        }
+        for light in &self.lights.spot {
+            let to_light = light.position - position;
+            let l = r::safe_normalize(to_light);
+            let cone = self.cone(light, l);
+            if cone <= 0.0 {
+                continue;
+            }
+            let c = terms(l, light.color, light.specular);
+            color += if f.attenuation {
+                (cone * r::attenuation(to_light.length(), light.attenuation)) * c
+            } else {
+                cone * c
+            };
+        }
+        if f.clamped { r::saturate(color) } else { color }
+    }
+}
