@@ -206,3 +206,59 @@ impl GpuCase {
         }
     }
 }
+
+/// Mirror of `PhongSceneUniform` of the scene shaders (48 bytes): ambient light, camera
+/// and the runtime light counts.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GpuSceneUniform {
+    /// Ambient light.
+    pub ambient_light: [f32; 3],
+    /// Directional lights in use (for "up to" counts).
+    pub directional_count: u32,
+    /// Camera position.
+    pub camera: [f32; 3],
+    /// Point lights in use.
+    pub point_count: u32,
+    /// Spot lights in use.
+    pub spot_count: u32,
+    /// Padding to the uniform's 16-byte size multiple.
+    pub _pad: [u32; 3],
+}
+
+impl From<&Lights> for GpuSceneUniform {
+    fn from(l: &Lights) -> Self {
+        Self {
+            ambient_light: l.ambient_light.to_array(),
+            directional_count: l.directional.len() as u32,
+            camera: l.camera.to_array(),
+            point_count: l.point.len() as u32,
+            spot_count: l.spot.len() as u32,
+            _pad: [0; 3],
+        }
+    }
+}
+
+/// Mirror of `PhongFragment` of the compute scene shader (32 bytes).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GpuFragment {
+    /// World position.
+    pub position: [f32; 3],
+    /// Padding.
+    pub _pad0: f32,
+    /// Normal.
+    pub normal: [f32; 3],
+    /// Padding to the struct's 16-byte alignment.
+    pub _pad1: f32,
+}
+
+impl From<&Fragment> for GpuFragment {
+    fn from(f: &Fragment) -> Self {
+        Self {
+            position: f.position.to_array(),
+            normal: f.normal.to_array(),
+            ..Self::default()
+        }
+    }
+}

@@ -103,3 +103,69 @@ fn conformance_case_layout() {
     );
     assert_layout!("ConformanceResult", GpuResult, [unclamped, clamped]);
 }
+
+#[test]
+fn scene_shader_layouts() {
+    use phongkit::layout::{GpuFragment, GpuSceneUniform};
+    use phongkit::specialise::{SceneFeatures, Stage, scene_wgsl};
+    let module =
+        naga::front::wgsl::parse_str(&scene_wgsl(&SceneFeatures::GENERIC, Stage::Compute)).unwrap();
+    let mut layouter = naga::proc::Layouter::default();
+    layouter.update(module.to_ctx()).unwrap();
+    let find = |name: &str| {
+        let (_, ty) = module
+            .types
+            .iter()
+            .find(|(_, t)| t.name.as_deref() == Some(name))
+            .unwrap();
+        let naga::TypeInner::Struct { members, span } = &ty.inner else {
+            panic!()
+        };
+        (
+            members
+                .iter()
+                .map(|m| (m.name.clone().unwrap(), m.offset))
+                .collect::<Vec<_>>(),
+            *span,
+        )
+    };
+    let (members, size) = find("PhongSceneUniform");
+    let rust = vec![
+        (
+            "ambient_light".to_string(),
+            offset_of!(GpuSceneUniform, ambient_light) as u32,
+        ),
+        (
+            "directional_count".to_string(),
+            offset_of!(GpuSceneUniform, directional_count) as u32,
+        ),
+        (
+            "camera".to_string(),
+            offset_of!(GpuSceneUniform, camera) as u32,
+        ),
+        (
+            "point_count".to_string(),
+            offset_of!(GpuSceneUniform, point_count) as u32,
+        ),
+        (
+            "spot_count".to_string(),
+            offset_of!(GpuSceneUniform, spot_count) as u32,
+        ),
+    ];
+    assert_eq!(rust, members);
+    // A uniform's size rounds up to 16 bytes.
+    assert_eq!(
+        size_of::<GpuSceneUniform>() as u32,
+        size.next_multiple_of(16)
+    );
+    let (members, size) = find("PhongFragment");
+    let rust = vec![
+        (
+            "position".to_string(),
+            offset_of!(GpuFragment, position) as u32,
+        ),
+        ("normal".to_string(), offset_of!(GpuFragment, normal) as u32),
+    ];
+    assert_eq!(rust, members);
+    assert_eq!(size_of::<GpuFragment>() as u32, size);
+}

@@ -63,7 +63,9 @@ fn scene_features(args: &ExportArgs) -> Result<Option<SceneFeatures>, CliError> 
     if args.generic {
         return Ok(Some(SceneFeatures::GENERIC));
     }
-    let Some(path) = &args.scene else { return Ok(None) };
+    let Some(path) = &args.scene else {
+        return Ok(None);
+    };
     let scene = crate::scene::file::read(path).map_err(|e| CliError::Input(e.to_string()))?;
     let mut features = SceneFeatures::of_scene(&scene);
     features.clamped = !args.hdr;

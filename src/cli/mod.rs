@@ -1,6 +1,7 @@
 //! The `phongkit` command line: argument parsing and the exit-status contract
 //! (0 success, 1 internal failure, 2 bad input). Each subcommand lives in its own module.
 
+mod bench;
 mod conform;
 mod eval;
 mod export;
@@ -52,6 +53,8 @@ enum Command {
     Export(export::ExportArgs),
     /// Run the conformance suite: every GPU backend on lavapipe against the f64 oracle.
     Conform(conform::ConformArgs),
+    /// Benchmarks: `phongkit bench specialisation`.
+    Bench(bench::BenchArgs),
 }
 
 /// Parses the arguments and runs the command. Usage errors become [`CliError::Input`]
@@ -85,5 +88,6 @@ where
         Command::Eval(args) => eval::run(&args),
         Command::Export(args) => export::run(&args),
         Command::Conform(args) => conform::run(&args),
+        Command::Bench(args) => bench::run(&args),
     }
 }

@@ -14,12 +14,18 @@ fn backend(target: Target) -> impl Fn(String) -> ExportError {
 }
 
 /// The compacted, validated module of a scene shader.
-pub fn scene_module(features: &SceneFeatures, stage: Stage) -> Result<(naga::Module, naga::valid::ModuleInfo), ExportError> {
+pub fn scene_module(
+    features: &SceneFeatures,
+    stage: Stage,
+) -> Result<(naga::Module, naga::valid::ModuleInfo), ExportError> {
     let (mut module, _) = front::parse(&scene_wgsl(features, stage))?;
     naga::compact::compact(&mut module, naga::compact::KeepUnused::No);
-    let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
-        .validate(&module)
-        .map_err(|e| ExportError::Source(format!("compacted scene shader: {e}")))?;
+    let info = naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::all(),
+    )
+    .validate(&module)
+    .map_err(|e| ExportError::Source(format!("compacted scene shader: {e}")))?;
     Ok((module, info))
 }
 
@@ -33,16 +39,23 @@ fn header(features: &SceneFeatures, stage: Stage, comment: &str) -> String {
 }
 
 /// The scene shader for `features` with the entry point of `stage`, in `target`.
-pub fn scene_shader(features: &SceneFeatures, target: Target, stage: Stage) -> Result<Exported, ExportError> {
+pub fn scene_shader(
+    features: &SceneFeatures,
+    target: Target,
+    stage: Stage,
+) -> Result<Exported, ExportError> {
     let (module, info) = scene_module(features, stage)?;
     let err = backend(target);
     let text = match target {
         Target::Wgsl => {
-            let body = wgsl::write_string(&module, &info, wgsl::WriterFlags::empty()).map_err(|e| err(e.to_string()))?;
+            let body = wgsl::write_string(&module, &info, wgsl::WriterFlags::empty())
+                .map_err(|e| err(e.to_string()))?;
             format!("{}{body}", header(features, stage, "//"))
         }
         Target::Glsl(version) => {
-            if stage == Stage::Compute && matches!(version, GlslVersion::Core330 | GlslVersion::Es300) {
+            if stage == Stage::Compute
+                && matches!(version, GlslVersion::Core330 | GlslVersion::Es300)
+            {
                 return Err(ExportError::Unsupported(format!(
                     "{}: compute shaders need glsl-450 or glsl-310es",
                     target.name()
@@ -59,7 +72,15 @@ pub fn scene_shader(features: &SceneFeatures, target: Target, stage: Stage) -> R
                 // Group 0, binding b -> binding b (the documented layout); naga writes the
                 // `binding =` qualifier where the version has it (450, 310 es).
                 binding_map: (0..7)
-                    .map(|b| (naga::ResourceBinding { group: 0, binding: b }, b as u8))
+                    .map(|b| {
+                        (
+                            naga::ResourceBinding {
+                                group: 0,
+                                binding: b,
+                            },
+                            b as u8,
+                        )
+                    })
                     .collect(),
                 ..glsl::Options::default()
             };
@@ -69,9 +90,16 @@ pub fn scene_shader(features: &SceneFeatures, target: Target, stage: Stage) -> R
                 multiview: None,
             };
             let mut out = String::new();
-            glsl::Writer::new(&mut out, &module, &info, &options, &pipeline, naga::proc::BoundsCheckPolicies::default())
-                .and_then(|mut w| w.write().map(|_| ()))
-                .map_err(|e| err(e.to_string()))?;
+            glsl::Writer::new(
+                &mut out,
+                &module,
+                &info,
+                &options,
+                &pipeline,
+                naga::proc::BoundsCheckPolicies::default(),
+            )
+            .and_then(|mut w| w.write().map(|_| ()))
+            .map_err(|e| err(e.to_string()))?;
             // `#version` must stay the first line; the header follows it.
             let (version_line, rest) = out.split_once('\n').unwrap_or((&out, ""));
             format!("{version_line}\n{}{rest}", header(features, stage, "//"))
@@ -91,8 +119,9 @@ pub fn scene_shader(features: &SceneFeatures, target: Target, stage: Stage) -> R
                 lang_version: (2, 0),
                 ..msl::Options::default()
             };
-            let (body, _) = msl::write_string(&module, &info, &options, &msl::PipelineOptions::default())
-                .map_err(|e| err(e.to_string()))?;
+            let (body, _) =
+                msl::write_string(&module, &info, &options, &msl::PipelineOptions::default())
+                    .map_err(|e| err(e.to_string()))?;
             format!("{}{body}", header(features, stage, "//"))
         }
         Target::Hlsl => {

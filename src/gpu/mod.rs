@@ -7,12 +7,14 @@
 mod device;
 mod kernel;
 mod runner;
+mod scene;
 
 use std::fmt;
 
 pub use device::Gpu;
 pub use kernel::{Backend, CONFORMANCE_GLSL, CONFORMANCE_WGSL};
 pub use runner::{BackendResults, Batch, Runner};
+pub use scene::{SceneKernel, TimedColors};
 
 /// A GPU step that failed, naming the step.
 #[derive(Debug, Clone, PartialEq)]

@@ -251,7 +251,7 @@ impl Runner {
             }
             encoder.copy_buffer_to_buffer(&results, 0, &readback, 0, result_bytes);
             gpu.queue.submit([encoder.finish()]);
-            let values = read(gpu, &readback, result_bytes)?;
+            let values = read_pod(gpu, &readback, result_bytes)?;
             gpu.take_uncaptured()?;
             out.push((*backend, values, start.elapsed()));
         }
@@ -259,8 +259,12 @@ impl Runner {
     }
 }
 
-/// Maps the first `bytes` of `buffer` and copies them out as results.
-fn read(gpu: &Gpu, buffer: &wgpu::Buffer, bytes: u64) -> Result<Vec<GpuResult>, GpuError> {
+/// Maps the first `bytes` of `buffer` and copies them out as `T`s.
+pub(super) fn read_pod<T: bytemuck::Pod>(
+    gpu: &Gpu,
+    buffer: &wgpu::Buffer,
+    bytes: u64,
+) -> Result<Vec<T>, GpuError> {
     let slice = buffer.slice(0..bytes);
     let (tx, rx) = std::sync::mpsc::channel();
     slice.map_async(wgpu::MapMode::Read, move |r| {
@@ -276,7 +280,7 @@ fn read(gpu: &Gpu, buffer: &wgpu::Buffer, bytes: u64) -> Result<Vec<GpuResult>, 
         let view = slice
             .get_mapped_range()
             .map_err(|e| GpuError::Run(format!("reading the mapped results: {e}")))?;
-        bytemuck::pod_collect_to_vec::<u8, GpuResult>(&view)
+        bytemuck::pod_collect_to_vec::<u8, T>(&view)
     };
     buffer.unmap();
     Ok(values)

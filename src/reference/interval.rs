@@ -491,18 +491,30 @@ pub fn spot_theta(light: &SpotLight, l: IVec3) -> Interval {
 
 /// Mirrors `phong_spot_cone_hard`.
 pub fn spot_cone_hard(theta: Interval, cos_outer: Interval) -> Interval {
-    branch(ge(theta, cos_outer), || Interval::exact(1.0), || Interval::ZERO, Interval::hull)
+    branch(
+        ge(theta, cos_outer),
+        || Interval::exact(1.0),
+        || Interval::ZERO,
+        Interval::hull,
+    )
 }
 
 /// Mirrors `phong_spot_cone_smooth`.
 pub fn spot_cone_smooth(theta: Interval, cos_inner: Interval, cos_outer: Interval) -> Interval {
-    clamp(div(sub(theta, cos_outer), sub(cos_inner, cos_outer)), 0.0, 1.0)
+    clamp(
+        div(sub(theta, cos_outer), sub(cos_inner, cos_outer)),
+        0.0,
+        1.0,
+    )
 }
 
 /// Mirrors `phong_spot_factor`.
 pub fn spot_factor(light: &SpotLight, l: IVec3) -> Interval {
     let theta = spot_theta(light, l);
-    let (ci, co) = (Interval::input(light.cos_inner), Interval::input(light.cos_outer));
+    let (ci, co) = (
+        Interval::input(light.cos_inner),
+        Interval::input(light.cos_outer),
+    );
     branch(
         le(ci, co),
         || spot_cone_hard(theta, co),

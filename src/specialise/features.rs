@@ -78,7 +78,11 @@ impl SceneFeatures {
         let unattenuated = glam::Vec3::X;
         let attenuation = lights.point.iter().any(|l| l.attenuation != unattenuated)
             || lights.spot.iter().any(|l| l.attenuation != unattenuated);
-        let hard = lights.spot.iter().filter(|l| l.cos_inner <= l.cos_outer).count();
+        let hard = lights
+            .spot
+            .iter()
+            .filter(|l| l.cos_inner <= l.cos_outer)
+            .count();
         let spot_edge = match (hard, lights.spot.len()) {
             (0, _) => SpotEdge::Smooth,
             (h, n) if h == n => SpotEdge::Hard,
@@ -124,8 +128,15 @@ impl SceneFeatures {
             SpotEdge::Hard => hard,
             SpotEdge::Smooth => !hard,
         };
-        if let Some(i) = lights.spot.iter().position(|l| !edge_ok(l.cos_inner <= l.cos_outer)) {
-            return Err(format!("spot light {i} has an edge the shader ({:?}) does not handle", self.spot_edge));
+        if let Some(i) = lights
+            .spot
+            .iter()
+            .position(|l| !edge_ok(l.cos_inner <= l.cos_outer))
+        {
+            return Err(format!(
+                "spot light {i} has an edge the shader ({:?}) does not handle",
+                self.spot_edge
+            ));
         }
         Ok(())
     }

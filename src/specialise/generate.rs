@@ -101,25 +101,42 @@ fn cone(f: &SceneFeatures) -> &'static str {
 /// The body of `phong_shade_scene` and the bindings it reads.
 fn shade_function(f: &SceneFeatures) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "// The colour of one fragment lit by the scene's lights.");
-    let _ = writeln!(s, "fn phong_shade_scene(position: vec3f, normal: vec3f, camera: vec3f) -> vec3f {{");
+    let _ = writeln!(
+        s,
+        "// The colour of one fragment lit by the scene's lights."
+    );
+    let _ = writeln!(
+        s,
+        "fn phong_shade_scene(position: vec3f, normal: vec3f, camera: vec3f) -> vec3f {{"
+    );
     let _ = writeln!(s, "    let m = phong_material;");
     let _ = writeln!(s, "    let n = phong_safe_normalize(normal);");
     let _ = writeln!(s, "    let v = phong_safe_normalize(camera - position);");
-    let _ = writeln!(s, "    var color = phong_ambient(phong_scene.ambient_light, m);");
+    let _ = writeln!(
+        s,
+        "    var color = phong_ambient(phong_scene.ambient_light, m);"
+    );
     if f.specular {
         // Per-fragment skip: a material without specular pays no pow.
         let _ = writeln!(s, "    let shiny = any(m.specular != vec3f(0.0));");
     }
     if f.directional.present() {
-        let _ = writeln!(s, "    for (var i = 0u; i < {}; i++) {{", bound(f.directional, "directional_count"));
+        let _ = writeln!(
+            s,
+            "    for (var i = 0u; i < {}; i++) {{",
+            bound(f.directional, "directional_count")
+        );
         s.push_str("        let light = phong_directional_lights[i];\n");
         s.push_str("        let l = phong_safe_normalize(-light.direction);\n");
         s.push_str(&terms(f));
         s.push_str("        color += c;\n    }\n");
     }
     if f.point.present() {
-        let _ = writeln!(s, "    for (var i = 0u; i < {}; i++) {{", bound(f.point, "point_count"));
+        let _ = writeln!(
+            s,
+            "    for (var i = 0u; i < {}; i++) {{",
+            bound(f.point, "point_count")
+        );
         s.push_str("        let light = phong_point_lights[i];\n");
         s.push_str("        let to_light = light.position - position;\n");
         s.push_str("        let l = phong_safe_normalize(to_light);\n");
@@ -130,7 +147,11 @@ fn shade_function(f: &SceneFeatures) -> String {
         s.push_str("        color += c;\n    }\n");
     }
     if f.spot.present() {
-        let _ = writeln!(s, "    for (var i = 0u; i < {}; i++) {{", bound(f.spot, "spot_count"));
+        let _ = writeln!(
+            s,
+            "    for (var i = 0u; i < {}; i++) {{",
+            bound(f.spot, "spot_count")
+        );
         s.push_str("        let light = phong_spot_lights[i];\n");
         s.push_str("        let to_light = light.position - position;\n");
         s.push_str("        let l = phong_safe_normalize(to_light);\n");
@@ -163,13 +184,21 @@ pub fn array_len(count: LightCount) -> u32 {
 fn light_bindings(f: &SceneFeatures) -> String {
     let mut s = String::new();
     for (count, binding, name, ty) in [
-        (f.directional, 2, "phong_directional_lights", "PhongDirectionalLight"),
+        (
+            f.directional,
+            2,
+            "phong_directional_lights",
+            "PhongDirectionalLight",
+        ),
         (f.point, 3, "phong_point_lights", "PhongPointLight"),
         (f.spot, 4, "phong_spot_lights", "PhongSpotLight"),
     ] {
         if count.present() {
             let n = array_len(count);
-            let _ = writeln!(s, "@group(0) @binding({binding}) var<uniform> {name}: array<{ty}, {n}>;");
+            let _ = writeln!(
+                s,
+                "@group(0) @binding({binding}) var<uniform> {name}: array<{ty}, {n}>;"
+            );
         }
     }
     s

@@ -1,6 +1,7 @@
 //! Scene specialisation: a scene's [`SceneFeatures`], the scene shader generated for
 //! them ([`scene_wgsl`]), and the CPU plan that does the same work ([`ScenePlan`]).
 
+pub mod bench;
 mod features;
 mod generate;
 mod plan;

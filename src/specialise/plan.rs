@@ -25,7 +25,9 @@ impl<'a> ScenePlan<'a> {
     fn cone(&self, light: &SpotLight, l: Vec3) -> f32 {
         match self.features.spot_edge {
             SpotEdge::Hard => r::spot_cone_hard(r::spot_theta(light, l), light.cos_outer),
-            SpotEdge::Smooth => r::spot_cone_smooth(r::spot_theta(light, l), light.cos_inner, light.cos_outer),
+            SpotEdge::Smooth => {
+                r::spot_cone_smooth(r::spot_theta(light, l), light.cos_inner, light.cos_outer)
+            }
             SpotEdge::Either => r::spot_factor(light, l),
         }
     }
@@ -47,7 +49,11 @@ impl<'a> ScenePlan<'a> {
             c
         };
         for light in &self.lights.directional {
-            color += terms(r::safe_normalize(-light.direction), light.color, light.specular);
+            color += terms(
+                r::safe_normalize(-light.direction),
+                light.color,
+                light.specular,
+            );
         }
         for light in &self.lights.point {
             let to_light = light.position - position;

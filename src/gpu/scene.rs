@@ -1,0 +1,228 @@
+//! Scene shaders on the GPU: the compute stage of a (specialised or generic) scene shader,
+//! dispatched over a list of fragments, optionally timed with timestamp queries.
+
+use std::borrow::Cow;
+use std::time::Duration;
+
+use wgpu::util::DeviceExt;
+
+use super::{Gpu, GpuError};
+use crate::export::{self, Exported, Target};
+use crate::layout::{
+    GpuDirectionalLight, GpuFragment, GpuMaterial, GpuPointLight, GpuSceneUniform, GpuSpotLight,
+};
+use crate::scene::{Fragment, Lights, Material};
+use crate::specialise::{LightCount, SceneFeatures, Stage, WORKGROUP_SIZE, array_len};
+
+/// A scene shader's compute pipeline.
+pub struct SceneKernel {
+    gpu: &'static Gpu,
+    features: SceneFeatures,
+    pipeline: wgpu::ComputePipeline,
+}
+
+/// What a timed dispatch series returns: the colours (rgb, alpha 1) and the GPU time of
+/// each dispatch.
+pub type TimedColors = (Vec<[f32; 4]>, Vec<Duration>);
+
+/// A light array padded to the shader's uniform array length.
+fn light_array<T: bytemuck::Pod + Default>(count: LightCount, lights: Vec<T>) -> Vec<T> {
+    let mut v = lights;
+    v.resize((array_len(count) as usize).max(v.len()), T::default());
+    v
+}
+
+impl SceneKernel {
+    /// Builds the compute scene shader for `features` (naga's compacted WGSL, compiled by
+    /// wgpu).
+    pub fn new(features: &SceneFeatures) -> Result<SceneKernel, GpuError> {
+        let gpu = Gpu::shared()?;
+        let shader_error = |message: String| GpuError::Shader {
+            backend: "scene",
+            message,
+        };
+        let Exported::Text(wgsl) = export::scene_shader(features, Target::Wgsl, Stage::Compute)
+            .map_err(|e| shader_error(e.to_string()))?
+        else {
+            return Err(shader_error("the WGSL target returned binary".into()));
+        };
+        let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let module = gpu
+            .device
+            .create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("scene"),
+                source: wgpu::ShaderSource::Wgsl(Cow::Owned(wgsl)),
+            });
+        let pipeline = gpu
+            .device
+            .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some("scene"),
+                layout: None,
+                module: &module,
+                entry_point: Some(Stage::Compute.entry_point()),
+                compilation_options: Default::default(),
+                cache: None,
+            });
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(shader_error(e.to_string()));
+        }
+        Ok(SceneKernel {
+            gpu,
+            features: *features,
+            pipeline,
+        })
+    }
+
+    /// Shades `fragments` (all with `material`) lit by `lights`, `repetitions` times (at
+    /// least once), timing each dispatch when the device has timestamp queries.
+    pub fn run(
+        &self,
+        lights: &Lights,
+        material: &Material,
+        fragments: &[Fragment],
+        repetitions: usize,
+    ) -> Result<TimedColors, GpuError> {
+        self.features.admits(lights).map_err(GpuError::Limit)?;
+        let gpu = self.gpu;
+        let max =
+            gpu.limits.max_compute_workgroups_per_dimension as usize * WORKGROUP_SIZE as usize;
+        if fragments.is_empty() || fragments.len() > max {
+            return Err(GpuError::Limit(format!(
+                "{} fragments in one dispatch, the device takes 1 to {max}",
+                fragments.len()
+            )));
+        }
+        let device = &gpu.device;
+        let init = |label, contents: &[u8], usage| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents,
+                usage,
+            })
+        };
+        let uniform = wgpu::BufferUsages::UNIFORM;
+        let scene = init(
+            "scene",
+            bytemuck::bytes_of(&GpuSceneUniform::from(lights)),
+            uniform,
+        );
+        let material = init(
+            "material",
+            bytemuck::bytes_of(&GpuMaterial::from(material)),
+            uniform,
+        );
+        let f = &self.features;
+        let directional = light_array(
+            f.directional,
+            lights
+                .directional
+                .iter()
+                .map(GpuDirectionalLight::from)
+                .collect(),
+        );
+        let point = light_array(
+            f.point,
+            lights.point.iter().map(GpuPointLight::from).collect(),
+        );
+        let spot = light_array(f.spot, lights.spot.iter().map(GpuSpotLight::from).collect());
+        let directional = init("directional", bytemuck::cast_slice(&directional), uniform);
+        let point = init("point", bytemuck::cast_slice(&point), uniform);
+        let spot = init("spot", bytemuck::cast_slice(&spot), uniform);
+        let gpu_fragments: Vec<GpuFragment> = fragments.iter().map(GpuFragment::from).collect();
+        let fragment_buffer = init(
+            "fragments",
+            bytemuck::cast_slice(&gpu_fragments),
+            wgpu::BufferUsages::STORAGE,
+        );
+        let color_bytes = (fragments.len() * 16) as u64;
+        let colors = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("colors"),
+            size: color_bytes,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let mut entries = vec![(0, &scene), (1, &material)];
+        for (count, binding, buffer) in [
+            (f.directional, 2, &directional),
+            (f.point, 3, &point),
+            (f.spot, 4, &spot),
+        ] {
+            if count.present() {
+                entries.push((binding, buffer));
+            }
+        }
+        entries.push((5, &fragment_buffer));
+        entries.push((6, &colors));
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("scene"),
+            layout: &self.pipeline.get_bind_group_layout(0),
+            entries: &entries
+                .iter()
+                .map(|(binding, b)| wgpu::BindGroupEntry {
+                    binding: *binding,
+                    resource: b.as_entire_binding(),
+                })
+                .collect::<Vec<_>>(),
+        });
+        let timed = device.features().contains(wgpu::Features::TIMESTAMP_QUERY);
+        let queries = timed.then(|| {
+            device.create_query_set(&wgpu::QuerySetDescriptor {
+                label: Some("scene timestamps"),
+                ty: wgpu::QueryType::Timestamp,
+                count: 2,
+            })
+        });
+        let mut times = Vec::new();
+        for _ in 0..repetitions.max(1) {
+            let resolve = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("timestamps"),
+                size: 16,
+                usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            });
+            let stamps = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("timestamps read-back"),
+                size: 16,
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            let mut encoder = device.create_command_encoder(&Default::default());
+            {
+                let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                    label: Some("scene"),
+                    timestamp_writes: queries.as_ref().map(|q| wgpu::ComputePassTimestampWrites {
+                        query_set: q,
+                        beginning_of_pass_write_index: Some(0),
+                        end_of_pass_write_index: Some(1),
+                    }),
+                });
+                pass.set_pipeline(&self.pipeline);
+                pass.set_bind_group(0, &bind_group, &[]);
+                pass.dispatch_workgroups((fragments.len() as u32).div_ceil(WORKGROUP_SIZE), 1, 1);
+            }
+            if let Some(q) = &queries {
+                encoder.resolve_query_set(q, 0..2, &resolve, 0);
+                encoder.copy_buffer_to_buffer(&resolve, 0, &stamps, 0, 16);
+            }
+            gpu.queue.submit([encoder.finish()]);
+            if queries.is_some() {
+                let t: Vec<u64> = super::runner::read_pod(gpu, &stamps, 16)?;
+                let ticks =
+                    t[1].saturating_sub(t[0]) as f64 * f64::from(gpu.queue.get_timestamp_period());
+                times.push(Duration::from_nanos(ticks as u64));
+            }
+        }
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("colors read-back"),
+            size: color_bytes,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut encoder = device.create_command_encoder(&Default::default());
+        encoder.copy_buffer_to_buffer(&colors, 0, &readback, 0, color_bytes);
+        gpu.queue.submit([encoder.finish()]);
+        let colors = super::runner::read_pod(gpu, &readback, color_bytes)?;
+        gpu.take_uncaptured()?;
+        Ok((colors, times))
+    }
+}

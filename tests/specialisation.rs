@@ -1,0 +1,350 @@
+//! Scene-specialised shaders: what a scene lacks is absent from every target, every
+//! target compiles, the CPU plan equals the reference bit for bit, and on lavapipe the
+//! specialised and generic shaders both lie inside the interval verdict.
+
+mod common;
+
+use common::tools::{run_ok, scratch, spirv_val};
+use glam::Vec3;
+use phongkit::conformance::cases::random_case;
+use phongkit::export::{self, Exported, GlslVersion, Target};
+use phongkit::gpu::SceneKernel;
+use phongkit::reference::{self, interval};
+use phongkit::specialise::{LightCount, SceneFeatures, ScenePlan, SpotEdge, Stage, bench};
+
+/// One directional light, no specular: the issue's example of a scene that must not pay.
+const MATTE_SUN: SceneFeatures = SceneFeatures {
+    directional: LightCount::Exactly(1),
+    point: LightCount::Exactly(0),
+    spot: LightCount::Exactly(0),
+    specular: false,
+    attenuation: false,
+    spot_edge: SpotEdge::Smooth,
+    clamped: true,
+};
+
+const ABSENT: &[&str] = &[
+    "phong_point",
+    "phong_spot",
+    "phong_attenuation",
+    "PhongPointLight",
+    "PhongSpotLight",
+    "phong_specular",
+];
+
+/// The text targets a stage can be written in.
+fn text_targets(stage: Stage) -> Vec<Target> {
+    let mut t = vec![
+        Target::Wgsl,
+        Target::Msl,
+        Target::Hlsl,
+        Target::Glsl(GlslVersion::Core450),
+        Target::Glsl(GlslVersion::Es310),
+    ];
+    if stage == Stage::Fragment {
+        t.extend([
+            Target::Glsl(GlslVersion::Core330),
+            Target::Glsl(GlslVersion::Es300),
+        ]);
+    }
+    t
+}
+
+fn text(features: &SceneFeatures, target: Target, stage: Stage) -> String {
+    match export::scene_shader(features, target, stage).unwrap() {
+        Exported::Text(t) => t,
+        Exported::Spirv(_) => panic!("{} is text", target.name()),
+    }
+}
+
+/// Whether `word` stands in `text` as a whole identifier.
+fn has_word(text: &str, word: &str) -> bool {
+    let ident = |c: char| c.is_ascii_alphanumeric() || c == '_';
+    text.match_indices(word).any(|(i, _)| {
+        !text[..i].chars().next_back().is_some_and(ident)
+            && !text[i + word.len()..].chars().next().is_some_and(ident)
+    })
+}
+
+/// The code of a shader without its comment lines (the header names the features).
+fn code(text: &str) -> String {
+    text.lines()
+        .filter(|l| !l.trim_start().starts_with("//"))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// OpName strings and whether an `OpExtInst ... Pow` occurs, read off SPIR-V words.
+fn spirv_names_and_pow(words: &[u32]) -> (Vec<String>, bool) {
+    let (mut names, mut pow) = (Vec::new(), false);
+    let mut i = 5;
+    while i < words.len() {
+        let (count, opcode) = ((words[i] >> 16) as usize, words[i] & 0xffff);
+        let operands = &words[i + 1..i + count.max(1)];
+        match opcode {
+            5 => {
+                // OpName: target, literal string.
+                let bytes: Vec<u8> = operands[1..]
+                    .iter()
+                    .flat_map(|w| w.to_le_bytes())
+                    .take_while(|&b| b != 0)
+                    .collect();
+                names.push(String::from_utf8(bytes).unwrap());
+            }
+            12 => pow |= operands[3] == 26, // OpExtInst, GLSL.std.450 Pow
+            _ => {}
+        }
+        i += count.max(1);
+    }
+    (names, pow)
+}
+
+#[test]
+fn a_matte_sun_scene_has_no_point_spot_attenuation_or_pow_in_any_target() {
+    for stage in [Stage::Fragment, Stage::Compute] {
+        for target in text_targets(stage) {
+            let code = code(&text(&MATTE_SUN, target, stage));
+            for name in ABSENT.iter().chain(&["pow"]) {
+                assert!(
+                    !code.contains(name),
+                    "{} {stage:?} contains {name}",
+                    target.name()
+                );
+            }
+            assert!(
+                code.contains("phong_diffuse") && code.contains("phong_shade_scene"),
+                "{}",
+                target.name()
+            );
+        }
+        let Exported::Spirv(words) =
+            export::scene_shader(&MATTE_SUN, Target::Spirv, stage).unwrap()
+        else {
+            panic!()
+        };
+        let (names, pow) = spirv_names_and_pow(&words);
+        assert!(!pow, "SPIR-V {stage:?} has Pow");
+        for name in ABSENT {
+            assert!(
+                !names.iter().any(|n| n == name),
+                "SPIR-V {stage:?} names {name}"
+            );
+        }
+        assert!(names.iter().any(|n| n == "phong_diffuse"), "{names:?}");
+    }
+}
+
+#[test]
+fn the_generic_shader_has_everything() {
+    // The absence test above can fail: the same checks find every feature here.
+    for target in text_targets(Stage::Fragment) {
+        let code = code(&text(&SceneFeatures::GENERIC, target, Stage::Fragment));
+        // The generic shader composes the library's building blocks, as a specialised one
+        // does; it reaches every one of them.
+        for name in [
+            "PhongPointLight",
+            "PhongSpotLight",
+            "phong_attenuation",
+            "phong_specular",
+            "phong_spot_factor",
+        ] {
+            assert!(has_word(&code, name), "{} lacks {name}", target.name());
+        }
+        assert!(
+            has_word(&code, "pow") || code.contains("metal::pow"),
+            "{} lacks pow",
+            target.name()
+        );
+    }
+    let Exported::Spirv(words) =
+        export::scene_shader(&SceneFeatures::GENERIC, Target::Spirv, Stage::Compute).unwrap()
+    else {
+        panic!()
+    };
+    assert!(spirv_names_and_pow(&words).1);
+}
+
+#[test]
+fn every_scene_shader_compiles_in_every_target() {
+    let dir = scratch("scene-shaders");
+    let hard_spots = SceneFeatures {
+        spot: LightCount::Exactly(2),
+        spot_edge: SpotEdge::Hard,
+        clamped: false,
+        ..MATTE_SUN
+    };
+    for (k, features) in [MATTE_SUN, SceneFeatures::GENERIC, hard_spots]
+        .iter()
+        .enumerate()
+    {
+        for stage in [Stage::Fragment, Stage::Compute] {
+            let ext = if stage == Stage::Fragment {
+                "frag"
+            } else {
+                "comp"
+            };
+            for target in text_targets(stage) {
+                let Target::Glsl(v) = target else { continue };
+                let path = dir.join(format!("s{k}-{}.{ext}", v.target_name()));
+                std::fs::write(&path, text(features, target, stage)).unwrap();
+                let p = path.to_str().unwrap();
+                run_ok("glslangValidator", &[p], p);
+                if matches!(v, GlslVersion::Core450 | GlslVersion::Es310) {
+                    let spv = dir.join(format!("s{k}-{}-{ext}.spv", v.target_name()));
+                    run_ok(
+                        "glslangValidator",
+                        &[
+                            "-V",
+                            "--target-env",
+                            "vulkan1.1",
+                            p,
+                            "-o",
+                            spv.to_str().unwrap(),
+                        ],
+                        p,
+                    );
+                    spirv_val(&spv);
+                }
+            }
+            let Exported::Spirv(words) =
+                export::scene_shader(features, Target::Spirv, stage).unwrap()
+            else {
+                panic!()
+            };
+            let spv = dir.join(format!("s{k}-{ext}.spv"));
+            std::fs::write(&spv, export::spirv_bytes(&words)).unwrap();
+            spirv_val(&spv);
+        }
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn the_cpu_plan_equals_the_reference_bit_for_bit() {
+    for i in 0..20_000 {
+        let c = random_case(5, i);
+        let features =
+            SceneFeatures::of_lights(&c.lights, c.fragment.material.specular != Vec3::ZERO);
+        let plan = ScenePlan::new(&c.lights, features).unwrap();
+        assert_eq!(
+            plan.shade(&c.fragment),
+            reference::f32::shade(&c.lights, &c.fragment),
+            "case {i}"
+        );
+    }
+    // A plan (and a kernel) refuses lights its features do not cover.
+    let four_points = &bench::scenes()[2].lights;
+    assert_eq!(four_points.point.len(), 4);
+    let err = ScenePlan::new(four_points, MATTE_SUN).unwrap_err();
+    assert!(err.contains("0 directional lights"), "{err}");
+}
+
+#[test]
+fn specialised_and_generic_shaders_pass_the_interval_verdict_on_lavapipe() {
+    let generic = SceneKernel::new(&SceneFeatures::GENERIC).unwrap();
+    for scene in bench::scenes() {
+        let features =
+            SceneFeatures::of_lights(&scene.lights, scene.material.specular != Vec3::ZERO);
+        let hdr = SceneFeatures {
+            clamped: false,
+            ..features
+        };
+        let fragments = bench::fragments(4096, scene.material);
+        let (special, special_hdr) = (
+            SceneKernel::new(&features).unwrap(),
+            SceneKernel::new(&hdr).unwrap(),
+        );
+        for (name, kernel, clamped) in [
+            ("specialised", &special, true),
+            ("specialised HDR", &special_hdr, false),
+            ("generic", &generic, true),
+        ] {
+            let (colors, _) = kernel
+                .run(&scene.lights, &scene.material, &fragments, 1)
+                .unwrap();
+            for (f, c) in fragments.iter().zip(&colors) {
+                let bounds = interval::shade_unclamped(&scene.lights, f).to_array();
+                for ch in 0..3 {
+                    let b = if clamped {
+                        interval::clamp(bounds[ch], 0.0, 1.0)
+                    } else {
+                        bounds[ch]
+                    };
+                    assert!(
+                        b.contains(c[ch].into()),
+                        "{} {name}: {} outside {b:?} at {f:?}",
+                        scene.name,
+                        c[ch]
+                    );
+                }
+            }
+        }
+    }
+}
+
+fn phongkit(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_phongkit"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn export_scene_cli() {
+    let dir = scratch("export-scene");
+    let scene = dir.join("sun.json");
+    std::fs::write(
+        &scene,
+        r#"{"camera":[0,0,5],"material":{"diffuse":[0.8,0.6,0.4]},
+            "directional_lights":[{"direction":[0,-1,-1],"color":[1,1,1]}],
+            "fragments":[{"position":[0,0,0],"normal":[0,0,1]}]}"#,
+    )
+    .unwrap();
+    let s = scene.to_str().unwrap();
+    let out = phongkit(&[
+        "export", "--scene", s, "--target", "glsl-330", "--stage", "fragment",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.starts_with("#version 330 core\n// Generated by phongkit"),
+        "{}",
+        &text[..80]
+    );
+    assert!(!code(&text).contains("pow"));
+    let hdr = phongkit(&["export", "--scene", s, "--target", "wgsl", "--hdr"]);
+    assert!(!code(&String::from_utf8(hdr.stdout).unwrap()).contains("phong_saturate"));
+    let generic = phongkit(&[
+        "export",
+        "--generic",
+        "--target",
+        "wgsl",
+        "--stage",
+        "compute",
+    ]);
+    assert!(
+        String::from_utf8(generic.stdout)
+            .unwrap()
+            .contains("phong_compute_main")
+    );
+    for args in [
+        vec![
+            "export", "--scene", s, "--target", "glsl-330", "--stage", "compute",
+        ],
+        vec!["export", "--scene", "/nonexistent.json", "--target", "wgsl"],
+        vec![
+            "export", "--scene", s, "--target", "wgsl", "--stage", "vertex",
+        ],
+        vec!["export", "--scene", s],
+    ] {
+        let out = phongkit(&args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr}");
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
