@@ -1,6 +1,7 @@
 //! CPU micro-benchmarks of the reference evaluators: one fragment with four attenuated
-//! point lights, f32 reference against the f64 oracle, and a whole random conformance
-//! case. Run with `cargo bench --bench reference`.
+//! point lights, f32 reference against the f64 oracle, a whole random conformance case,
+//! and the specialisation scenes' CPU plans against the generic reference. Run with
+//! `cargo bench --bench reference`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::{Vec3, vec3};
@@ -68,5 +69,30 @@ fn bench(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench);
+/// The CPU plan of each specialisation benchmark scene against the generic reference.
+fn plans(c: &mut Criterion) {
+    use phongkit::specialise::{SceneFeatures, ScenePlan, bench as scenes};
+    for scene in scenes::scenes() {
+        let features =
+            SceneFeatures::of_lights(&scene.lights, scene.material.specular != Vec3::ZERO);
+        let plan = ScenePlan::new(&scene.lights, features, &scene.material).unwrap();
+        let frags = scenes::fragments(4096, scenes::patch_size(&scene), scene.material);
+        c.bench_function(&format!("plan, {}, 4096 fragments", scene.name), |b| {
+            b.iter(|| frags.iter().map(|f| plan.shade(f).x).sum::<f32>())
+        });
+        c.bench_function(
+            &format!("generic reference, {}, 4096 fragments", scene.name),
+            |b| {
+                b.iter(|| {
+                    frags
+                        .iter()
+                        .map(|f| reference::f32::shade(&scene.lights, f).x)
+                        .sum::<f32>()
+                })
+            },
+        );
+    }
+}
+
+criterion_group!(benches, bench, plans);
 criterion_main!(benches);

@@ -10,7 +10,7 @@ use phongkit::conformance::cases::random_case;
 use phongkit::export::{self, Exported, GlslVersion, Target};
 use phongkit::gpu::SceneKernel;
 use phongkit::reference::{self, interval};
-use phongkit::specialise::{LightCount, SceneFeatures, ScenePlan, SpotEdge, Stage, bench};
+use phongkit::specialise::{LightCount, SceneFeatures, ScenePlan, SpotEdge, Stage, bench, range};
 
 /// One directional light, no specular: the example of a scene that must not pay.
 const MATTE_SUN: SceneFeatures = SceneFeatures {
@@ -21,6 +21,7 @@ const MATTE_SUN: SceneFeatures = SceneFeatures {
     attenuation: false,
     spot_edge: SpotEdge::Smooth,
     clamped: true,
+    light_range: false,
 };
 
 const ABSENT: &[&str] = &[
@@ -225,7 +226,7 @@ fn the_cpu_plan_equals_the_reference_bit_for_bit() {
         let c = random_case(5, i);
         let features =
             SceneFeatures::of_lights(&c.lights, c.fragment.material.specular != Vec3::ZERO);
-        let plan = ScenePlan::new(&c.lights, features).unwrap();
+        let plan = ScenePlan::new(&c.lights, features, &c.fragment.material).unwrap();
         assert_eq!(
             plan.shade(&c.fragment),
             reference::f32::shade(&c.lights, &c.fragment),
@@ -235,7 +236,7 @@ fn the_cpu_plan_equals_the_reference_bit_for_bit() {
     // A plan (and a kernel) refuses lights its features do not cover.
     let four_points = &bench::scenes()[2].lights;
     assert_eq!(four_points.point.len(), 4);
-    let err = ScenePlan::new(four_points, MATTE_SUN).unwrap_err();
+    let err = ScenePlan::new(four_points, MATTE_SUN, &bench::scenes()[2].material).unwrap_err();
     assert!(err.contains("0 directional lights"), "{err}");
 }
 
@@ -249,7 +250,7 @@ fn specialised_and_generic_shaders_pass_the_interval_verdict_on_lavapipe() {
             clamped: false,
             ..features
         };
-        let fragments = bench::fragments(4096, scene.material);
+        let fragments = bench::fragments(4096, bench::patch_size(&scene), scene.material);
         let (special, special_hdr) = (
             SceneKernel::new(&features).unwrap(),
             SceneKernel::new(&hdr).unwrap(),
@@ -280,6 +281,70 @@ fn specialised_and_generic_shaders_pass_the_interval_verdict_on_lavapipe() {
             }
         }
     }
+}
+
+#[test]
+fn range_culling_changes_no_colour_by_half_an_8_bit_step() {
+    let half_step = 0.5 / 255.0;
+    let scene = bench::scenes()
+        .into_iter()
+        .find(|s| s.name.contains("short-range"))
+        .unwrap();
+    let features = SceneFeatures::of_lights(&scene.lights, true);
+    let ranged = SceneFeatures {
+        light_range: true,
+        ..features
+    };
+    // The ranges are short enough to cull: every light's range is below the patch's size.
+    let size = bench::patch_size(&scene);
+    let (ranges, _) = range::light_ranges(&scene.lights, &scene.material);
+    assert!(ranges.iter().all(|&r| r < size), "{ranges:?}");
+    let fragments = bench::fragments(16_384, size, scene.material);
+    let max_diff = |a: &[Vec3], b: &[Vec3]| {
+        a.iter()
+            .zip(b)
+            .map(|(a, b)| (*a - *b).abs().max_element())
+            .fold(0.0f32, f32::max)
+    };
+    // CPU: the culled plan against the exact one.
+    let shade = |f: SceneFeatures| -> Vec<Vec3> {
+        let plan = ScenePlan::new(&scene.lights, f, &scene.material).unwrap();
+        fragments.iter().map(|x| plan.shade(x)).collect()
+    };
+    let (exact, culled) = (shade(features), shade(ranged));
+    let cpu_error = max_diff(&exact, &culled);
+    assert!(cpu_error <= half_step, "CPU culling error {cpu_error}");
+    assert!(cpu_error > 0.0, "nothing was culled");
+    // GPU: the range-culled kernel against the exact one, on lavapipe.
+    let run = |f: &SceneFeatures| -> Vec<Vec3> {
+        let (colors, _) = SceneKernel::new(f)
+            .unwrap()
+            .run(&scene.lights, &scene.material, &fragments, 1)
+            .unwrap();
+        colors.iter().map(|c| Vec3::new(c[0], c[1], c[2])).collect()
+    };
+    let gpu_error = max_diff(&run(&features), &run(&ranged));
+    assert!(gpu_error <= half_step, "GPU culling error {gpu_error}");
+    // Range culling compiles where storage buffers exist and is refused where they do not.
+    let generic_ranged = SceneFeatures {
+        light_range: true,
+        ..SceneFeatures::GENERIC
+    };
+    for target in [
+        Target::Wgsl,
+        Target::Spirv,
+        Target::Glsl(GlslVersion::Core450),
+        Target::Glsl(GlslVersion::Es310),
+    ] {
+        export::scene_shader(&generic_ranged, target, Stage::Fragment).unwrap();
+    }
+    let err = export::scene_shader(
+        &generic_ranged,
+        Target::Glsl(GlslVersion::Core330),
+        Stage::Fragment,
+    )
+    .unwrap_err();
+    assert!(err.to_string().contains("storage buffers"), "{err}");
 }
 
 fn phongkit(args: &[&str]) -> std::process::Output {

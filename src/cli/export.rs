@@ -47,6 +47,10 @@ pub struct ExportArgs {
     /// With --scene: leave the colour unclamped (HDR output).
     #[arg(long, requires = "scene")]
     hdr: bool,
+    /// With --scene or --generic: cull point and spot lights beyond their range (their
+    /// contribution below half an 8-bit step; ranges bound at binding 7 and 8).
+    #[arg(long)]
+    light_range: bool,
 }
 
 /// A scene shader's stage, by its command-line name.
@@ -60,15 +64,22 @@ enum StageArg {
 
 /// The scene features asked for, if a scene shader is asked for.
 fn scene_features(args: &ExportArgs) -> Result<Option<SceneFeatures>, CliError> {
-    if args.generic {
-        return Ok(Some(SceneFeatures::GENERIC));
-    }
-    let Some(path) = &args.scene else {
+    let mut features = if args.generic {
+        SceneFeatures::GENERIC
+    } else if let Some(path) = &args.scene {
+        let scene = crate::scene::file::read(path).map_err(|e| CliError::Input(e.to_string()))?;
+        SceneFeatures {
+            clamped: !args.hdr,
+            ..SceneFeatures::of_scene(&scene)
+        }
+    } else if args.light_range {
+        return Err(CliError::Input(
+            "--light-range: only with --scene or --generic".into(),
+        ));
+    } else {
         return Ok(None);
     };
-    let scene = crate::scene::file::read(path).map_err(|e| CliError::Input(e.to_string()))?;
-    let mut features = SceneFeatures::of_scene(&scene);
-    features.clamped = !args.hdr;
+    features.light_range = args.light_range;
     Ok(Some(features))
 }
 

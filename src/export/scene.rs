@@ -53,9 +53,14 @@ pub fn scene_shader(
             format!("{}{body}", header(features, stage, "//"))
         }
         Target::Glsl(version) => {
-            if stage == Stage::Compute
-                && matches!(version, GlslVersion::Core330 | GlslVersion::Es300)
-            {
+            let old = matches!(version, GlslVersion::Core330 | GlslVersion::Es300);
+            if old && features.light_range {
+                return Err(ExportError::Unsupported(format!(
+                    "{}: range culling reads storage buffers; use glsl-450 or glsl-310es",
+                    target.name()
+                )));
+            }
+            if stage == Stage::Compute && old {
                 return Err(ExportError::Unsupported(format!(
                     "{}: compute shaders need glsl-450 or glsl-310es",
                     target.name()

@@ -73,12 +73,12 @@ impl SceneKernel {
         })
     }
 
-    /// Shades `fragments` (all with `material`) lit by `lights`, `repetitions` times (at
-    /// least once), timing each dispatch when the device has timestamp queries.
+    /// Shades `fragments` (all with `material_value`) lit by `lights`, `repetitions` times
+    /// (at least once), timing each dispatch when the device has timestamp queries.
     pub fn run(
         &self,
         lights: &Lights,
-        material: &Material,
+        material_value: &Material,
         fragments: &[Fragment],
         repetitions: usize,
     ) -> Result<TimedColors, GpuError> {
@@ -108,7 +108,7 @@ impl SceneKernel {
         );
         let material = init(
             "material",
-            bytemuck::bytes_of(&GpuMaterial::from(material)),
+            bytemuck::bytes_of(&GpuMaterial::from(material_value)),
             uniform,
         );
         let f = &self.features;
@@ -149,6 +149,34 @@ impl SceneKernel {
         ] {
             if count.present() {
                 entries.push((binding, buffer));
+            }
+        }
+        let (point_ranges, spot_ranges) =
+            crate::specialise::range::light_ranges(lights, material_value);
+        let as_vec4 = |count, r: Vec<f32>| {
+            light_array(
+                count,
+                r.into_iter()
+                    .map(|x| [x, 0.0, 0.0, 0.0])
+                    .collect::<Vec<[f32; 4]>>(),
+            )
+        };
+        let point_ranges = init(
+            "point ranges",
+            bytemuck::cast_slice(&as_vec4(f.point, point_ranges)),
+            wgpu::BufferUsages::STORAGE,
+        );
+        let spot_ranges = init(
+            "spot ranges",
+            bytemuck::cast_slice(&as_vec4(f.spot, spot_ranges)),
+            wgpu::BufferUsages::STORAGE,
+        );
+        if f.light_range {
+            for (count, binding, buffer) in [(f.point, 7, &point_ranges), (f.spot, 8, &spot_ranges)]
+            {
+                if count.present() {
+                    entries.push((binding, buffer));
+                }
             }
         }
         entries.push((5, &fragment_buffer));

@@ -39,6 +39,18 @@ fn point(i: usize) -> PointLight {
     }
 }
 
+/// Lights with strong attenuation (range about 28 with 64 of them) spread over a 256 x 256
+/// area, so range culling has lights to skip.
+fn short_range_point(i: usize) -> PointLight {
+    let p = point(i);
+    let spread = 16.0 + 8.0 * (i % 8) as f32;
+    PointLight {
+        position: vec3(p.position.x * spread, p.position.y, p.position.z * spread),
+        attenuation: vec3(1.0, 0.0, 40.0),
+        ..p
+    }
+}
+
 fn directional(i: usize) -> DirectionalLight {
     DirectionalLight {
         direction: vec3(0.3 * i as f32 - 0.3, -1.0, -0.5),
@@ -61,7 +73,7 @@ fn spot(i: usize) -> SpotLight {
 }
 
 /// The benchmark scenes: 1 directional; 1 directional without specular; 4 point; 8 mixed;
-/// 64 point.
+/// 64 point; 64 strongly attenuated point lights spread wide (for range culling).
 pub fn scenes() -> Vec<BenchScene> {
     let lights =
         |directional: Vec<DirectionalLight>, point: Vec<PointLight>, spot: Vec<SpotLight>| Lights {
@@ -101,11 +113,16 @@ pub fn scenes() -> Vec<BenchScene> {
             lights: lights(vec![], (0..64).map(point).collect(), vec![]),
             material: shiny(),
         },
+        BenchScene {
+            name: "64 short-range point",
+            lights: lights(vec![], (0..64).map(short_range_point).collect(), vec![]),
+            material: shiny(),
+        },
     ]
 }
 
-/// `n` fragments on a bumpy 8 x 8 patch of ground, with the scene's material.
-pub fn fragments(n: usize, material: Material) -> Vec<Fragment> {
+/// `n` fragments on a bumpy `size` x `size` patch of ground, with the scene's material.
+pub fn fragments(n: usize, size: f32, material: Material) -> Vec<Fragment> {
     let side = (n as f64).sqrt().ceil() as usize;
     (0..n)
         .map(|i| {
@@ -113,7 +130,7 @@ pub fn fragments(n: usize, material: Material) -> Vec<Fragment> {
                 (i % side) as f32 / side as f32,
                 (i / side) as f32 / side as f32,
             );
-            let (x, z) = (8.0 * x - 4.0, 8.0 * z - 4.0);
+            let (x, z) = (size * (x - 0.5), size * (z - 0.5));
             Fragment {
                 position: vec3(x, 0.2 * (x * 1.3).sin() * (z * 0.7).cos(), z),
                 normal: vec3(
@@ -142,6 +159,26 @@ pub struct Row {
     pub cpu: (Duration, Duration),
     /// Largest |specialised - generic| over the GPU colours.
     pub max_difference: f32,
+    /// Median GPU time of the specialised shader with range culling.
+    pub gpu_ranged: Duration,
+    /// Largest |range-culled - specialised| over the GPU colours: the culling's error.
+    pub range_error: f32,
+}
+
+/// The patch of ground a scene's fragments cover.
+pub fn patch_size(scene: &BenchScene) -> f32 {
+    if scene.name.contains("short-range") {
+        256.0
+    } else {
+        8.0
+    }
+}
+
+fn max_difference(a: &[[f32; 4]], b: &[[f32; 4]]) -> f32 {
+    a.iter()
+        .zip(b)
+        .flat_map(|(a, b)| (0..3).map(move |i| (a[i] - b[i]).abs()))
+        .fold(0.0, f32::max)
 }
 
 /// Runs every scene: `fragments` fragments on the GPU and `cpu_fragments` on the CPU,
@@ -151,15 +188,44 @@ pub fn run(
     cpu_fragments: usize,
     repetitions: usize,
 ) -> Result<Vec<Row>, GpuError> {
-    let generic = SceneKernel::new(&SceneFeatures::GENERIC)?;
-    let mut rows = Vec::new();
+    // The CPU side first: lavapipe's worker threads keep the other core busy for a while
+    // after GPU work, which would slow whichever CPU measurement followed it.
+    let mut cpu = Vec::new();
     for scene in scenes() {
         let features =
             SceneFeatures::of_lights(&scene.lights, scene.material.specular != Vec3::ZERO);
+        let plan =
+            ScenePlan::new(&scene.lights, features, &scene.material).map_err(GpuError::Limit)?;
+        let frags = fragments(cpu_fragments, patch_size(&scene), scene.material);
+        let (mut cs, mut cg) = (Vec::new(), Vec::new());
+        for _ in 0..repetitions {
+            let t = Instant::now();
+            std::hint::black_box(frags.iter().map(|f| plan.shade(f).x).sum::<f32>());
+            cs.push(t.elapsed());
+            let t = Instant::now();
+            std::hint::black_box(
+                frags
+                    .iter()
+                    .map(|f| reference::f32::shade(&scene.lights, f).x)
+                    .sum::<f32>(),
+            );
+            cg.push(t.elapsed());
+        }
+        cpu.push((median(cs), median(cg)));
+    }
+    let generic = SceneKernel::new(&SceneFeatures::GENERIC)?;
+    let mut rows = Vec::new();
+    for (scene, cpu) in scenes().into_iter().zip(cpu) {
+        let features =
+            SceneFeatures::of_lights(&scene.lights, scene.material.specular != Vec3::ZERO);
         let special = SceneKernel::new(&features)?;
-        let frags = fragments(fragments_n, scene.material);
-        let (mut gs, mut gg) = (Vec::new(), Vec::new());
-        let (mut colors_s, mut colors_g) = (Vec::new(), Vec::new());
+        let ranged = SceneKernel::new(&SceneFeatures {
+            light_range: true,
+            ..features
+        })?;
+        let frags = fragments(fragments_n, patch_size(&scene), scene.material);
+        let (mut gs, mut gg, mut gr) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut colors_s, mut colors_g, mut colors_r) = (Vec::new(), Vec::new(), Vec::new());
         for _ in 0..repetitions {
             let (c, t) = special.run(&scene.lights, &scene.material, &frags, 1)?;
             gs.extend(t);
@@ -167,33 +233,17 @@ pub fn run(
             let (c, t) = generic.run(&scene.lights, &scene.material, &frags, 1)?;
             gg.extend(t);
             colors_g = c;
-        }
-        let max_difference = colors_s
-            .iter()
-            .zip(&colors_g)
-            .flat_map(|(a, b)| (0..3).map(move |i| (a[i] - b[i]).abs()))
-            .fold(0.0, f32::max);
-        let plan = ScenePlan::new(&scene.lights, features).map_err(GpuError::Limit)?;
-        let cpu_frags = &frags[..cpu_fragments.min(frags.len())];
-        let (mut cs, mut cg) = (Vec::new(), Vec::new());
-        for _ in 0..repetitions {
-            let t = Instant::now();
-            let sum: f32 = cpu_frags.iter().map(|f| plan.shade(f).x).sum();
-            cs.push(t.elapsed());
-            std::hint::black_box(sum);
-            let t = Instant::now();
-            let sum: f32 = cpu_frags
-                .iter()
-                .map(|f| reference::f32::shade(&scene.lights, f).x)
-                .sum();
-            cg.push(t.elapsed());
-            std::hint::black_box(sum);
+            let (c, t) = ranged.run(&scene.lights, &scene.material, &frags, 1)?;
+            gr.extend(t);
+            colors_r = c;
         }
         rows.push(Row {
             name: scene.name,
             gpu: (median(gs), median(gg)),
-            cpu: (median(cs), median(cg)),
-            max_difference,
+            cpu,
+            max_difference: max_difference(&colors_s, &colors_g),
+            gpu_ranged: median(gr),
+            range_error: max_difference(&colors_r, &colors_s),
         });
     }
     Ok(rows)
@@ -216,13 +266,13 @@ pub fn table(
     );
     let _ = writeln!(
         t,
-        "| scene | GPU specialised ms | GPU generic ms | GPU speed-up | CPU plan ms | CPU generic ms | CPU speed-up | max abs GPU difference |"
+        "| scene | GPU specialised ms | GPU generic ms | GPU speed-up | CPU plan ms | CPU generic ms | CPU speed-up | max abs GPU difference | GPU range-culled ms | range culling max error (8-bit steps) |"
     );
-    let _ = writeln!(t, "|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(t, "|---|---|---|---|---|---|---|---|---|---|");
     for r in rows {
         let _ = writeln!(
             t,
-            "| {} | {:.3} | {:.3} | {:.2}x | {:.3} | {:.3} | {:.2}x | {:.1e} |",
+            "| {} | {:.3} | {:.3} | {:.2}x | {:.3} | {:.3} | {:.2}x | {:.1e} | {:.3} | {:.3} |",
             r.name,
             ms(r.gpu.0),
             ms(r.gpu.1),
@@ -230,7 +280,9 @@ pub fn table(
             ms(r.cpu.0),
             ms(r.cpu.1),
             ratio(r.cpu),
-            r.max_difference
+            r.max_difference,
+            ms(r.gpu_ranged),
+            r.range_error * 255.0
         );
     }
     t

@@ -46,6 +46,10 @@ pub struct SceneFeatures {
     pub spot_edge: SpotEdge,
     /// Whether the output is clamped to [0, 1] (false: HDR, unclamped).
     pub clamped: bool,
+    /// Whether point and spot lights are culled per fragment beyond their range, the
+    /// distance past which their contribution is below half an 8-bit step
+    /// ([`super::range`]). Off by default: it trades exactness for speed.
+    pub light_range: bool,
 }
 
 /// The documented maxima of the generic shader's runtime light counts.
@@ -69,11 +73,12 @@ impl SceneFeatures {
         attenuation: true,
         spot_edge: SpotEdge::Either,
         clamped: true,
+        light_range: false,
     };
 
     /// The features of `lights` shading materials that are (`specular`) or are not
     /// specular: exact light counts, attenuation only where a light is attenuated, the
-    /// spot edges that occur; clamped output.
+    /// spot edges that occur; clamped output; no range culling.
     pub fn of_lights(lights: &Lights, specular: bool) -> SceneFeatures {
         let unattenuated = glam::Vec3::X;
         let attenuation = lights.point.iter().any(|l| l.attenuation != unattenuated)
@@ -96,6 +101,7 @@ impl SceneFeatures {
             attenuation,
             spot_edge,
             clamped: true,
+            light_range: false,
         }
     }
 

@@ -14,10 +14,14 @@
 //! | 4 | uniform | `array<PhongSpotLight, N>` (96 bytes each) | spot lights |
 //! | 5 | storage, read | `array<PhongFragment>` (position, normal; 32 bytes each) | compute stage |
 //! | 6 | storage, read_write | `array<vec4f>` (colours, alpha 1) | compute stage |
+//! | 7 | storage, read | `array<vec4f, N>` (x: range of each point light) | point lights, range culling |
+//! | 8 | storage, read | `array<vec4f, N>` (x: range of each spot light) | spot lights, range culling |
 //!
 //! `N` is the exact count, or the maximum of an "up to" count (the uniform then holds the
 //! runtime count). Light arrays are uniform buffers so that GLSL 330 and ES 300, which
-//! have no storage buffers, take the same shader. The fragment stage reads `@location(0)` world position and `@location(1)` normal and
+//! have no storage buffers, take the same shader. The ranges are storage buffers: as a
+//! fourth uniform array they crash lavapipe 22.3 (SIGSEGV in its shader threads), so range
+//! culling needs a target with storage buffers (not GLSL 330 or ES 300). The fragment stage reads `@location(0)` world position and `@location(1)` normal and
 //! writes `@location(0)`. Rust mirrors: [`crate::layout::GpuSceneUniform`],
 //! [`crate::layout::GpuFragment`].
 
@@ -98,6 +102,19 @@ fn cone(f: &SceneFeatures) -> &'static str {
     }
 }
 
+/// Per-fragment culling of a light beyond its range, before any other work: the opening
+/// and closing of an `if` around the rest of the loop body.
+fn range_guard(f: &SceneFeatures, ranges: &str) -> (String, &'static str) {
+    if f.light_range {
+        (
+            format!("        if (length(to_light) <= {ranges}[i].x) {{\n"),
+            "        }\n",
+        )
+    } else {
+        (String::new(), "")
+    }
+}
+
 /// The body of `phong_shade_scene` and the bindings it reads.
 fn shade_function(f: &SceneFeatures) -> String {
     let mut s = String::new();
@@ -139,12 +156,16 @@ fn shade_function(f: &SceneFeatures) -> String {
         );
         s.push_str("        let light = phong_point_lights[i];\n");
         s.push_str("        let to_light = light.position - position;\n");
+        let (open, close) = range_guard(f, "phong_point_ranges");
+        s.push_str(&open);
         s.push_str("        let l = phong_safe_normalize(to_light);\n");
         s.push_str(&terms(f));
         if f.attenuation {
             s.push_str("        c = phong_attenuation(length(to_light), light.attenuation) * c;\n");
         }
-        s.push_str("        color += c;\n    }\n");
+        s.push_str("        color += c;\n");
+        s.push_str(close);
+        s.push_str("    }\n");
     }
     if f.spot.present() {
         let _ = writeln!(
@@ -154,16 +175,20 @@ fn shade_function(f: &SceneFeatures) -> String {
         );
         s.push_str("        let light = phong_spot_lights[i];\n");
         s.push_str("        let to_light = light.position - position;\n");
+        let (open, close) = range_guard(f, "phong_spot_ranges");
+        s.push_str(&open);
         s.push_str("        let l = phong_safe_normalize(to_light);\n");
         // Per-fragment skip: outside the cone, no other work.
         let _ = writeln!(s, "        let cone = {};", cone(f));
-        s.push_str("        if (cone <= 0.0) {\n            continue;\n        }\n");
+        s.push_str("        if (cone > 0.0) {\n");
         s.push_str(&terms(f));
         if f.attenuation {
             s.push_str("        color += (cone * phong_attenuation(length(to_light), light.attenuation)) * c;\n");
         } else {
             s.push_str("        color += cone * c;\n");
         }
+        s.push_str("        }\n");
+        s.push_str(close);
         s.push_str("    }\n");
     }
     if f.clamped {
@@ -199,6 +224,20 @@ fn light_bindings(f: &SceneFeatures) -> String {
                 s,
                 "@group(0) @binding({binding}) var<uniform> {name}: array<{ty}, {n}>;"
             );
+        }
+    }
+    if f.light_range {
+        for (count, binding, name) in [
+            (f.point, 7, "phong_point_ranges"),
+            (f.spot, 8, "phong_spot_ranges"),
+        ] {
+            if count.present() {
+                let n = array_len(count);
+                let _ = writeln!(
+                    s,
+                    "@group(0) @binding({binding}) var<storage, read> {name}: array<vec4f, {n}>;"
+                );
+            }
         }
     }
     s

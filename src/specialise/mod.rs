@@ -5,6 +5,7 @@ pub mod bench;
 mod features;
 mod generate;
 mod plan;
+pub mod range;
 
 pub use features::{LightCount, SceneFeatures, SpotEdge, generic_limits};
 pub use generate::{Stage, WORKGROUP_SIZE, array_len, scene_wgsl};

@@ -5,21 +5,42 @@
 use glam::Vec3;
 
 use super::features::{SceneFeatures, SpotEdge};
+use super::range;
 use crate::reference::f32 as r;
-use crate::scene::{Fragment, Lights, SpotLight};
+use crate::scene::{Fragment, Lights, Material, SpotLight};
 
 /// A scene's lights with the work its features need, and nothing else.
 #[derive(Clone, Debug)]
 pub struct ScenePlan<'a> {
     lights: &'a Lights,
     features: SceneFeatures,
+    /// Ranges of the point and spot lights (infinite without range culling).
+    ranges: (Vec<f32>, Vec<f32>),
 }
 
 impl<'a> ScenePlan<'a> {
-    /// Plans `lights` for `features`; fails when the lights do not fit them.
-    pub fn new(lights: &'a Lights, features: SceneFeatures) -> Result<ScenePlan<'a>, String> {
+    /// Plans `lights` for `features`; fails when the lights do not fit them. With range
+    /// culling the ranges are computed for `material`, which must bound (channel by
+    /// channel) the materials later shaded.
+    pub fn new(
+        lights: &'a Lights,
+        features: SceneFeatures,
+        material: &Material,
+    ) -> Result<ScenePlan<'a>, String> {
         features.admits(lights)?;
-        Ok(ScenePlan { lights, features })
+        let ranges = if features.light_range {
+            range::light_ranges(lights, material)
+        } else {
+            (
+                vec![f32::INFINITY; lights.point.len()],
+                vec![f32::INFINITY; lights.spot.len()],
+            )
+        };
+        Ok(ScenePlan {
+            lights,
+            features,
+            ranges,
+        })
     }
 
     fn cone(&self, light: &SpotLight, l: Vec3) -> f32 {
@@ -55,16 +76,22 @@ impl<'a> ScenePlan<'a> {
                 light.specular,
             );
         }
-        for light in &self.lights.point {
+        for (light, &range) in self.lights.point.iter().zip(&self.ranges.0) {
             let to_light = light.position - position;
+            if f.light_range && to_light.length() > range {
+                continue;
+            }
             let mut c = terms(r::safe_normalize(to_light), light.color, light.specular);
             if f.attenuation {
                 c = r::attenuation(to_light.length(), light.attenuation) * c;
             }
             color += c;
         }
-        for light in &self.lights.spot {
+        for (light, &range) in self.lights.spot.iter().zip(&self.ranges.1) {
             let to_light = light.position - position;
+            if f.light_range && to_light.length() > range {
+                continue;
+            }
             let l = r::safe_normalize(to_light);
             let cone = self.cone(light, l);
             if cone <= 0.0 {
