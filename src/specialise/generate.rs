@@ -17,8 +17,9 @@
 //! | 7 | storage, read | `array<vec4f, N>` (x: range of each point light) | point lights, range culling |
 //! | 8 | storage, read | `array<vec4f, N>` (x: range of each spot light) | spot lights, range culling |
 //!
-//! `N` is the exact count, or the maximum of an "up to" count (the uniform then holds the
-//! runtime count). Light arrays are uniform buffers so that GLSL 330 and ES 300, which
+//! `N` is the exact count, or the maximum of an "up to" count. The uniform always holds
+//! the runtime counts; with an exact count it must equal `N` (precondition: the shader
+//! loops to it without a cap when `N > 1`). Light arrays are uniform buffers so that GLSL 330 and ES 300, which
 //! have no storage buffers, take the same shader. The ranges are storage buffers: as a
 //! fourth uniform array they crash lavapipe 22.3 (SIGSEGV in its shader threads), so range
 //! culling needs a target with storage buffers (not GLSL 330 or ES 300). The fragment stage reads `@location(0)` world position and `@location(1)` normal and
@@ -73,10 +74,17 @@ struct PhongSceneUniform {
 @group(0) @binding(1) var<uniform> phong_material: PhongMaterial;
 ";
 
-/// The loop bound of a light type: a constant, or the runtime count capped at the maximum.
+/// The loop bound of a light type: the constant 1 for a single light (the driver folds
+/// the loop away), the runtime count for several (exact counts: the uniform holds exactly
+/// `N`), or the runtime count capped at the maximum ("up to" counts).
+///
+/// Several exact lights are not given a constant bound on purpose: lavapipe's LLVM then
+/// unrolls the loop, and the unrolled kernel measured slower than the generic one (8 mixed
+/// lights: 197 ms against 153 ms on 1M fragments); with the runtime bound they are equal.
 fn bound(count: LightCount, runtime: &str) -> String {
     match count {
-        LightCount::Exactly(n) => format!("{n}u"),
+        LightCount::Exactly(1) => "1u".into(),
+        LightCount::Exactly(_) => format!("phong_scene.{runtime}"),
         LightCount::UpTo(n) => format!("min(phong_scene.{runtime}, {n}u)"),
     }
 }
