@@ -39,6 +39,14 @@ vec3 phong_safe_normalize(vec3 v) {
     return vec3(0.0);
 }
 
+float phong_length(vec3 v_1) {
+    return length(v_1);
+}
+
+float phong_pow(float x, float e) {
+    return pow(x, e);
+}
+
 vec3 phong_ambient(vec3 ambient_light, PhongMaterial m) {
     return (ambient_light * m.ambient);
 }
@@ -48,17 +56,18 @@ vec3 phong_diffuse(vec3 n, vec3 l, vec3 kd, vec3 light_color) {
     return ((kd * light_color) * n_dot_l);
 }
 
-vec3 phong_specular(vec3 n_1, vec3 l_1, vec3 v_1, vec3 ks, float shininess, vec3 light_specular) {
+vec3 phong_specular(vec3 n_1, vec3 l_1, vec3 v_2, vec3 ks, float shininess, vec3 light_specular) {
     float n_dot_l_1 = dot(n_1, l_1);
     if ((n_dot_l_1 <= 0.0)) {
         return vec3(0.0);
     }
     vec3 r = (((2.0 * n_dot_l_1) * n_1) - l_1);
-    float r_dot_v = dot(r, v_1);
+    float r_dot_v = dot(r, v_2);
     if ((r_dot_v <= 0.0)) {
         return vec3(0.0);
     }
-    return ((ks * light_specular) * pow(r_dot_v, shininess));
+    float _e21 = phong_pow(r_dot_v, shininess);
+    return ((ks * light_specular) * _e21);
 }
 
 float phong_attenuation(float distance_, vec3 coefficients) {
@@ -103,7 +112,8 @@ vec3 phong_point(PhongPointLight light_3, PhongMaterial m_2, vec3 position, vec3
     vec3 _e6 = phong_safe_normalize(view_dir_1);
     vec3 to_light = (light_3.position - position);
     vec3 _e9 = phong_safe_normalize(to_light);
-    float _e12 = phong_attenuation(length(to_light), light_3.attenuation);
+    float _e10 = phong_length(to_light);
+    float _e12 = phong_attenuation(_e10, light_3.attenuation);
     vec3 _e15 = phong_diffuse(_e5, _e9, m_2.diffuse, light_3.color);
     vec3 _e19 = phong_specular(_e5, _e9, _e6, m_2.specular, m_2.shininess, light_3.specular);
     return (_e12 * (_e15 + _e19));
@@ -115,7 +125,8 @@ vec3 phong_spot(PhongSpotLight light_4, PhongMaterial m_3, vec3 position_1, vec3
     vec3 to_light_1 = (light_4.position - position_1);
     vec3 _e9 = phong_safe_normalize(to_light_1);
     float _e10 = phong_spot_factor(light_4, _e9);
-    float _e13 = phong_attenuation(length(to_light_1), light_4.attenuation);
+    float _e11 = phong_length(to_light_1);
+    float _e13 = phong_attenuation(_e11, light_4.attenuation);
     float factor = (_e10 * _e13);
     vec3 _e17 = phong_diffuse(_e5, _e9, m_3.diffuse, light_4.color);
     vec3 _e21 = phong_specular(_e5, _e9, _e6, m_3.specular, m_3.shininess, light_4.specular);

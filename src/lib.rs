@@ -19,6 +19,7 @@ pub mod layout;
 pub mod reference;
 pub mod scene;
 pub mod specialise;
+pub mod variant;
 
 /// The WGSL source of the Phong library: structs and pure functions, no bindings and no
 /// entry point. Prepend it to a shader (or concatenate it into one) to call
@@ -43,6 +44,8 @@ pub const PUBLIC_NAMES: &[&str] = &[
     "cos_inner",
     "cos_outer",
     "phong_safe_normalize",
+    "phong_length",
+    "phong_pow",
     "phong_ambient",
     "phong_diffuse",
     "phong_specular",

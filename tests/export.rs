@@ -9,6 +9,7 @@ use std::process::Command;
 
 use common::tools::{run_ok, scratch, spirv_val};
 use phongkit::export::{self, GlslVersion, Target};
+use phongkit::variant::Variant;
 
 fn repo(path: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
@@ -19,7 +20,7 @@ fn committed_glsl_includes_are_fresh() {
     for v in GlslVersion::ALL {
         let path = repo("glsl").join(v.file_name());
         let committed = std::fs::read_to_string(&path).unwrap_or_default();
-        let fresh = export::to_glsl(v).unwrap();
+        let fresh = export::to_glsl(Variant::Precise, v).unwrap();
         assert!(
             committed == fresh,
             "{} is stale or missing: refresh it with `cargo run -- export --all --out-dir glsl`",
@@ -31,7 +32,7 @@ fn committed_glsl_includes_are_fresh() {
 #[test]
 fn glsl_includes_are_includes() {
     for v in GlslVersion::ALL {
-        let text = export::to_glsl(v).unwrap();
+        let text = export::to_glsl(Variant::Precise, v).unwrap();
         let first = text.lines().next().unwrap();
         assert!(
             first.starts_with("// Generated from wgsl/phong.wgsl by `phongkit export")
@@ -97,7 +98,7 @@ fn host_shader(v: GlslVersion, include: &str) -> (String, &'static str) {
 fn every_include_compiles_with_glslang_in_a_host_shader() {
     let dir = scratch("glslang");
     for v in GlslVersion::ALL {
-        let (text, stage) = host_shader(v, &export::to_glsl(v).unwrap());
+        let (text, stage) = host_shader(v, &export::to_glsl(Variant::Precise, v).unwrap());
         let src = dir.join(format!("host-{}.{stage}", v.target_name()));
         std::fs::write(&src, &text).unwrap();
         let src = src.to_str().unwrap();
@@ -144,7 +145,7 @@ fn the_450_include_works_through_the_include_directive() {
 
 #[test]
 fn spirv_module_validates_and_disassembles() {
-    let words = export::to_spirv().unwrap();
+    let words = export::to_spirv(Variant::Precise).unwrap();
     assert_eq!(words[0], 0x0723_0203, "SPIR-V magic number");
     let dir = scratch("spirv");
     let path = dir.join("phong.spv");
@@ -164,13 +165,13 @@ fn spirv_module_validates_and_disassembles() {
 #[test]
 fn text_targets_keep_every_public_name() {
     for t in [Target::Wgsl, Target::Msl, Target::Hlsl] {
-        let export::Exported::Text(text) = export::export(t).unwrap() else {
+        let export::Exported::Text(text) = export::export(Variant::Precise, t).unwrap() else {
             panic!("{} is text", t.name())
         };
         export::check_names(t.name(), &text).unwrap();
     }
     // The normalised WGSL is valid WGSL again.
-    let wgsl = export::to_wgsl().unwrap();
+    let wgsl = export::to_wgsl(Variant::Precise).unwrap();
     let module = naga::front::wgsl::parse_str(&wgsl).unwrap();
     naga::valid::Validator::new(
         naga::valid::ValidationFlags::all(),
@@ -205,7 +206,7 @@ fn cli_writes_files_and_stdout() {
     );
     for v in GlslVersion::ALL {
         let written = std::fs::read_to_string(dir.join(v.file_name())).unwrap();
-        assert_eq!(written, export::to_glsl(v).unwrap());
+        assert_eq!(written, export::to_glsl(Variant::Precise, v).unwrap());
     }
     let leftovers: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
@@ -217,7 +218,7 @@ fn cli_writes_files_and_stdout() {
     let stdout = phongkit(&["export", "--target", "glsl-300es"]);
     assert_eq!(
         String::from_utf8(stdout.stdout).unwrap(),
-        export::to_glsl(GlslVersion::Es300).unwrap()
+        export::to_glsl(Variant::Precise, GlslVersion::Es300).unwrap()
     );
     let spv = dir.join("phong.spv");
     assert!(
@@ -233,7 +234,7 @@ fn cli_writes_files_and_stdout() {
     );
     assert_eq!(
         std::fs::read(&spv).unwrap(),
-        export::spirv_bytes(&export::to_spirv().unwrap())
+        export::spirv_bytes(&export::to_spirv(Variant::Precise).unwrap())
     );
     let dis = phongkit(&["export", "--target", "spirv", "--disassemble"]);
     assert!(

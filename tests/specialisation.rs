@@ -11,6 +11,7 @@ use phongkit::export::{self, Exported, GlslVersion, Target};
 use phongkit::gpu::SceneKernel;
 use phongkit::reference::{self, interval};
 use phongkit::specialise::{LightCount, SceneFeatures, ScenePlan, SpotEdge, Stage, bench, range};
+use phongkit::variant::Variant;
 
 /// One directional light, no specular: the example of a scene that must not pay.
 const MATTE_SUN: SceneFeatures = SceneFeatures {
@@ -22,6 +23,7 @@ const MATTE_SUN: SceneFeatures = SceneFeatures {
     spot_edge: SpotEdge::Smooth,
     clamped: true,
     light_range: false,
+    variant: Variant::Precise,
 };
 
 const ABSENT: &[&str] = &[

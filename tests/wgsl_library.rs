@@ -51,7 +51,7 @@ fn every_public_function_and_struct_is_declared() {
             "{name} is not declared in wgsl/phong.wgsl"
         );
     }
-    assert_eq!(functions.len(), 13, "functions: {functions:?}");
+    assert_eq!(functions.len(), 15, "functions: {functions:?}");
     assert_eq!(structs.len(), 4, "structs: {structs:?}");
 }
 

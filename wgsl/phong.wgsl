@@ -54,6 +54,17 @@ fn phong_safe_normalize(v: vec3f) -> vec3f {
     return vec3f(0.0);
 }
 
+// |v|. Its own function so that a variant can replace it (wgsl/variants/stable.wgsl).
+fn phong_length(v: vec3f) -> f32 {
+    return length(v);
+}
+
+// x^e for the specular term, 0 < x <= 1, e > 0. Its own function so that a variant can
+// replace it (wgsl/variants/pow_int.wgsl).
+fn phong_pow(x: f32, e: f32) -> f32 {
+    return pow(x, e);
+}
+
 // I_a = i_a * k_a.
 fn phong_ambient(ambient_light: vec3f, m: PhongMaterial) -> vec3f {
     return ambient_light * m.ambient;
@@ -78,7 +89,7 @@ fn phong_specular(n: vec3f, l: vec3f, v: vec3f, ks: vec3f, shininess: f32, light
     if (r_dot_v <= 0.0) {
         return vec3f(0.0);
     }
-    return ks * light_specular * pow(r_dot_v, shininess);
+    return ks * light_specular * phong_pow(r_dot_v, shininess);
 }
 
 // 1 / (c + l d + q d^2). The denominator is kept at or above the smallest normal f32, so
@@ -130,7 +141,7 @@ fn phong_point(light: PhongPointLight, m: PhongMaterial, position: vec3f, normal
     let v = phong_safe_normalize(view_dir);
     let to_light = light.position - position;
     let l = phong_safe_normalize(to_light);
-    let attenuation = phong_attenuation(length(to_light), light.attenuation);
+    let attenuation = phong_attenuation(phong_length(to_light), light.attenuation);
     return attenuation * (phong_diffuse(n, l, m.diffuse, light.color) + phong_specular(n, l, v, m.specular, m.shininess, light.specular));
 }
 
@@ -141,7 +152,7 @@ fn phong_spot(light: PhongSpotLight, m: PhongMaterial, position: vec3f, normal: 
     let v = phong_safe_normalize(view_dir);
     let to_light = light.position - position;
     let l = phong_safe_normalize(to_light);
-    let factor = phong_spot_factor(light, l) * phong_attenuation(length(to_light), light.attenuation);
+    let factor = phong_spot_factor(light, l) * phong_attenuation(phong_length(to_light), light.attenuation);
     return factor * (phong_diffuse(n, l, m.diffuse, light.color) + phong_specular(n, l, v, m.specular, m.shininess, light.specular));
 }
 

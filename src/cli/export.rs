@@ -8,6 +8,12 @@ use clap::Args;
 use super::CliError;
 use crate::export::{self, Exported, GlslVersion, Target};
 use crate::specialise::{SceneFeatures, Stage};
+use crate::variant::Variant;
+
+fn parse_variant(name: &str) -> Result<Variant, String> {
+    Variant::from_name(name)
+        .ok_or_else(|| format!("unknown variant, expected one of {}", Variant::names()))
+}
 
 fn parse_target(name: &str) -> Result<Target, String> {
     Target::from_name(name).ok_or_else(|| {
@@ -51,6 +57,10 @@ pub struct ExportArgs {
     /// contribution below half an 8-bit step; ranges bound at binding 7 and 8).
     #[arg(long)]
     light_range: bool,
+    /// Library variant: precise (default), stable, fast, blinn-phong, pow-int. With --all
+    /// the files are named phong-VARIANT-330.glsl and so on.
+    #[arg(long, value_parser = parse_variant, default_value = "precise")]
+    variant: Variant,
 }
 
 /// A scene shader's stage, by its command-line name.
@@ -80,6 +90,7 @@ fn scene_features(args: &ExportArgs) -> Result<Option<SceneFeatures>, CliError> 
         return Ok(None);
     };
     features.light_range = args.light_range;
+    features.variant = args.variant;
     Ok(Some(features))
 }
 
@@ -102,8 +113,14 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
             )));
         }
         for version in GlslVersion::ALL {
-            let text = export::to_glsl(version).map_err(internal)?;
-            write_file(&dir.join(version.file_name()), text.as_bytes())?;
+            let text = export::to_glsl(args.variant, version).map_err(internal)?;
+            let name = match args.variant {
+                Variant::Precise => version.file_name().to_string(),
+                v => version
+                    .file_name()
+                    .replacen("phong-", &format!("phong-{}-", v.name()), 1),
+            };
+            write_file(&dir.join(name), text.as_bytes())?;
         }
         return Ok(());
     }
@@ -122,7 +139,7 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
             export::ExportError::Unsupported(m) => CliError::Input(m),
             e => internal(e),
         })?,
-        None => export::export(target).map_err(internal)?,
+        None => export::export(args.variant, target).map_err(internal)?,
     };
     let bytes = match exported {
         Exported::Text(text) => text.into_bytes(),

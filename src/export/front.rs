@@ -21,12 +21,12 @@ pub(super) fn parse(source: &str) -> Result<(naga::Module, ModuleInfo), ExportEr
     Ok((module, info))
 }
 
-/// The library alone.
-pub(super) fn library() -> Result<(naga::Module, ModuleInfo), ExportError> {
-    parse(crate::WGSL)
+/// The library (WGSL `source`: the default or a variant's) alone.
+pub(super) fn library(source: &str) -> Result<(naga::Module, ModuleInfo), ExportError> {
+    parse(source)
 }
 
 /// The library plus the throw-away vertex entry point [`ENTRY_POINT`].
-pub(super) fn library_with_entry() -> Result<(naga::Module, ModuleInfo), ExportError> {
-    parse(&format!("{}{VERTEX_ENTRY}", crate::WGSL))
+pub(super) fn library_with_entry(source: &str) -> Result<(naga::Module, ModuleInfo), ExportError> {
+    parse(&format!("{source}{VERTEX_ENTRY}"))
 }

@@ -7,6 +7,7 @@
 use naga::back::glsl;
 
 use super::{ExportError, check_names, front};
+use crate::variant::Variant;
 
 /// The GLSL versions phongkit exports includes for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -71,8 +72,8 @@ impl GlslVersion {
 }
 
 /// naga's complete GLSL shader (library + throw-away entry point) for `version`.
-fn naga_glsl(version: GlslVersion) -> Result<String, ExportError> {
-    let (module, info) = front::library_with_entry()?;
+fn naga_glsl(variant: Variant, version: GlslVersion) -> Result<String, ExportError> {
+    let (module, info) = front::library_with_entry(&variant.wgsl())?;
     let options = glsl::Options {
         version: version.naga_version(),
         writer_flags: glsl::WriterFlags::empty(),
@@ -130,13 +131,13 @@ fn strip_shader_parts(glsl: &str) -> String {
 /// The include guard macro of every GLSL include.
 pub const INCLUDE_GUARD: &str = "PHONGKIT_PHONG_GLSL";
 
-/// The GLSL include of the library for `version`: a generated-file header, an include
+/// The GLSL include of the library (`variant`) for `version`: a generated-file header, an include
 /// guard, and naga's structs and functions, with every public name verbatim.
 ///
 /// The include has no `#version`, `#extension` or `precision` line: the host shader
 /// supplies them (ES shaders need `precision highp float;` before the include).
-pub fn to_glsl(version: GlslVersion) -> Result<String, ExportError> {
-    let body = strip_shader_parts(&naga_glsl(version)?);
+pub fn to_glsl(variant: Variant, version: GlslVersion) -> Result<String, ExportError> {
+    let body = strip_shader_parts(&naga_glsl(variant, version)?);
     if body.contains("main(") {
         return Err(ExportError::Backend {
             target: version.target_name(),
@@ -145,14 +146,27 @@ pub fn to_glsl(version: GlslVersion) -> Result<String, ExportError> {
     }
     check_names(version.target_name(), &body)?;
     Ok(format!(
-        "// Generated from wgsl/phong.wgsl by `phongkit export --target {target}` (naga {naga}). Do not edit.\n\
-         // Refresh every include with `phongkit export --all --out-dir glsl`.\n\
+        "// Generated from {origin} by `phongkit export {variant_arg}--target {target}` (naga {naga}). Do not edit.\n\
+         // {refresh}\n\
          // Host shader: start with `{version_line}`{precision}, then include this file.\n\
          #ifndef {INCLUDE_GUARD}\n\
          #define {INCLUDE_GUARD}\n\n\
          {body}\n\
          #endif // {INCLUDE_GUARD}\n",
         target = version.target_name(),
+        origin = match variant.file() {
+            Some(file) => format!("wgsl/phong.wgsl with {file}"),
+            None => "wgsl/phong.wgsl".into(),
+        },
+        variant_arg = match variant {
+            Variant::Precise => String::new(),
+            v => format!("--variant {} ", v.name()),
+        },
+        refresh = match variant {
+            Variant::Precise =>
+                "Refresh every include with `phongkit export --all --out-dir glsl`.",
+            _ => "Refresh it with the same command.",
+        },
         naga = NAGA_VERSION,
         version_line = version.version_line(),
         precision = match version {

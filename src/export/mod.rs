@@ -12,6 +12,8 @@ mod text;
 
 use std::fmt;
 
+use crate::variant::Variant;
+
 pub use glsl::{GlslVersion, INCLUDE_GUARD, NAGA_VERSION, to_glsl};
 pub use scene::{scene_module, scene_shader};
 pub use spirv::{disassemble, to_bytes as spirv_bytes, to_spirv};
@@ -112,14 +114,14 @@ pub enum Exported {
     Spirv(Vec<u32>),
 }
 
-/// Translates the library into `target`.
-pub fn export(target: Target) -> Result<Exported, ExportError> {
+/// Translates the library (`variant`) into `target`.
+pub fn export(variant: Variant, target: Target) -> Result<Exported, ExportError> {
     Ok(match target {
-        Target::Wgsl => Exported::Text(to_wgsl()?),
-        Target::Glsl(v) => Exported::Text(to_glsl(v)?),
-        Target::Spirv => Exported::Spirv(to_spirv()?),
-        Target::Msl => Exported::Text(to_msl()?),
-        Target::Hlsl => Exported::Text(to_hlsl()?),
+        Target::Wgsl => Exported::Text(to_wgsl(variant)?),
+        Target::Glsl(v) => Exported::Text(to_glsl(variant, v)?),
+        Target::Spirv => Exported::Spirv(to_spirv(variant)?),
+        Target::Msl => Exported::Text(to_msl(variant)?),
+        Target::Hlsl => Exported::Text(to_hlsl(variant)?),
     })
 }
 

@@ -3,13 +3,14 @@
 use naga::back::spv;
 
 use super::{ExportError, front};
+use crate::variant::Variant;
 
-/// A SPIR-V 1.3 module of the library, with an `OpName` for every struct, member and
+/// A SPIR-V 1.3 module of the library (`variant`), with an `OpName` for every struct, member and
 /// function. It has no entry point, so naga declares the `Linkage` capability; naga writes
 /// no `LinkageAttributes`, so the module is for inspection and tooling, not for
 /// `spirv-link` (a runnable kernel is built from the WGSL with its own entry point).
-pub fn to_spirv() -> Result<Vec<u32>, ExportError> {
-    let (module, info) = front::library()?;
+pub fn to_spirv(variant: Variant) -> Result<Vec<u32>, ExportError> {
+    let (module, info) = front::library(&variant.wgsl())?;
     let options = spv::Options {
         lang_version: (1, 3),
         flags: spv::WriterFlags::DEBUG,

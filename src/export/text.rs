@@ -3,14 +3,15 @@
 use naga::back::{hlsl, msl, wgsl};
 
 use super::{ExportError, check_names, front};
+use crate::variant::Variant;
 
 fn backend_error(target: &'static str) -> impl Fn(String) -> ExportError {
     move |message| ExportError::Backend { target, message }
 }
 
-/// The library as naga writes WGSL back: normalised formatting, comments dropped.
-pub fn to_wgsl() -> Result<String, ExportError> {
-    let (module, info) = front::library()?;
+/// The library (`variant`) as naga writes WGSL back: normalised formatting, comments dropped.
+pub fn to_wgsl(variant: Variant) -> Result<String, ExportError> {
+    let (module, info) = front::library(&variant.wgsl())?;
     let text = wgsl::write_string(&module, &info, wgsl::WriterFlags::empty())
         .map_err(|e| backend_error("wgsl")(e.to_string()))?;
     check_names("wgsl", &text)?;
@@ -18,8 +19,8 @@ pub fn to_wgsl() -> Result<String, ExportError> {
 }
 
 /// Metal Shading Language (MSL 2.0) of the library: functions and structs, no entry point.
-pub fn to_msl() -> Result<String, ExportError> {
-    let (module, info) = front::library()?;
+pub fn to_msl(variant: Variant) -> Result<String, ExportError> {
+    let (module, info) = front::library(&variant.wgsl())?;
     let options = msl::Options {
         lang_version: (2, 0),
         ..msl::Options::default()
@@ -31,8 +32,8 @@ pub fn to_msl() -> Result<String, ExportError> {
 }
 
 /// HLSL (shader model 5.1) of the library: functions and structs, no entry point.
-pub fn to_hlsl() -> Result<String, ExportError> {
-    let (module, info) = front::library()?;
+pub fn to_hlsl(variant: Variant) -> Result<String, ExportError> {
+    let (module, info) = front::library(&variant.wgsl())?;
     let options = hlsl::Options {
         shader_model: hlsl::ShaderModel::V5_1,
         ..hlsl::Options::default()

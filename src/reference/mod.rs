@@ -8,21 +8,9 @@
 //! Both are generated from one body by `phong_evaluator!`, so they cannot drift apart.
 //! Results are documented for validated scenes ([`crate::scene::Scene::validate`]).
 
-/// Defines the evaluator functions for one precision: `$s` the scalar, `$v` the glam
-/// vector, `$w` how an f32 vector is widened into `$v`.
-macro_rules! phong_evaluator {
-    ($s:ty, $v:ty, $w:expr) => {
-        use crate::scene::{DirectionalLight, Fragment, Lights, Material, PointLight, SpotLight};
-
-        /// Widens a host (f32) vector exactly.
-        #[inline(always)]
-        fn w(v: glam::Vec3) -> $v {
-            $w(v)
-        }
-
-        /// The smallest normal f32, the floor of the attenuation denominator.
-        const MIN_DENOMINATOR: $s = f32::MIN_POSITIVE as $s;
-
+/// `safe_normalize` of `wgsl/phong.wgsl` in precision `$s`/`$v`.
+macro_rules! precise_normalize {
+    ($s:ty, $v:ty) => {
         /// The shortest vector `safe_normalize` treats as non-zero: sqrt of the
         /// smallest normal f32.
         const MIN_LENGTH: $s = 1.0842022e-19_f32 as $s;
@@ -36,18 +24,44 @@ macro_rules! phong_evaluator {
                 <$v>::ZERO
             }
         }
+    };
+}
 
-        /// Mirrors `phong_ambient`: i_a * k_a.
-        pub fn ambient(ambient_light: $v, m: &Material) -> $v {
-            ambient_light * w(m.ambient)
+/// `length` of `wgsl/phong.wgsl`.
+macro_rules! precise_length {
+    ($s:ty, $v:ty) => {
+        /// Mirrors `phong_length`: |v|.
+        pub fn length(v: $v) -> $s {
+            v.length()
         }
+    };
+}
 
-        /// Mirrors `phong_diffuse`: k_d * i_d * max(N.L, 0), for unit (or zero) n, l.
-        pub fn diffuse(n: $v, l: $v, kd: $v, light_color: $v) -> $v {
-            let n_dot_l = n.dot(l).max(0.0);
-            kd * light_color * n_dot_l
+/// `pow` of `wgsl/phong.wgsl`.
+macro_rules! precise_pow {
+    ($s:ty) => {
+        /// Mirrors `phong_pow`: x^e.
+        pub fn pow(x: $s, e: $s) -> $s {
+            x.powf(e)
         }
+    };
+}
 
+/// `attenuation` of `wgsl/phong.wgsl`.
+macro_rules! precise_attenuation {
+    ($s:ty, $v:ty) => {
+        /// Mirrors `phong_attenuation`: 1 / max(c + l d + q d^2, smallest normal f32).
+        pub fn attenuation(distance: $s, coefficients: $v) -> $s {
+            let c = coefficients;
+            let denominator = c.x + c.y * distance + c.z * distance * distance;
+            1.0 / denominator.max(f32::MIN_POSITIVE as $s)
+        }
+    };
+}
+
+/// `specular` of `wgsl/phong.wgsl` (calls the module's `pow`).
+macro_rules! phong_specular {
+    ($s:ty, $v:ty) => {
         /// Mirrors `phong_specular`: k_s * i_s * (R.V)^shininess, 0 when N.L <= 0 or
         /// R.V <= 0, for unit (or zero) n, l, v.
         pub fn specular(n: $v, l: $v, v: $v, ks: $v, shininess: $s, light_specular: $v) -> $v {
@@ -60,14 +74,47 @@ macro_rules! phong_evaluator {
             if r_dot_v <= 0.0 {
                 return <$v>::ZERO;
             }
-            ks * light_specular * r_dot_v.powf(shininess)
+            ks * light_specular * pow(r_dot_v, shininess)
+        }
+    };
+}
+
+/// The precise library's replaceable functions: `safe_normalize`, `length`, `pow`,
+/// `attenuation`, `specular`.
+macro_rules! precise_primitives {
+    ($s:ty, $v:ty) => {
+        precise_normalize!($s, $v);
+        precise_length!($s, $v);
+        precise_pow!($s);
+        precise_attenuation!($s, $v);
+        phong_specular!($s, $v);
+    };
+}
+
+/// Defines the evaluator functions for one precision that every variant shares: `$s` the
+/// scalar, `$v` the glam vector, `$w` how an f32 vector is widened into `$v`. They call
+/// the replaceable functions (`safe_normalize`, `length`, `pow`, `attenuation`,
+/// `specular`), which the invoking module defines: `precise_primitives!` for the library,
+/// a variant's own for [`variants`].
+macro_rules! phong_evaluator {
+    ($s:ty, $v:ty, $w:expr) => {
+        use crate::scene::{DirectionalLight, Fragment, Lights, Material, PointLight, SpotLight};
+
+        /// Widens a host (f32) vector exactly.
+        #[inline(always)]
+        fn w(v: glam::Vec3) -> $v {
+            $w(v)
         }
 
-        /// Mirrors `phong_attenuation`: 1 / max(c + l d + q d^2, smallest normal f32).
-        pub fn attenuation(distance: $s, coefficients: $v) -> $s {
-            let c = coefficients;
-            let denominator = c.x + c.y * distance + c.z * distance * distance;
-            1.0 / denominator.max(MIN_DENOMINATOR)
+        /// Mirrors `phong_ambient`: i_a * k_a.
+        pub fn ambient(ambient_light: $v, m: &Material) -> $v {
+            ambient_light * w(m.ambient)
+        }
+
+        /// Mirrors `phong_diffuse`: k_d * i_d * max(N.L, 0), for unit (or zero) n, l.
+        pub fn diffuse(n: $v, l: $v, kd: $v, light_color: $v) -> $v {
+            let n_dot_l = n.dot(l).max(0.0);
+            kd * light_color * n_dot_l
         }
 
         /// Mirrors `phong_spot_theta`: -L . normalize(aim).
@@ -124,7 +171,7 @@ macro_rules! phong_evaluator {
             let v = safe_normalize(view_dir);
             let to_light = w(light.position) - position;
             let l = safe_normalize(to_light);
-            let attenuation = attenuation(to_light.length(), w(light.attenuation));
+            let attenuation = attenuation(length(to_light), w(light.attenuation));
             attenuation
                 * (diffuse(n, l, w(m.diffuse), w(light.color))
                     + specular(
@@ -144,7 +191,7 @@ macro_rules! phong_evaluator {
             let to_light = w(light.position) - position;
             let l = safe_normalize(to_light);
             let factor =
-                spot_factor(light, l) * attenuation(to_light.length(), w(light.attenuation));
+                spot_factor(light, l) * attenuation(length(to_light), w(light.attenuation));
             factor
                 * (diffuse(n, l, w(m.diffuse), w(light.color))
                     + specular(
@@ -191,13 +238,16 @@ macro_rules! phong_evaluator {
 }
 
 pub mod interval;
+pub mod variants;
 
 /// The f32 reference evaluator, mirroring `wgsl/phong.wgsl` operation by operation.
 pub mod f32 {
     phong_evaluator!(f32, glam::Vec3, |v: glam::Vec3| v);
+    precise_primitives!(f32, glam::Vec3);
 }
 
 /// The f64 oracle: the same operations in double precision, on exactly widened inputs.
 pub mod f64 {
     phong_evaluator!(f64, glam::DVec3, |v: glam::Vec3| v.as_dvec3());
+    precise_primitives!(f64, glam::DVec3);
 }

@@ -1,6 +1,7 @@
 //! What a scene has, and so what its shader must contain.
 
 use crate::scene::{Lights, Scene};
+use crate::variant::Variant;
 
 /// How many lights of one type a shader handles.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -50,6 +51,9 @@ pub struct SceneFeatures {
     /// distance past which their contribution is below half an 8-bit step
     /// ([`super::range`]). Off by default: it trades exactness for speed.
     pub light_range: bool,
+    /// The library variant the scene shader is composed of ([`Variant::Precise`] unless
+    /// asked otherwise).
+    pub variant: Variant,
 }
 
 /// The documented maxima of the generic shader's runtime light counts.
@@ -74,6 +78,7 @@ impl SceneFeatures {
         spot_edge: SpotEdge::Either,
         clamped: true,
         light_range: false,
+        variant: Variant::Precise,
     };
 
     /// The features of `lights` shading materials that are (`specular`) or are not
@@ -102,6 +107,7 @@ impl SceneFeatures {
             spot_edge,
             clamped: true,
             light_range: false,
+            variant: Variant::Precise,
         }
     }
 

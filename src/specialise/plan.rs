@@ -83,7 +83,7 @@ impl<'a> ScenePlan<'a> {
             }
             let mut c = terms(r::safe_normalize(to_light), light.color, light.specular);
             if f.attenuation {
-                c = r::attenuation(to_light.length(), light.attenuation) * c;
+                c = r::attenuation(r::length(to_light), light.attenuation) * c;
             }
             color += c;
         }
@@ -99,7 +99,7 @@ impl<'a> ScenePlan<'a> {
             }
             let c = terms(l, light.color, light.specular);
             color += if f.attenuation {
-                (cone * r::attenuation(to_light.length(), light.attenuation)) * c
+                (cone * r::attenuation(r::length(to_light), light.attenuation)) * c
             } else {
                 cone * c
             };
