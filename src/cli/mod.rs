@@ -5,6 +5,7 @@ mod bench;
 mod conform;
 mod eval;
 mod export;
+mod stress;
 
 use std::fmt;
 
@@ -53,8 +54,11 @@ enum Command {
     Export(export::ExportArgs),
     /// Run the conformance suite: every GPU backend on lavapipe against the f64 oracle.
     Conform(conform::ConformArgs),
-    /// Benchmarks: `phongkit bench specialisation`.
+    /// Benchmarks: `phongkit bench specialisation`, `phongkit bench variants`.
     Bench(bench::BenchArgs),
+    /// Numerical stability of every variant: scales 10^-30..10^30, grazing angles,
+    /// shininess 1e-3..1e4, R near V, lights 1e-30 away.
+    Stress(stress::StressArgs),
 }
 
 /// Parses the arguments and runs the command. Usage errors become [`CliError::Input`]
@@ -89,5 +93,6 @@ where
         Command::Export(args) => export::run(&args),
         Command::Conform(args) => conform::run(&args),
         Command::Bench(args) => bench::run(&args),
+        Command::Stress(args) => stress::run(&args),
     }
 }

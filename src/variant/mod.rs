@@ -6,6 +6,9 @@
 //! functions taken out and the variant's file appended (WGSL declarations may come in any
 //! order), so every function a variant does not replace is the library's own text.
 
+pub mod bench;
+pub mod stress;
+
 use glam::{DVec3, Vec3};
 
 use crate::reference::{self, variants};
@@ -74,10 +77,10 @@ impl Variant {
     pub fn replacements(self) -> &'static str {
         match self {
             Variant::Precise => "",
-            Variant::Stable => include_str!("../wgsl/variants/stable.wgsl"),
-            Variant::Fast => include_str!("../wgsl/variants/fast.wgsl"),
-            Variant::BlinnPhong => include_str!("../wgsl/variants/blinn_phong.wgsl"),
-            Variant::PowInt => include_str!("../wgsl/variants/pow_int.wgsl"),
+            Variant::Stable => include_str!("../../wgsl/variants/stable.wgsl"),
+            Variant::Fast => include_str!("../../wgsl/variants/fast.wgsl"),
+            Variant::BlinnPhong => include_str!("../../wgsl/variants/blinn_phong.wgsl"),
+            Variant::PowInt => include_str!("../../wgsl/variants/pow_int.wgsl"),
         }
     }
 

@@ -1,0 +1,46 @@
+//! `phongkit stress`: every variant at extreme inputs, on the CPU and on lavapipe.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::CliError;
+use crate::variant::{Variant, stress};
+
+/// Arguments of `phongkit stress`.
+#[derive(Args, Debug)]
+pub struct StressArgs {
+    /// Cases per bucket.
+    #[arg(long, default_value_t = 2000, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    cases: u64,
+    /// Also write the Markdown table to this file.
+    #[arg(long)]
+    report: Option<PathBuf>,
+}
+
+/// The relative error the `stable` variant must keep at every scale.
+pub const STABLE_LIMIT: f64 = 1e-5;
+
+/// Runs `phongkit stress`.
+pub fn run(args: &StressArgs) -> Result<(), CliError> {
+    let n = args.cases as usize;
+    let rows = stress::run(n, true).map_err(|e| CliError::Internal(e.to_string()))?;
+    let mut text = stress::table(&rows, n, true);
+    text.push('\n');
+    for v in Variant::ALL {
+        let range = match stress::safe_scale_range(&rows, v, STABLE_LIMIT) {
+            Some((lo, hi)) => format!("k from {lo} to {hi}"),
+            None => "not even at k = 0".into(),
+        };
+        text.push_str(&format!(
+            "- {}: relative error under {STABLE_LIMIT:e} with no NaN/inf for scale 10^k, {range}\n",
+            v.name()
+        ));
+    }
+    print!("{text}");
+    if let Some(path) = &args.report {
+        crate::atomic::write(path, text.as_bytes())
+            .map_err(|e| CliError::Input(format!("--report {}: {e}", path.display())))?;
+    }
+    Ok(())
+}

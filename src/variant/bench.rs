@@ -1,0 +1,316 @@
+//! `phongkit bench variants`: each variant's run time (lavapipe, timestamp queries; CPU
+//! mirror, one thread) against its error (GPU output against the library's f64 oracle).
+
+use std::fmt::Write as _;
+use std::time::{Duration, Instant};
+
+use super::Variant;
+use crate::conformance::cases::random_case;
+use crate::gpu::{Backend, Batch, GpuError, Runner, SceneKernel};
+use crate::reference;
+use crate::specialise::{SceneFeatures, bench};
+
+/// One row of the benchmark: a variant, and whether the shininess is an integer (which
+/// decides the `pow-int` variant's path).
+#[derive(Clone, Copy, Debug)]
+pub struct Config {
+    /// The variant.
+    pub variant: Variant,
+    /// Integer shininess (timing scene 32, error cases rounded) or not (32.5, as drawn).
+    pub integer_shininess: bool,
+}
+
+impl Config {
+    /// The rows of the table: every variant with a non-integer shininess, and `pow-int`
+    /// also with integer shininess.
+    pub fn all() -> Vec<Config> {
+        let mut rows: Vec<Config> = Variant::ALL
+            .into_iter()
+            .map(|variant| Config {
+                variant,
+                integer_shininess: false,
+            })
+            .collect();
+        rows.push(Config {
+            variant: Variant::PowInt,
+            integer_shininess: true,
+        });
+        rows
+    }
+
+    /// Its label in the table and the plot.
+    pub fn label(&self) -> String {
+        match (self.variant, self.integer_shininess) {
+            (Variant::PowInt, true) => "pow-int (integer shininess)".into(),
+            (Variant::PowInt, false) => "pow-int (Schlick)".into(),
+            (v, _) => v.name().into(),
+        }
+    }
+}
+
+/// What one row measured.
+#[derive(Clone, Debug)]
+pub struct Row {
+    /// Its configuration.
+    pub config: Config,
+    /// Median GPU time per million fragment-light evaluations.
+    pub gpu_per_million: Duration,
+    /// Median CPU (one thread, the f32 mirror) time per million fragment-light evaluations.
+    pub cpu_per_million: Duration,
+    /// Largest |GPU - oracle| over the clamped channels of the error cases.
+    pub max_error: f64,
+    /// 99.9th percentile of |GPU - oracle|.
+    pub p999_error: f64,
+    /// Fraction of channels whose 8-bit value (round(255 x)) differs from the oracle's.
+    pub byte_mismatch: f64,
+    /// Largest |GPU - the variant's own formulas in f64|: its numerical error alone,
+    /// without the difference of its model (Blinn-Phong, Schlick) from the library's.
+    pub max_error_own: f64,
+}
+
+fn median(mut v: Vec<Duration>) -> Duration {
+    v.sort();
+    v.get(v.len() / 2).copied().unwrap_or_default()
+}
+
+/// The error cases: random conformance cases (seed 11) with lights, shininess rounded
+/// when asked, zero vectors left out for variants that exclude them.
+fn error_cases(n: usize, integer_shininess: bool) -> Vec<crate::conformance::cases::Case> {
+    (0..n as u64)
+        .map(|i| random_case(11, i))
+        .map(|mut c| {
+            if integer_shininess {
+                c.fragment.material.shininess = c.fragment.material.shininess.round().max(1.0);
+            }
+            c
+        })
+        .collect()
+}
+
+/// Runs every row: timing on the "8 mixed" scene (`fragments` fragments on the GPU,
+/// `cpu_fragments` on the CPU, `repetitions` alternating runs), errors on `cases`
+/// random cases through the WGSL conformance kernel.
+pub fn run(
+    fragments: usize,
+    cpu_fragments: usize,
+    repetitions: usize,
+    cases: usize,
+) -> Result<Vec<Row>, GpuError> {
+    let scene = &bench::scenes()[3];
+    let lights_per_fragment = (scene.lights.directional.len()
+        + scene.lights.point.len()
+        + scene.lights.spot.len()) as f64;
+    let per_million = |t: Duration, n: usize| t.div_f64(n as f64 * lights_per_fragment / 1e6);
+    let configs = Config::all();
+    let material = |c: &Config| crate::scene::Material {
+        shininess: if c.integer_shininess { 32.0 } else { 32.5 },
+        ..scene.material
+    };
+    // CPU first: lavapipe's threads would disturb it afterwards.
+    let mut cpu = Vec::new();
+    for c in &configs {
+        let frags = bench::fragments(cpu_fragments, 8.0, material(c));
+        let mut times = Vec::new();
+        // One untimed pass first (caches, clock), then the timed ones.
+        for k in 0..=repetitions {
+            let t = Instant::now();
+            let sum: f32 = frags
+                .iter()
+                .map(|f| c.variant.shade_unclamped(&scene.lights, f).x)
+                .sum();
+            std::hint::black_box(sum);
+            if k > 0 {
+                times.push(t.elapsed());
+            }
+        }
+        cpu.push(per_million(median(times), cpu_fragments));
+    }
+    let mut rows = Vec::new();
+    for (c, cpu_per_million) in configs.into_iter().zip(cpu) {
+        let features = SceneFeatures {
+            variant: c.variant,
+            ..SceneFeatures::of_lights(&scene.lights, true)
+        };
+        let kernel = SceneKernel::new(&features)?;
+        let frags = bench::fragments(fragments, 8.0, material(&c));
+        let (_, times) = kernel.run(&scene.lights, &material(&c), &frags, repetitions)?;
+        let gpu_per_million = per_million(median(times), fragments);
+        let (max_error, p999_error, byte_mismatch, max_error_own) = errors(&c, cases)?;
+        rows.push(Row {
+            config: c,
+            gpu_per_million,
+            cpu_per_million,
+            max_error,
+            p999_error,
+            byte_mismatch,
+            max_error_own,
+        });
+    }
+    Ok(rows)
+}
+
+/// The variant's GPU errors against the library's f64 oracle on `n` random cases.
+fn errors(c: &Config, n: usize) -> Result<(f64, f64, f64, f64), GpuError> {
+    let cases = error_cases(n, c.integer_shininess);
+    let mut runner = Runner::with_library(&[Backend::Wgsl], &c.variant.wgsl())?;
+    let mut errors = Vec::with_capacity(cases.len() * 3);
+    let mut mismatches = 0usize;
+    let mut max_own = 0.0f64;
+    for chunk in cases.chunks(32_768) {
+        let mut batch = Batch::default();
+        for case in chunk {
+            let offsets = batch.push_lights(&case.lights);
+            batch.cases.push(crate::layout::GpuCase::new(
+                &case.fragment,
+                &case.lights,
+                offsets,
+            ));
+        }
+        let results = runner.run(&batch)?;
+        for (case, r) in chunk.iter().zip(&results[0].1) {
+            let oracle = reference::f64::shade(&case.lights, &case.fragment).to_array();
+            let own = c
+                .variant
+                .shade_unclamped_f64(&case.lights, &case.fragment)
+                .clamp(glam::DVec3::ZERO, glam::DVec3::ONE)
+                .to_array();
+            for ch in 0..3 {
+                let got = f64::from(r.clamped[ch]);
+                errors.push((got - oracle[ch]).abs());
+                max_own = max_own.max((got - own[ch]).abs());
+                let byte = |x: f64| (x * 255.0).round();
+                mismatches += usize::from(byte(got) != byte(oracle[ch]));
+            }
+        }
+    }
+    errors.sort_by(f64::total_cmp);
+    let max = errors.last().copied().unwrap_or(0.0);
+    let p999 = errors
+        .get((errors.len() as f64 * 0.999) as usize)
+        .copied()
+        .unwrap_or(max);
+    Ok((
+        max,
+        p999,
+        mismatches as f64 / errors.len().max(1) as f64,
+        max_own,
+    ))
+}
+
+/// The Markdown table of `rows`.
+pub fn table(rows: &[Row], adapter: &str, fragments: usize, cases: usize) -> String {
+    let ns = |d: Duration| d.as_secs_f64() * 1e3;
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "GPU: {adapter}, the 8-mixed scene (8 lights) on {fragments} fragments, timestamp queries, median; CPU: the f32 mirror on one thread. Errors: the GPU's clamped output on {cases} random cases against the library's f64 oracle.\n"
+    );
+    let _ = writeln!(
+        t,
+        "| variant | GPU ms per M evaluations | CPU ms per M evaluations | max abs error | 99.9th percentile | 8-bit outputs differing | max abs error vs its own formulas in f64 |"
+    );
+    let _ = writeln!(t, "|---|---|---|---|---|---|---|");
+    for r in rows {
+        let _ = writeln!(
+            t,
+            "| {} | {:.2} | {:.2} | {:.2e} | {:.2e} | {:.4}% | {:.2e} |",
+            r.config.label(),
+            ns(r.gpu_per_million),
+            ns(r.cpu_per_million),
+            r.max_error,
+            r.p999_error,
+            100.0 * r.byte_mismatch,
+            r.max_error_own
+        );
+    }
+    t
+}
+
+/// Whether row `a` is dominated by another row (no slower on the GPU and no less
+/// accurate at the 99.9th percentile, one of them strictly).
+fn dominated(rows: &[Row], a: &Row) -> bool {
+    rows.iter().any(|b| {
+        b.gpu_per_million <= a.gpu_per_million
+            && b.p999_error <= a.p999_error
+            && (b.gpu_per_million < a.gpu_per_million || b.p999_error < a.p999_error)
+    })
+}
+
+/// An SVG plot of GPU time against the 99.9th-percentile error (both log scale), the
+/// Pareto front joined by a line.
+pub fn plot(rows: &[Row], path: &std::path::Path) -> Result<(), String> {
+    use plotters::prelude::*;
+    let floor = 1e-9;
+    let points: Vec<(f64, f64, String, bool)> = rows
+        .iter()
+        .map(|r| {
+            (
+                r.p999_error.max(floor),
+                r.gpu_per_million.as_secs_f64() * 1e3,
+                r.config.label(),
+                !dominated(rows, r),
+            )
+        })
+        .collect();
+    let (xmin, xmax) = points
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.0), b.max(p.0)));
+    let (ymin, ymax) = points
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
+    let tmp = path.with_extension("svg.tmp");
+    {
+        let root = SVGBackend::new(&tmp, (800, 500)).into_drawing_area();
+        let e = |e: &dyn std::fmt::Display| e.to_string();
+        root.fill(&WHITE).map_err(|x| e(&x))?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(
+                "phongkit variants: GPU time against error (lavapipe)",
+                ("sans-serif", 20),
+            )
+            .margin(20)
+            .x_label_area_size(45)
+            .y_label_area_size(60)
+            .build_cartesian_2d(
+                (xmin / 3.0..xmax * 3.0).log_scale(),
+                (ymin / 1.5..ymax * 1.5).log_scale(),
+            )
+            .map_err(|x| e(&x))?;
+        chart
+            .configure_mesh()
+            .x_desc("99.9th percentile |GPU - f64 oracle|")
+            .y_desc("GPU ms per million fragment-light evaluations")
+            .x_label_formatter(&|x| format!("{x:.0e}"))
+            .draw()
+            .map_err(|x| e(&x))?;
+        let mut front: Vec<(f64, f64)> =
+            points.iter().filter(|p| p.3).map(|p| (p.0, p.1)).collect();
+        front.sort_by(|a, b| a.0.total_cmp(&b.0));
+        chart
+            .draw_series(LineSeries::new(front, &RED))
+            .map_err(|x| e(&x))?
+            .label("Pareto front (red: no variant is both faster and more accurate)")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+        for (x, y, label, on_front) in &points {
+            let color = if *on_front { RED } else { BLUE };
+            chart
+                .draw_series(std::iter::once(Circle::new((*x, *y), 5, color.filled())))
+                .map_err(|x| e(&x))?;
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    label.clone(),
+                    (*x, *y),
+                    ("sans-serif", 14),
+                )))
+                .map_err(|x| e(&x))?;
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE)
+            .border_style(BLACK)
+            .draw()
+            .map_err(|x| e(&x))?;
+        root.present().map_err(|x| e(&x))?;
+    }
+    std::fs::rename(&tmp, path).map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
