@@ -93,17 +93,17 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
         } => {
             let internal = |e: crate::gpu::GpuError| CliError::Internal(e.to_string());
             let (n, cases) = (*fragments as usize, *cases as usize);
-            let rows = variants::run(n, *cpu_fragments as usize, *repetitions as usize, cases)
+            let measured = variants::run(n, *cpu_fragments as usize, *repetitions as usize, cases)
                 .map_err(internal)?;
             let adapter = Gpu::shared().map_err(internal)?.describe();
-            let table = variants::table(&rows, &adapter, n, cases);
+            let table = variants::table(&measured, &adapter, n, cases);
             print!("{table}");
             if let Some(path) = report {
                 crate::atomic::write(path, table.as_bytes())
                     .map_err(|e| CliError::Input(format!("--report {}: {e}", path.display())))?;
             }
             if let Some(path) = plot {
-                variants::plot(&rows, path)
+                variants::plot(&measured.rows, path)
                     .map_err(|e| CliError::Input(format!("--plot {}: {e}", path.display())))?;
             }
             Ok(())

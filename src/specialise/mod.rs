@@ -1,12 +1,14 @@
 //! Scene specialisation: a scene's [`SceneFeatures`], the scene shader generated for
 //! them ([`scene_wgsl`]), and the CPU plan that does the same work ([`ScenePlan`]).
 
+pub mod batch;
 pub mod bench;
 mod features;
 mod generate;
 mod plan;
 pub mod range;
 
+pub use batch::shade_batch;
 pub use features::{LightCount, SceneFeatures, SpotEdge, generic_limits};
 pub use generate::{Stage, WORKGROUP_SIZE, array_len, scene_wgsl};
 pub use plan::ScenePlan;

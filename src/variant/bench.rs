@@ -4,6 +4,8 @@
 use std::fmt::Write as _;
 use std::time::{Duration, Instant};
 
+use glam::Vec3;
+
 use super::Variant;
 use crate::conformance::cases::random_case;
 use crate::gpu::{Backend, Batch, GpuError, Runner, SceneKernel};
@@ -87,6 +89,18 @@ fn error_cases(n: usize, integer_shininess: bool) -> Vec<crate::conformance::cas
         .collect()
 }
 
+/// What `bench variants` measured: the rows, and the CPU batch evaluator
+/// ([`crate::specialise::shade_batch`], every core) on the GPU's workload, per million
+/// fragment-light evaluations, with its thread count.
+pub struct Report {
+    /// One row per [`Config`].
+    pub rows: Vec<Row>,
+    /// Median time of the CPU batch evaluator (precise) per million evaluations.
+    pub batch_per_million: Duration,
+    /// Threads it used.
+    pub batch_threads: usize,
+}
+
 /// Runs every row: timing on the "8 mixed" scene (`fragments` fragments on the GPU,
 /// `cpu_fragments` on the CPU, `repetitions` alternating runs), errors on `cases`
 /// random cases through the WGSL conformance kernel.
@@ -95,7 +109,7 @@ pub fn run(
     cpu_fragments: usize,
     repetitions: usize,
     cases: usize,
-) -> Result<Vec<Row>, GpuError> {
+) -> Result<Report, GpuError> {
     let scene = &bench::scenes()[3];
     let lights_per_fragment = (scene.lights.directional.len()
         + scene.lights.point.len()
@@ -125,6 +139,18 @@ pub fn run(
         }
         cpu.push(per_million(median(times), cpu_fragments));
     }
+    // The batch evaluator on the GPU's own workload (precise, non-integer shininess).
+    let frags = bench::fragments(fragments, 8.0, material(&configs[0]));
+    let mut out = vec![Vec3::ZERO; frags.len()];
+    let mut times = Vec::new();
+    for k in 0..=repetitions {
+        let t = Instant::now();
+        crate::specialise::shade_batch(&scene.lights, &frags, &mut out).map_err(GpuError::Limit)?;
+        if k > 0 {
+            times.push(t.elapsed());
+        }
+    }
+    let batch_per_million = per_million(median(times), fragments);
     let mut rows = Vec::new();
     for (c, cpu_per_million) in configs.into_iter().zip(cpu) {
         let features = SceneFeatures {
@@ -146,7 +172,11 @@ pub fn run(
             max_error_own,
         });
     }
-    Ok(rows)
+    Ok(Report {
+        rows,
+        batch_per_million,
+        batch_threads: crate::specialise::batch::threads(),
+    })
 }
 
 /// The variant's GPU errors against the library's f64 oracle on `n` random cases.
@@ -197,8 +227,10 @@ fn errors(c: &Config, n: usize) -> Result<(f64, f64, f64, f64), GpuError> {
     ))
 }
 
-/// The Markdown table of `rows`.
-pub fn table(rows: &[Row], adapter: &str, fragments: usize, cases: usize) -> String {
+/// The Markdown table of a report, and a line comparing the CPU batch evaluator with
+/// lavapipe.
+pub fn table(report: &Report, adapter: &str, fragments: usize, cases: usize) -> String {
+    let rows = &report.rows;
     let ns = |d: Duration| d.as_secs_f64() * 1e3;
     let mut t = String::new();
     let _ = writeln!(
@@ -221,6 +253,16 @@ pub fn table(rows: &[Row], adapter: &str, fragments: usize, cases: usize) -> Str
             r.p999_error,
             100.0 * r.byte_mismatch,
             r.max_error_own
+        );
+    }
+    if let Some(precise) = rows.first() {
+        let _ = writeln!(
+            t,
+            "\nCPU batch evaluator (`shade_batch`, {} threads, the same {fragments} fragments): {:.2} ms per M evaluations, {:.2}x lavapipe's precise throughput.",
+            report.batch_threads,
+            ns(report.batch_per_million),
+            precise.gpu_per_million.as_secs_f64()
+                / report.batch_per_million.as_secs_f64().max(1e-12)
         );
     }
     t
