@@ -5,9 +5,8 @@
 mod common;
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-use common::tools::{run_ok, scratch, spirv_val};
+use common::tools::{phongkit, run_ok, scratch, spirv_val};
 use phongkit::export::{self, GlslVersion, Target};
 use phongkit::variant::Variant;
 
@@ -186,13 +185,6 @@ fn header_names_the_pinned_naga() {
     let manifest = std::fs::read_to_string(repo("Cargo.toml")).unwrap();
     let pin = format!("naga = {{ version = \"={}\"", export::NAGA_VERSION);
     assert!(manifest.contains(&pin), "Cargo.toml does not pin {pin}");
-}
-
-fn phongkit(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_phongkit"))
-        .args(args)
-        .output()
-        .unwrap()
 }
 
 #[test]

@@ -1,8 +1,9 @@
 //! The conformance suite on lavapipe: every catalogue case and 100,000 random cases on
 //! the wgsl, spirv and glsl backends. A missing driver fails these tests; nothing skips.
 
-use std::process::Command;
+mod common;
 
+use common::tools::phongkit;
 use glam::Vec3;
 use phongkit::conformance::cases::{self, Expect};
 use phongkit::conformance::run::{self, Options, pack};
@@ -91,13 +92,6 @@ fn a_gpu_result_moved_beyond_its_bound_fails() {
             }
         }
     }
-}
-
-fn phongkit(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_phongkit"))
-        .args(args)
-        .output()
-        .unwrap()
 }
 
 #[test]

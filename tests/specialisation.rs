@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::tools::{run_ok, scratch, spirv_val};
+use common::tools::{phongkit, run_ok, scratch, spirv_val};
 use glam::Vec3;
 use phongkit::conformance::cases::random_case;
 use phongkit::export::{self, Exported, GlslVersion, Target};
@@ -347,13 +347,6 @@ fn range_culling_changes_no_colour_by_half_an_8_bit_step() {
     )
     .unwrap_err();
     assert!(err.to_string().contains("storage buffers"), "{err}");
-}
-
-fn phongkit(args: &[&str]) -> std::process::Output {
-    std::process::Command::new(env!("CARGO_BIN_EXE_phongkit"))
-        .args(args)
-        .output()
-        .unwrap()
 }
 
 #[test]

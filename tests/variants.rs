@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::tools::{run_ok, scratch, spirv_val};
+use common::tools::{phongkit, run_ok, scratch, spirv_val};
 use glam::Vec3;
 use phongkit::conformance::cases::random_case;
 use phongkit::conformance::verdict::Rule;
@@ -212,13 +212,6 @@ fn stress_stable_holds_every_scale_and_precise_breaks_where_stated() {
     let cell = |v: Variant| far.cells.iter().find(|c| c.0 == v).unwrap().1;
     assert!(cell(Variant::Stable).max_relative < 1e-5);
     assert!(cell(Variant::Precise).max_relative > 0.1);
-}
-
-fn phongkit(args: &[&str]) -> std::process::Output {
-    std::process::Command::new(env!("CARGO_BIN_EXE_phongkit"))
-        .args(args)
-        .output()
-        .unwrap()
 }
 
 #[test]

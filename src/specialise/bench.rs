@@ -144,7 +144,8 @@ pub fn fragments(n: usize, size: f32, material: Material) -> Vec<Fragment> {
         .collect()
 }
 
-fn median(mut v: Vec<Duration>) -> Duration {
+/// The median of `v` (the upper one of an even count; zero when empty).
+pub fn median(mut v: Vec<Duration>) -> Duration {
     v.sort();
     v.get(v.len() / 2).copied().unwrap_or_default()
 }

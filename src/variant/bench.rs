@@ -10,6 +10,7 @@ use super::Variant;
 use crate::conformance::cases::random_case;
 use crate::gpu::{Backend, Batch, GpuError, Runner, SceneKernel};
 use crate::reference;
+use crate::specialise::bench::median;
 use crate::specialise::{SceneFeatures, bench};
 
 /// One row of the benchmark: a variant, and whether the shininess is an integer (which
@@ -68,11 +69,6 @@ pub struct Row {
     /// Largest |GPU - the variant's own formulas in f64|: its numerical error alone,
     /// without the difference of its model (Blinn-Phong, Schlick) from the library's.
     pub max_error_own: f64,
-}
-
-fn median(mut v: Vec<Duration>) -> Duration {
-    v.sort();
-    v.get(v.len() / 2).copied().unwrap_or_default()
 }
 
 /// The error cases: random conformance cases (seed 11) with lights, shininess rounded

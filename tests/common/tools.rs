@@ -41,3 +41,11 @@ pub fn spirv_val(path: &Path) {
         &path.display().to_string(),
     );
 }
+
+/// Runs the `phongkit` binary of this build with `args`.
+pub fn phongkit(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_phongkit"))
+        .args(args)
+        .output()
+        .unwrap()
+}
