@@ -94,5 +94,31 @@ fn plans(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench, plans);
+/// Each variant's f32 mirror on the 8-mixed scene, and the batch evaluator.
+fn variants(c: &mut Criterion) {
+    use phongkit::specialise::{bench as scenes, shade_batch};
+    use phongkit::variant::Variant;
+    let scene = &scenes::scenes()[3];
+    let frags = scenes::fragments(4096, 8.0, scene.material);
+    for v in Variant::ALL {
+        c.bench_function(
+            &format!("variant {}, 8 mixed, 4096 fragments", v.name()),
+            |b| {
+                b.iter(|| {
+                    frags
+                        .iter()
+                        .map(|f| v.shade_unclamped(&scene.lights, f).x)
+                        .sum::<f32>()
+                })
+            },
+        );
+    }
+    let big = scenes::fragments(65_536, 8.0, scene.material);
+    let mut out = vec![Vec3::ZERO; big.len()];
+    c.bench_function("shade_batch, 8 mixed, 65536 fragments", |b| {
+        b.iter(|| shade_batch(&scene.lights, &big, &mut out).unwrap())
+    });
+}
+
+criterion_group!(benches, bench, plans, variants);
 criterion_main!(benches);
