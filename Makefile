@@ -2,7 +2,8 @@
 #   make run   the main job: the lecture's worked examples, the GLSL export, and a
 #              1,000,000-case GPU-vs-CPU conformance run on lavapipe
 #   make test  formatting, lints and the whole test suite (what CI runs)
-#   make bench the conformance throughput target (10M cases) and the CPU micro-benchmarks
+#   make bench the conformance throughput target (10M cases), the specialisation and
+#              variant benchmarks, the stress suite, and the CPU micro-benchmarks
 
 CARGO ?= cargo
 PHONGKIT := target/release/phongkit
@@ -29,4 +30,7 @@ test: setup
 bench: setup
 	$(CARGO) build --release --quiet
 	$(PHONGKIT) conform --cases 10000000 --report docs/conform-10m.json
+	$(PHONGKIT) bench specialisation --report docs/bench-specialisation.md
+	$(PHONGKIT) bench variants --report docs/bench-variants.md --plot docs/variants.svg
+	$(PHONGKIT) stress --report docs/stress.md
 	$(CARGO) bench --bench reference
