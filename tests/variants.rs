@@ -6,10 +6,10 @@ mod common;
 use common::tools::{phongkit, run_ok, scratch, spirv_val};
 use glam::Vec3;
 use phongkit::conformance::cases::random_case;
+use phongkit::conformance::run::pack;
 use phongkit::conformance::verdict::Rule;
 use phongkit::export::{self, Exported, GlslVersion, Target};
-use phongkit::gpu::{Backend, Batch, Runner};
-use phongkit::layout::GpuCase;
+use phongkit::gpu::{Backend, Runner};
 use phongkit::reference::variants::pow_int;
 use phongkit::variant::{Variant, functions, stress};
 
@@ -92,13 +92,7 @@ fn every_variant_exports_to_every_target() {
 #[test]
 fn every_variant_on_lavapipe_equals_its_rust_mirror() {
     let cases: Vec<_> = (0..20_000).map(|i| random_case(21, i)).collect();
-    let mut batch = Batch::default();
-    for c in &cases {
-        let offsets = batch.push_lights(&c.lights);
-        batch
-            .cases
-            .push(GpuCase::new(&c.fragment, &c.lights, offsets));
-    }
+    let batch = pack(&cases);
     for v in Variant::ALL {
         let mut runner = Runner::with_library(&[Backend::Wgsl], &v.wgsl()).unwrap();
         let results = runner.run(&batch).unwrap().remove(0).1;

@@ -151,34 +151,25 @@ impl SceneKernel {
                 entries.push((binding, buffer));
             }
         }
-        let (point_ranges, spot_ranges) =
-            crate::specialise::range::light_ranges(lights, material_value);
-        let as_vec4 = |count, r: Vec<f32>| {
-            light_array(
-                count,
-                r.into_iter()
-                    .map(|x| [x, 0.0, 0.0, 0.0])
-                    .collect::<Vec<[f32; 4]>>(),
-            )
-        };
-        let point_ranges = init(
-            "point ranges",
-            bytemuck::cast_slice(&as_vec4(f.point, point_ranges)),
-            wgpu::BufferUsages::STORAGE,
-        );
-        let spot_ranges = init(
-            "spot ranges",
-            bytemuck::cast_slice(&as_vec4(f.spot, spot_ranges)),
-            wgpu::BufferUsages::STORAGE,
-        );
+        // Range culling's bindings, only when the shader culls.
+        let mut ranges = Vec::new();
         if f.light_range {
-            for (count, binding, buffer) in [(f.point, 7, &point_ranges), (f.spot, 8, &spot_ranges)]
-            {
+            let (point_ranges, spot_ranges) =
+                crate::specialise::range::light_ranges(lights, material_value);
+            for (count, binding, r) in [(f.point, 7, point_ranges), (f.spot, 8, spot_ranges)] {
                 if count.present() {
-                    entries.push((binding, buffer));
+                    let padded =
+                        light_array(count, r.into_iter().map(|x| [x, 0.0, 0.0, 0.0]).collect());
+                    let buffer = init(
+                        "light ranges",
+                        bytemuck::cast_slice(&padded),
+                        wgpu::BufferUsages::STORAGE,
+                    );
+                    ranges.push((binding, buffer));
                 }
             }
         }
+        entries.extend(ranges.iter().map(|(binding, buffer)| (*binding, buffer)));
         entries.push((5, &fragment_buffer));
         entries.push((6, &colors));
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {

@@ -78,7 +78,7 @@ impl<'a> ScenePlan<'a> {
         }
         for (light, &range) in self.lights.point.iter().zip(&self.ranges.0) {
             let to_light = light.position - position;
-            if f.light_range && to_light.length() > range {
+            if f.light_range && r::length(to_light) > range {
                 continue;
             }
             let mut c = terms(r::safe_normalize(to_light), light.color, light.specular);
@@ -89,7 +89,7 @@ impl<'a> ScenePlan<'a> {
         }
         for (light, &range) in self.lights.spot.iter().zip(&self.ranges.1) {
             let to_light = light.position - position;
-            if f.light_range && to_light.length() > range {
+            if f.light_range && r::length(to_light) > range {
                 continue;
             }
             let l = r::safe_normalize(to_light);

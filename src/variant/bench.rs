@@ -8,7 +8,8 @@ use glam::Vec3;
 
 use super::Variant;
 use crate::conformance::cases::random_case;
-use crate::gpu::{Backend, Batch, GpuError, Runner, SceneKernel};
+use crate::conformance::run::pack;
+use crate::gpu::{Backend, GpuError, Runner, SceneKernel};
 use crate::reference;
 use crate::specialise::bench::median;
 use crate::specialise::{SceneFeatures, bench};
@@ -71,8 +72,7 @@ pub struct Row {
     pub max_error_own: f64,
 }
 
-/// The error cases: random conformance cases (seed 11) with lights, shininess rounded
-/// when asked, zero vectors left out for variants that exclude them.
+/// The error cases: random conformance cases (seed 11), shininess rounded when asked.
 fn error_cases(n: usize, integer_shininess: bool) -> Vec<crate::conformance::cases::Case> {
     (0..n as u64)
         .map(|i| random_case(11, i))
@@ -183,16 +183,7 @@ fn errors(c: &Config, n: usize) -> Result<(f64, f64, f64, f64), GpuError> {
     let mut mismatches = 0usize;
     let mut max_own = 0.0f64;
     for chunk in cases.chunks(32_768) {
-        let mut batch = Batch::default();
-        for case in chunk {
-            let offsets = batch.push_lights(&case.lights);
-            batch.cases.push(crate::layout::GpuCase::new(
-                &case.fragment,
-                &case.lights,
-                offsets,
-            ));
-        }
-        let results = runner.run(&batch)?;
+        let results = runner.run(&pack(chunk))?;
         for (case, r) in chunk.iter().zip(&results[0].1) {
             let oracle = reference::f64::shade(&case.lights, &case.fragment).to_array();
             let own = c

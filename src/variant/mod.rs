@@ -84,12 +84,6 @@ impl Variant {
         }
     }
 
-    /// Whether its precondition excludes zero vectors (normals, view directions, lights at
-    /// the fragment): only such inputs may be given to it.
-    pub fn needs_nonzero_vectors(self) -> bool {
-        self == Variant::Fast
-    }
-
     /// Its library: `wgsl/phong.wgsl` with the replaced functions swapped in.
     pub fn wgsl(self) -> String {
         let Some(file) = self.file() else {

@@ -15,8 +15,8 @@ use glam::{Vec3, vec3};
 
 use super::Variant;
 use crate::conformance::cases::{Case, Rng};
-use crate::gpu::{Backend, Batch, GpuError, Runner};
-use crate::layout::GpuCase;
+use crate::conformance::run::pack;
+use crate::gpu::{Backend, GpuError, Runner};
 use crate::scene::{DirectionalLight, Fragment, Lights, Material, PointLight};
 
 /// One bucket of a sweep: the cases shaded and, for each, the case its oracle shades.
@@ -255,13 +255,8 @@ pub fn run(n: usize, gpu: bool) -> Result<Vec<Row>, GpuError> {
     }
     let mut rows = Vec::new();
     for b in &buckets {
-        let mut batch = Batch::default();
-        for (c, _) in &b.cases {
-            let offsets = batch.push_lights(&c.lights);
-            batch
-                .cases
-                .push(GpuCase::new(&c.fragment, &c.lights, offsets));
-        }
+        let inputs: Vec<Case> = b.cases.iter().map(|(c, _)| c.clone()).collect();
+        let batch = pack(&inputs);
         let mut cells = Vec::new();
         for (i, v) in Variant::ALL.into_iter().enumerate() {
             let (mut cpu, mut gpu_cell) = (Cell::default(), Cell::default());
