@@ -2,6 +2,7 @@
 #   make run   the main job: the lecture's worked examples, the GLSL export, and a
 #              1,000,000-case GPU-vs-CPU conformance run on lavapipe
 #   make test  formatting, lints and the whole test suite (what CI runs)
+#   make images the pictures in docs/ (phongkit render on lavapipe), checked by tests/render.rs
 #   make bench the conformance throughput target (10M cases), the specialisation and
 #              variant benchmarks, the stress suite, and the CPU micro-benchmarks
 
@@ -11,7 +12,7 @@ PHONGKIT := target/release/phongkit
 export NODEVICE_SELECT := 1
 export MESA_SHADER_CACHE_DISABLE := true
 
-.PHONY: setup run test bench
+.PHONY: setup run test bench images
 
 setup:
 	bash scripts/setup-system.sh
@@ -34,3 +35,10 @@ bench: setup
 	$(PHONGKIT) bench variants --report docs/bench-variants.md --plot docs/variants.svg
 	$(PHONGKIT) stress --report docs/stress.md
 	$(CARGO) bench --bench reference
+
+images: setup
+	$(CARGO) build --release --quiet
+	$(PHONGKIT) render --scene docs/scenes/exponents.json --size 1080x160 --out docs/render-exponents.png
+	$(PHONGKIT) render --scene docs/scenes/four-lights.json --size 640x480 --out docs/render-four-lights.png --diff docs/render-four-lights-diff.png
+	$(PHONGKIT) render --scene docs/scenes/low-shininess.json --size 320x320 --out docs/render-low-shininess-phong.png
+	$(PHONGKIT) render --scene docs/scenes/low-shininess.json --size 320x320 --variant blinn-phong --out docs/render-low-shininess-blinn-phong.png

@@ -5,7 +5,9 @@
 
 use bytemuck::{Pod, Zeroable};
 
-use crate::scene::{DirectionalLight, Fragment, Lights, Material, PointLight, SpotLight};
+use crate::scene::{
+    DirectionalLight, Fragment, Lights, Material, Object, PointLight, Shape, SpotLight,
+};
 
 /// Mirror of `PhongMaterial` (48 bytes).
 #[repr(C)]
@@ -259,6 +261,70 @@ impl From<&Fragment> for GpuFragment {
             position: f.position.to_array(),
             normal: f.normal.to_array(),
             ..Self::default()
+        }
+    }
+}
+
+/// Mirror of `RenderParams` of `wgsl/render.wgsl` (112 bytes): the camera basis, the
+/// image size and the light and object counts.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GpuRenderParams {
+    /// Camera position.
+    pub eye: [f32; 3],
+    /// Number of objects.
+    pub object_count: u32,
+    /// Unit view direction.
+    pub forward: [f32; 3],
+    /// Image width in pixels.
+    pub width: f32,
+    /// Unit right vector times tan(fov / 2) * aspect.
+    pub right: [f32; 3],
+    /// Image height in pixels.
+    pub height: f32,
+    /// Unit up vector times tan(fov / 2).
+    pub up: [f32; 3],
+    /// Number of directional lights.
+    pub directional_count: u32,
+    /// Ambient light.
+    pub ambient_light: [f32; 3],
+    /// Number of point lights.
+    pub point_count: u32,
+    /// Colour of pixels that hit nothing.
+    pub background: [f32; 3],
+    /// Number of spot lights.
+    pub spot_count: u32,
+}
+
+/// Mirror of `RenderObject` of `wgsl/render.wgsl` (80 bytes): a sphere or a plane with
+/// its material.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GpuRenderObject {
+    /// The material.
+    pub material: GpuMaterial,
+    /// Sphere centre, or a point on the plane.
+    pub a: [f32; 3],
+    /// 0 for a sphere, 1 for a plane.
+    pub kind: u32,
+    /// The plane's normal (unused for a sphere).
+    pub b: [f32; 3],
+    /// The sphere's radius (unused for a plane).
+    pub radius: f32,
+}
+
+impl From<&Object> for GpuRenderObject {
+    fn from(o: &Object) -> Self {
+        let (a, kind, b, radius) = match o.shape {
+            Shape::Sphere { center, radius } => (center, 0, glam::Vec3::ZERO, radius),
+            Shape::Plane { point, normal } => (point, 1, normal, 0.0),
+        };
+        Self {
+            material: GpuMaterial::from(&o.material),
+            a: a.to_array(),
+            kind,
+            b: b.to_array(),
+            radius,
         }
     }
 }

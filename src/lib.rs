@@ -17,6 +17,7 @@ pub mod export;
 pub mod gpu;
 pub mod layout;
 pub mod reference;
+pub mod render;
 pub mod scene;
 pub mod specialise;
 pub mod variant;

@@ -364,6 +364,7 @@ fn wild_scene() -> impl Strategy<Value = Scene> {
                     spot,
                 },
                 fragments,
+                ..Default::default()
             },
         )
 }

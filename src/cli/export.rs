@@ -10,7 +10,7 @@ use crate::export::{self, Exported, GlslVersion, Target};
 use crate::specialise::{SceneFeatures, Stage};
 use crate::variant::Variant;
 
-fn parse_variant(name: &str) -> Result<Variant, String> {
+pub(super) fn parse_variant(name: &str) -> Result<Variant, String> {
     Variant::from_name(name)
         .ok_or_else(|| format!("unknown variant, expected one of {}", Variant::names()))
 }

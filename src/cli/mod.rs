@@ -5,6 +5,7 @@ mod bench;
 mod conform;
 mod eval;
 mod export;
+mod render;
 mod stress;
 
 use std::fmt;
@@ -56,6 +57,9 @@ enum Command {
     Conform(conform::ConformArgs),
     /// Benchmarks: `phongkit bench specialisation`, `phongkit bench variants`.
     Bench(bench::BenchArgs),
+    /// Ray-cast a scene's spheres and planes on the GPU (or the CPU reference) into a PNG,
+    /// optionally with the CPU-vs-GPU difference map.
+    Render(render::RenderArgs),
     /// Numerical stability of every variant: scales 10^-30..10^30, grazing angles,
     /// shininess 1e-3..1e4, R near V, lights 1e-30 away.
     Stress(stress::StressArgs),
@@ -93,6 +97,7 @@ where
         Command::Export(args) => export::run(&args),
         Command::Conform(args) => conform::run(&args),
         Command::Bench(args) => bench::run(&args),
+        Command::Render(args) => render::run(&args),
         Command::Stress(args) => stress::run(&args),
     }
 }

@@ -641,6 +641,7 @@ mod tests {
             let scene = crate::scene::Scene {
                 lights: a.lights.clone(),
                 fragments: vec![a.fragment],
+                ..Default::default()
             };
             scene.validate().unwrap();
         }
@@ -716,6 +717,7 @@ mod tests {
             let scene = crate::scene::Scene {
                 lights: c.case.lights.clone(),
                 fragments: vec![c.case.fragment],
+                ..Default::default()
             };
             scene
                 .validate()

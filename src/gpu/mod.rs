@@ -6,6 +6,7 @@
 
 mod device;
 mod kernel;
+pub mod render;
 mod runner;
 mod scene;
 

@@ -260,7 +260,7 @@ impl Runner {
 }
 
 /// Maps the first `bytes` of `buffer` and copies them out as `T`s.
-pub(super) fn read_pod<T: bytemuck::Pod>(
+pub(crate) fn read_pod<T: bytemuck::Pod>(
     gpu: &Gpu,
     buffer: &wgpu::Buffer,
     bytes: u64,

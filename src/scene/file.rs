@@ -9,8 +9,17 @@
 //!   "point_lights": [ { "position": [..], "color": [..], "specular": [..], "attenuation": [1,0,0] } ],
 //!   "spot_lights": [ { "position": [..], "direction": [..], "color": [..], "specular": [..],
 //!                      "attenuation": [..], "inner_cutoff_deg": 12.5, "outer_cutoff_deg": 17.5 } ],
-//!   "fragments": [ { "position": [..], "normal": [..], "material": { ..partial override.. } } ] }
+//!   "fragments": [ { "position": [..], "normal": [..], "material": { ..partial override.. } } ],
+//!   "objects": [ { "sphere": { "center": [..], "radius": 1 }, "material": { ..override.. } },
+//!                { "plane": { "point": [..], "normal": [..] }, "material": { .. } } ],
+//!   "background": [r,g,b] }
 //! ```
+//!
+//! For `phongkit render` the camera may instead be an object:
+//! `{ "position": [..], "look_at": [..], "up": [0,1,0], "fov_deg": 45 }` (`look_at` defaults
+//! to the origin, `up` to +y, `fov_deg` to 45, the vertical field of view). `objects` are
+//! what the renderer ray-casts; each has exactly one of `sphere` or `plane`. `background`
+//! (default black) is the colour of pixels that hit nothing.
 //!
 //! A fragment's `material` overrides the scene's field by field. `diffuse` must come from
 //! one of them; `ambient` defaults to the resulting diffuse, `specular` to 0, `shininess`
@@ -22,7 +31,10 @@ use glam::Vec3;
 use serde::Deserialize;
 
 use super::validate::{self as check, SceneError};
-use super::{DirectionalLight, Fragment, Lights, Material, PointLight, Scene, SpotLight};
+use super::{
+    DirectionalLight, Fragment, Lights, Material, Object, PointLight, Scene, Shape, SpotLight,
+    View,
+};
 
 /// The syntax of a scene file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -94,9 +106,49 @@ struct FragmentFile {
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
+struct SphereFile {
+    center: V3,
+    radius: f32,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PlaneFile {
+    point: V3,
+    normal: V3,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ObjectFile {
+    sphere: Option<SphereFile>,
+    plane: Option<PlaneFile>,
+    #[serde(default)]
+    material: MaterialFile,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ViewFile {
+    position: V3,
+    look_at: Option<V3>,
+    up: Option<V3>,
+    fov_deg: Option<f32>,
+}
+
+/// `camera`: a position, or a position with an orientation.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum CameraFile {
+    Position(V3),
+    View(ViewFile),
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
 struct SceneFile {
     ambient_light: Option<V3>,
-    camera: Option<V3>,
+    camera: Option<CameraFile>,
     #[serde(default)]
     material: MaterialFile,
     #[serde(default)]
@@ -107,6 +159,9 @@ struct SceneFile {
     spot_lights: Vec<SpotFile>,
     #[serde(default)]
     fragments: Vec<FragmentFile>,
+    #[serde(default)]
+    objects: Vec<ObjectFile>,
+    background: Option<V3>,
 }
 
 /// Reads a scene file (`-` is JSON on standard input), parses and validates it.
@@ -272,15 +327,57 @@ fn resolve(file: SceneFile) -> Result<Scene, SceneError> {
             )?,
         });
     }
+    let mut objects = Vec::with_capacity(file.objects.len());
+    for (i, o) in file.objects.iter().enumerate() {
+        let path = format!("objects[{i}]");
+        let shape = match (&o.sphere, &o.plane) {
+            (Some(s), None) => Shape::Sphere {
+                center: v3(s.center),
+                radius: s.radius,
+            },
+            (None, Some(p)) => Shape::Plane {
+                point: v3(p.point),
+                normal: v3(p.normal),
+            },
+            _ => {
+                return Err(SceneError::Invalid {
+                    path,
+                    problem: "give exactly one of `sphere` or `plane`".into(),
+                });
+            }
+        };
+        objects.push(Object {
+            shape,
+            material: merge(&file.material, &o.material, &format!("{path}.material"))?,
+        });
+    }
+    let default_view = View::default();
+    let (camera, view) = match file.camera {
+        None => (Vec3::ZERO, default_view),
+        Some(CameraFile::Position(p)) => (v3(p), default_view),
+        Some(CameraFile::View(v)) => (
+            v3(v.position),
+            View {
+                look_at: v.look_at.map_or(default_view.look_at, v3),
+                up: v.up.map_or(default_view.up, v3),
+                fov_deg: v.fov_deg.unwrap_or(default_view.fov_deg),
+            },
+        ),
+    };
+    let background = v3(file.background.unwrap_or([0.0; 3]));
+    check::color("background", background)?;
     let scene = Scene {
         lights: Lights {
             ambient_light: v3(file.ambient_light.unwrap_or([0.0; 3])),
-            camera: v3(file.camera.unwrap_or([0.0; 3])),
+            camera,
             directional,
             point,
             spot,
         },
         fragments,
+        objects,
+        view,
+        background,
     };
     scene.validate()?;
     Ok(scene)

@@ -155,18 +155,84 @@ impl Lights {
     }
 }
 
-/// A scene: the lights and the fragments to shade with them.
+/// Where the camera looks, for rendering ([`crate::render`]); its position is
+/// [`Lights::camera`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct View {
+    /// The point at the centre of the image; must differ from the camera position.
+    pub look_at: Vec3,
+    /// Which way is up in the image; must not be parallel to the view direction.
+    pub up: Vec3,
+    /// The vertical field of view in degrees, in (0, 180).
+    pub fov_deg: f32,
+}
+
+impl Default for View {
+    /// Looking at the origin with +y up and a 45 degree field of view.
+    fn default() -> Self {
+        Self {
+            look_at: Vec3::ZERO,
+            up: Vec3::Y,
+            fov_deg: 45.0,
+        }
+    }
+}
+
+/// A surface the renderer ray-casts analytically.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Shape {
+    /// A sphere; `radius > 0`.
+    Sphere {
+        /// Its centre.
+        center: Vec3,
+        /// Its radius.
+        radius: f32,
+    },
+    /// An infinite plane through `point`, lit on the side its (non-zero) `normal` faces.
+    Plane {
+        /// A point on the plane.
+        point: Vec3,
+        /// Its normal.
+        normal: Vec3,
+    },
+}
+
+/// A shape with its material, as rendered by `phongkit render`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Object {
+    /// The geometry.
+    pub shape: Shape,
+    /// The material, with the object's overrides of the scene material applied.
+    pub material: Material,
+}
+
+/// A scene: the lights and the fragments to shade with them, and, for rendering, the
+/// objects and where the camera looks.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Scene {
     /// Ambient light, camera and lights.
     pub lights: Lights,
     /// The fragments, shaded in order.
     pub fragments: Vec<Fragment>,
+    /// The objects `phongkit render` ray-casts (fragments are ignored there).
+    pub objects: Vec<Object>,
+    /// The camera's orientation for rendering.
+    pub view: View,
+    /// The colour of pixels that hit no object (each channel in [0, 1] shows as is).
+    pub background: Vec3,
 }
 
 impl Scene {
     /// Checks every value against the model's domain; the error names the field path.
     pub fn validate(&self) -> Result<(), SceneError> {
         validate::scene(self)
+    }
+
+    /// Checks, beyond [`Scene::validate`], what rendering needs: at least one object, a
+    /// `look_at` away from the camera, an `up` not parallel to the view and a field of
+    /// view in (0, 180) degrees.
+    pub fn validate_for_render(&self) -> Result<(), SceneError> {
+        validate::scene(self)?;
+        validate::renderable(self)
     }
 }

@@ -4,7 +4,7 @@ use std::fmt;
 
 use glam::Vec3;
 
-use super::{DirectionalLight, Material, PointLight, Scene, SpotLight};
+use super::{DirectionalLight, Material, Object, PointLight, Scene, Shape, SpotLight, View};
 
 /// The largest magnitudes a scene may hold. Inside them no intermediate of
 /// `wgsl/phong.wgsl` overflows into a NaN (positions and normals stay below the square
@@ -207,6 +207,80 @@ pub(crate) fn scene(s: &Scene) -> Result<(), SceneError> {
         coordinate(&format!("fragments[{i}].position"), f.position)?;
         coordinate(&format!("fragments[{i}].normal"), f.normal)?;
         material(&format!("fragments[{i}].material"), &f.material)?;
+    }
+    for (i, o) in s.objects.iter().enumerate() {
+        object(&format!("objects[{i}]"), o)?;
+    }
+    Ok(())
+}
+
+/// What rendering needs beyond [`scene`]: objects and a usable camera orientation.
+pub(crate) fn renderable(s: &Scene) -> Result<(), SceneError> {
+    if s.objects.is_empty() {
+        return Err(invalid(
+            "objects",
+            "rendering needs at least one sphere or plane".into(),
+        ));
+    }
+    view(s.lights.camera, &s.view)
+}
+
+/// A renderable object: finite geometry of positive size.
+fn object(path: &str, o: &Object) -> Result<(), SceneError> {
+    match o.shape {
+        Shape::Sphere { center, radius } => {
+            coordinate(&format!("{path}.center"), center)?;
+            if !(radius.is_finite() && radius > 0.0 && radius <= limits::MAX_COORDINATE) {
+                return Err(invalid(
+                    &format!("{path}.radius"),
+                    format!(
+                        "must be > 0 and at most {:e}, got {radius}",
+                        limits::MAX_COORDINATE
+                    ),
+                ));
+            }
+        }
+        Shape::Plane { point, normal } => {
+            coordinate(&format!("{path}.point"), point)?;
+            coordinate(&format!("{path}.normal"), normal)?;
+            if normal.length() < MIN_DIRECTION {
+                return Err(invalid(
+                    &format!("{path}.normal"),
+                    "must not be zero".into(),
+                ));
+            }
+        }
+    }
+    material(&format!("{path}.material"), &o.material)
+}
+
+/// The shortest direction a view or a plane may have: below it normalising loses the
+/// direction (the library's guard in `phong_safe_normalize` is 1.08e-19).
+const MIN_DIRECTION: f32 = 1e-6;
+
+/// The camera orientation: a defined view direction, an up vector not parallel to it
+/// and a field of view in (0, 180) degrees.
+fn view(camera: Vec3, v: &View) -> Result<(), SceneError> {
+    coordinate("camera.look_at", v.look_at)?;
+    coordinate("camera.up", v.up)?;
+    let forward = v.look_at - camera;
+    if forward.length() < MIN_DIRECTION {
+        return Err(invalid(
+            "camera.look_at",
+            "must differ from camera.position".into(),
+        ));
+    }
+    if v.up == Vec3::ZERO || forward.normalize().cross(v.up.normalize()).length() < MIN_DIRECTION {
+        return Err(invalid(
+            "camera.up",
+            "must be non-zero and not parallel to look_at - position".into(),
+        ));
+    }
+    if !(v.fov_deg.is_finite() && v.fov_deg > 0.0 && v.fov_deg < 180.0) {
+        return Err(invalid(
+            "camera.fov_deg",
+            format!("must lie in (0, 180), got {}", v.fov_deg),
+        ));
     }
     Ok(())
 }

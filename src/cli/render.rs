@@ -1,0 +1,106 @@
+//! `phongkit render`: ray-cast a scene's objects on the GPU or the CPU reference, write a
+//! PNG, and optionally the CPU-vs-GPU difference map.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use clap::{Args, ValueEnum};
+
+use super::CliError;
+use super::export::parse_variant;
+use crate::render::{self, Camera, Image, RenderError, raycast};
+use crate::variant::Variant;
+
+/// Who renders the image written to `--out`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum RenderBackend {
+    /// wgpu's render pipeline on lavapipe (`wgsl/render.wgsl`).
+    Gpu,
+    /// The CPU mirror of the render shader and the f32 reference.
+    Reference,
+}
+
+/// Arguments of `phongkit render`.
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    /// Scene file with `objects` and a camera (see README, "Rendering").
+    #[arg(long)]
+    scene: String,
+    /// The PNG to write.
+    #[arg(long)]
+    out: PathBuf,
+    /// Image size, WIDTHxHEIGHT.
+    #[arg(long, default_value = "640x480")]
+    size: String,
+    /// Who renders `--out`.
+    #[arg(long, value_enum, default_value_t = RenderBackend::Gpu)]
+    backend: RenderBackend,
+    /// Also render on the other side and write the heat map of |gpu - reference| here.
+    #[arg(long)]
+    diff: Option<PathBuf>,
+    /// The library variant the shader and the reference use.
+    #[arg(long, value_parser = parse_variant, default_value = "precise")]
+    variant: Variant,
+}
+
+fn error(e: RenderError) -> CliError {
+    match e {
+        RenderError::Scene(_) | RenderError::Size(_) => CliError::Input(e.to_string()),
+        RenderError::Gpu(_) | RenderError::Write(_) => CliError::Internal(e.to_string()),
+    }
+}
+
+/// Writes a PNG; a path that cannot be written is bad input.
+fn write(image: &Image, path: &std::path::Path) -> Result<(), CliError> {
+    image.write_png(path).map_err(|e| match e {
+        RenderError::Write(m) if m.starts_with("writing") => CliError::Input(m),
+        e => error(e),
+    })
+}
+
+/// Runs `phongkit render`.
+pub fn run(args: &RenderArgs) -> Result<(), CliError> {
+    let (width, height) = render::parse_size(&args.size).map_err(error)?;
+    let scene =
+        crate::scene::file::read(&args.scene).map_err(|e| CliError::Input(e.to_string()))?;
+    let camera = Camera::new(&scene, width, height).map_err(error)?;
+    let gpu = |scene| {
+        crate::gpu::render::render(scene, &camera, args.variant)
+            .map_err(|e| CliError::Internal(e.to_string()))
+    };
+    let start = Instant::now();
+    let image = match args.backend {
+        RenderBackend::Gpu => gpu(&scene)?,
+        RenderBackend::Reference => raycast::render(&scene, &camera, args.variant),
+    };
+    let elapsed = start.elapsed();
+    write(&image, &args.out)?;
+    println!(
+        "{} {width}x{height} ({}, {} variant) in {:.1} ms -> {}",
+        match args.backend {
+            RenderBackend::Gpu => "rendered on the GPU",
+            RenderBackend::Reference => "rendered by the CPU reference",
+        },
+        args.size,
+        args.variant.name(),
+        elapsed.as_secs_f64() * 1e3,
+        args.out.display()
+    );
+    if let Some(path) = &args.diff {
+        let other = match args.backend {
+            RenderBackend::Gpu => raycast::render(&scene, &camera, args.variant),
+            RenderBackend::Reference => gpu(&scene)?,
+        };
+        let d = image.diff(&other);
+        write(&d.heat_map, path)?;
+        println!(
+            "gpu vs reference: max {} 8-bit steps, mean {:.5}, {} of {} pixels differ -> {}",
+            d.max_steps,
+            d.mean_steps,
+            d.differing_pixels,
+            image.pixels.len(),
+            path.display()
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,226 @@
+//! The render pipeline of `phongkit render`: a full-screen triangle whose fragment shader
+//! (`wgsl/render.wgsl` on a variant's library) ray-casts and shades every pixel into an
+//! `Rgba32Float` target, read back as linear colours.
+
+use std::borrow::Cow;
+
+use wgpu::util::DeviceExt;
+
+use super::runner::read_pod;
+use super::{Gpu, GpuError};
+use crate::layout::{GpuDirectionalLight, GpuPointLight, GpuRenderObject, GpuSpotLight};
+use crate::render::{Camera, Image};
+use crate::scene::Scene;
+use crate::variant::Variant;
+
+/// The renderer's WGSL (appended to a variant's library).
+pub const RENDER_WGSL: &str = include_str!("../../wgsl/render.wgsl");
+
+const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+/// Bytes per pixel of [`FORMAT`].
+const PIXEL_BYTES: u32 = 16;
+
+/// The full WGSL of the render shader for a variant.
+pub fn render_wgsl(variant: Variant) -> String {
+    format!("{}\n{RENDER_WGSL}", variant.wgsl())
+}
+
+/// `items` as the bytes of a storage buffer, which may not be empty: an unused zero
+/// element stands in for none (the shader reads only `count` of them).
+fn storage_bytes<T: bytemuck::Pod + Default>(items: Vec<T>) -> Vec<u8> {
+    let items = if items.is_empty() {
+        vec![T::default()]
+    } else {
+        items
+    };
+    bytemuck::cast_slice(&items).to_vec()
+}
+
+/// Renders `scene` as seen by `camera` with `variant`'s library on the shared device.
+pub fn render(scene: &Scene, camera: &Camera, variant: Variant) -> Result<Image, GpuError> {
+    let gpu = Gpu::shared()?;
+    let device = &gpu.device;
+    let max_side = gpu.limits.max_texture_dimension_2d;
+    if camera.width > max_side || camera.height > max_side {
+        return Err(GpuError::Limit(format!(
+            "{}x{} exceeds max_texture_dimension_2d = {max_side}",
+            camera.width, camera.height
+        )));
+    }
+    let l = &scene.lights;
+    let buffers = [
+        (
+            "objects",
+            storage_bytes(scene.objects.iter().map(GpuRenderObject::from).collect()),
+        ),
+        (
+            "directional_lights",
+            storage_bytes(l.directional.iter().map(GpuDirectionalLight::from).collect()),
+        ),
+        (
+            "point_lights",
+            storage_bytes(l.point.iter().map(GpuPointLight::from).collect()),
+        ),
+        (
+            "spot_lights",
+            storage_bytes(l.spot.iter().map(GpuSpotLight::from).collect()),
+        ),
+    ];
+    let max_binding = u64::from(gpu.limits.max_storage_buffer_binding_size);
+    for (name, bytes) in &buffers {
+        if bytes.len() as u64 > max_binding {
+            return Err(GpuError::Limit(format!(
+                "{name} need {} bytes, more than max_storage_buffer_binding_size = {max_binding}",
+                bytes.len()
+            )));
+        }
+    }
+
+    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("render"),
+        source: wgpu::ShaderSource::Wgsl(Cow::Owned(render_wgsl(variant))),
+    });
+    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("render"),
+        layout: None,
+        vertex: wgpu::VertexState {
+            module: &module,
+            entry_point: Some("render_vertex_main"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: None,
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: &module,
+            entry_point: Some("render_fragment_main"),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: FORMAT,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    });
+    if let Some(e) = pollster::block_on(scope.pop()) {
+        return Err(GpuError::Shader {
+            backend: "render",
+            message: e.to_string(),
+        });
+    }
+
+    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let params = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("render params"),
+        contents: bytemuck::bytes_of(&camera.params(scene)),
+        usage: wgpu::BufferUsages::UNIFORM,
+    });
+    let storage: Vec<wgpu::Buffer> = buffers
+        .iter()
+        .map(|(name, bytes)| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(name),
+                contents: bytes,
+                usage: wgpu::BufferUsages::STORAGE,
+            })
+        })
+        .collect();
+    let mut entries = vec![wgpu::BindGroupEntry {
+        binding: 0,
+        resource: params.as_entire_binding(),
+    }];
+    entries.extend(storage.iter().zip(1..).map(|(b, binding)| wgpu::BindGroupEntry {
+        binding,
+        resource: b.as_entire_binding(),
+    }));
+    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("render"),
+        layout: &pipeline.get_bind_group_layout(0),
+        entries: &entries,
+    });
+    let size = wgpu::Extent3d {
+        width: camera.width,
+        height: camera.height,
+        depth_or_array_layers: 1,
+    };
+    let target = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("render target"),
+        size,
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: FORMAT,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    let row_bytes = camera.width * PIXEL_BYTES;
+    let padded_row = row_bytes.next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+    let readback_bytes = u64::from(padded_row) * u64::from(camera.height);
+    let readback = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("render readback"),
+        size: readback_bytes,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let view = target.create_view(&wgpu::TextureViewDescriptor::default());
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+        label: Some("render"),
+    });
+    {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("render"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &bind_group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+    encoder.copy_texture_to_buffer(
+        target.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer: &readback,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded_row),
+                rows_per_image: None,
+            },
+        },
+        size,
+    );
+    gpu.queue.submit([encoder.finish()]);
+    if let Some(e) = pollster::block_on(scope.pop()) {
+        return Err(GpuError::Run(e.to_string()));
+    }
+    let floats: Vec<f32> = read_pod(gpu, &readback, readback_bytes)?;
+    gpu.take_uncaptured()?;
+    let row_floats = (padded_row / 4) as usize;
+    let pixels = floats
+        .chunks_exact(row_floats)
+        .flat_map(|row| {
+            row[..(camera.width * 4) as usize]
+                .chunks_exact(4)
+                .map(|p| glam::Vec3::new(p[0], p[1], p[2]))
+        })
+        .collect();
+    Ok(Image {
+        width: camera.width,
+        height: camera.height,
+        pixels,
+    })
+}

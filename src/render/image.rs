@@ -1,0 +1,176 @@
+//! Images: linear colours in [0, 1], their 8-bit quantisation, PNG output (atomic) and the
+//! CPU-vs-GPU difference map.
+
+use std::path::Path;
+
+use glam::Vec3;
+
+use super::RenderError;
+
+/// A rendered image: one linear colour per pixel, row by row from the top.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Image {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// `width * height` colours, each channel in [0, 1].
+    pub pixels: Vec<Vec3>,
+}
+
+/// The 8-bit value of a channel: round(255 c) of c clamped to [0, 1] (the Vulkan
+/// float-to-unorm rule).
+pub fn to_8bit(c: f32) -> u8 {
+    (c.clamp(0.0, 1.0) * 255.0).round() as u8
+}
+
+impl Image {
+    /// The image as RGBA8 bytes (alpha 255), the PNG's pixels.
+    pub fn to_rgba8(&self) -> Vec<u8> {
+        self.pixels
+            .iter()
+            .flat_map(|c| [to_8bit(c.x), to_8bit(c.y), to_8bit(c.z), 255])
+            .collect()
+    }
+
+    /// The image as PNG bytes (8-bit RGBA).
+    pub fn png(&self) -> Result<Vec<u8>, RenderError> {
+        encode_png(self.width, self.height, &self.to_rgba8())
+    }
+
+    /// Writes the image as a PNG, atomically (the old file or the new one, never a torn
+    /// one).
+    pub fn write_png(&self, path: &Path) -> Result<(), RenderError> {
+        let bytes = self.png()?;
+        crate::atomic::write(path, &bytes)
+            .map_err(|e| RenderError::Write(format!("writing {}: {e}", path.display())))
+    }
+
+    /// Compares two images of the same size in 8-bit steps (the largest channel
+    /// difference of each pixel), and draws the difference as a heat map.
+    /// Precondition: both have the same size.
+    pub fn diff(&self, other: &Image) -> Diff {
+        let steps: Vec<u8> = self
+            .to_rgba8()
+            .chunks_exact(4)
+            .zip(other.to_rgba8().chunks_exact(4))
+            .map(|(a, b)| (0..3).map(|i| a[i].abs_diff(b[i])).max().unwrap_or(0))
+            .collect();
+        let max_steps = steps.iter().copied().max().unwrap_or(0);
+        let sum: u64 = steps.iter().map(|&s| u64::from(s)).sum();
+        let mean_steps = sum as f64 / steps.len().max(1) as f64;
+        let differing_pixels = steps.iter().filter(|&&s| s > 0).count();
+        let heat_map = Image {
+            width: self.width,
+            height: self.height,
+            pixels: steps.iter().map(|&s| heat(s)).collect(),
+        };
+        Diff {
+            max_steps,
+            mean_steps,
+            differing_pixels,
+            heat_map,
+        }
+    }
+}
+
+/// Encodes RGBA8 pixels as a PNG.
+pub fn encode_png(width: u32, height: u32, rgba: &[u8]) -> Result<Vec<u8>, RenderError> {
+    let mut bytes = Vec::new();
+    let mut encoder = png::Encoder::new(&mut bytes, width, height);
+    encoder.set_color(png::ColorType::Rgba);
+    encoder.set_depth(png::BitDepth::Eight);
+    let err = |e: png::EncodingError| RenderError::Write(format!("encoding the PNG: {e}"));
+    let mut writer = encoder.write_header().map_err(err)?;
+    writer.write_image_data(rgba).map_err(err)?;
+    writer.finish().map_err(err)?;
+    Ok(bytes)
+}
+
+/// Decodes an 8-bit RGBA PNG (as [`Image::png`] writes) into its size and pixels.
+pub fn decode_png(bytes: &[u8]) -> Result<(u32, u32, Vec<u8>), RenderError> {
+    let err = |e: png::DecodingError| RenderError::Write(format!("decoding the PNG: {e}"));
+    let mut reader = png::Decoder::new(std::io::Cursor::new(bytes))
+        .read_info()
+        .map_err(err)?;
+    let size = reader
+        .output_buffer_size()
+        .ok_or_else(|| RenderError::Write("decoding the PNG: image too large".into()))?;
+    let mut rgba = vec![0; size];
+    let info = reader.next_frame(&mut rgba).map_err(err)?;
+    if info.color_type != png::ColorType::Rgba || info.bit_depth != png::BitDepth::Eight {
+        return Err(RenderError::Write(format!(
+            "decoding the PNG: expected 8-bit RGBA, got {:?} {:?}",
+            info.color_type, info.bit_depth
+        )));
+    }
+    rgba.truncate(info.buffer_size());
+    Ok((info.width, info.height, rgba))
+}
+
+/// How two images differ, in 8-bit steps.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Diff {
+    /// The largest difference of any channel of any pixel.
+    pub max_steps: u8,
+    /// The mean over pixels of each pixel's largest channel difference.
+    pub mean_steps: f64,
+    /// How many pixels differ at all.
+    pub differing_pixels: usize,
+    /// Black where the images agree; dark red for 1 step, through red and yellow, to white
+    /// for 255 (a log2 scale).
+    pub heat_map: Image,
+}
+
+/// The heat-map colour of a difference of `steps` 8-bit steps.
+fn heat(steps: u8) -> Vec3 {
+    let t = (f32::from(steps) + 1.0).log2() / 8.0;
+    // black -> red -> yellow -> white, a third of the scale each.
+    Vec3::new(
+        (3.0 * t).min(1.0),
+        (3.0 * t - 1.0).clamp(0.0, 1.0),
+        (3.0 * t - 2.0).clamp(0.0, 1.0),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn image(pixels: Vec<Vec3>) -> Image {
+        Image {
+            width: pixels.len() as u32,
+            height: 1,
+            pixels,
+        }
+    }
+
+    #[test]
+    fn quantisation_rounds_and_clamps() {
+        assert_eq!(to_8bit(-1.0), 0);
+        assert_eq!(to_8bit(0.5), 128);
+        assert_eq!(to_8bit(2.0), 255);
+        assert_eq!(to_8bit(1.0 / 255.0 * 0.49), 0);
+    }
+
+    #[test]
+    fn diff_counts_steps_and_the_heat_map_is_black_where_equal() {
+        let a = image(vec![Vec3::ZERO, Vec3::splat(0.5), Vec3::ONE]);
+        let b = image(vec![Vec3::ZERO, Vec3::new(0.5, 0.5 + 2.0 / 255.0, 0.5), Vec3::ZERO]);
+        let d = a.diff(&b);
+        assert_eq!(d.max_steps, 255);
+        assert_eq!(d.differing_pixels, 2);
+        assert!((d.mean_steps - 257.0 / 3.0).abs() < 1e-9);
+        assert_eq!(d.heat_map.pixels[0], Vec3::ZERO);
+        assert_eq!(d.heat_map.pixels[2], Vec3::ONE);
+        assert!(d.heat_map.pixels[1].x > 0.0 && d.heat_map.pixels[1].z == 0.0);
+    }
+
+    #[test]
+    fn png_round_trips() {
+        let a = image(vec![Vec3::new(1.0, 0.0, 0.5), Vec3::splat(0.25)]);
+        let (w, h, rgba) = decode_png(&a.png().unwrap()).unwrap();
+        assert_eq!((w, h), (2, 1));
+        assert_eq!(rgba, a.to_rgba8());
+    }
+}
