@@ -3,12 +3,18 @@
 use std::mem::{offset_of, size_of};
 
 use phongkit::layout::{
-    GpuCase, GpuDirectionalLight, GpuMaterial, GpuPointLight, GpuResult, GpuSpotLight,
+    GpuCase, GpuDirectionalLight, GpuMaterial, GpuPointLight, GpuRenderObject, GpuRenderParams,
+    GpuResult, GpuSpotLight,
 };
 
 /// (member name, offset) for each member of the named WGSL struct, and its size.
 fn naga_layout(struct_name: &str) -> (Vec<(String, u32)>, u32) {
-    let source = format!("{}{}", phongkit::WGSL, phongkit::gpu::CONFORMANCE_WGSL);
+    let kernel = if struct_name.starts_with("Render") {
+        phongkit::gpu::render::RENDER_WGSL
+    } else {
+        phongkit::gpu::CONFORMANCE_WGSL
+    };
+    let source = format!("{}{}", phongkit::WGSL, kernel);
     let module = naga::front::wgsl::parse_str(&source).unwrap();
     let mut layouter = naga::proc::Layouter::default();
     layouter.update(module.to_ctx()).unwrap();
@@ -168,4 +174,31 @@ fn scene_shader_layouts() {
     ];
     assert_eq!(rust, members);
     assert_eq!(size_of::<GpuFragment>() as u32, size);
+}
+
+#[test]
+fn render_layouts() {
+    assert_layout!(
+        "RenderParams",
+        GpuRenderParams,
+        [
+            eye,
+            object_count,
+            forward,
+            width,
+            right,
+            height,
+            up,
+            directional_count,
+            ambient_light,
+            point_count,
+            background,
+            spot_count
+        ]
+    );
+    assert_layout!(
+        "RenderObject",
+        GpuRenderObject,
+        [material, a, kind, b, radius]
+    );
 }
