@@ -24,9 +24,9 @@ run: setup
 	$(PHONGKIT) conform --cases 1000000
 
 test: setup
-	$(CARGO) fmt --check
-	$(CARGO) clippy --all-targets --quiet -- -D warnings
-	$(CARGO) test
+	$(CARGO) fmt --all --check
+	$(CARGO) clippy --workspace --all-targets --quiet -- -D warnings
+	$(CARGO) test --workspace
 
 bench: setup
 	$(CARGO) build --release --quiet

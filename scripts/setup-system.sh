@@ -3,9 +3,11 @@
 #   mesa-vulkan-drivers  lavapipe, Mesa's CPU Vulkan driver (GPU conformance)
 #   glslang-tools        glslangValidator (compiles the exported GLSL)
 #   spirv-tools          spirv-val, spirv-dis (validates SPIR-V)
+#   libegl1 libegl-mesa0 libgl1-mesa-dri  EGL and llvmpipe's OpenGL, for wgpu's GL backend
+#                        (examples/glsl_include.rs)
 # Idempotent: does nothing when all are installed. Without root it prints the apt line.
 set -euo pipefail
-packages=(mesa-vulkan-drivers glslang-tools spirv-tools)
+packages=(mesa-vulkan-drivers glslang-tools spirv-tools libegl1 libegl-mesa0 libgl1-mesa-dri)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")

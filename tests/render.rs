@@ -68,7 +68,10 @@ fn overflowing_colour_is_clamped_to_exactly_one_on_the_gpu() {
             assert!((0.0..=1.0).contains(&got[c]), "pixel {i}: {got}");
         }
     }
-    assert!(overflowing > 500, "the scene overflows: {overflowing} channels");
+    assert!(
+        overflowing > 500,
+        "the scene overflows: {overflowing} channels"
+    );
 }
 
 #[test]
@@ -80,10 +83,10 @@ fn the_exponent_figure_highlights_shrink_as_the_exponent_grows() {
     let mut sizes = [0usize; 9];
     for (i, p) in image.pixels.iter().enumerate() {
         let pixel = Vec2::new((i % 1080) as f32 + 0.5, (i / 1080) as f32 + 0.5);
-        if let Some(f) = raycast::hit(&camera, &scene.objects, pixel) {
-            if p.y > 0.5 {
-                sizes[f.material.shininess.log2() as usize] += 1;
-            }
+        if let Some(f) = raycast::hit(&camera, &scene.objects, pixel)
+            && p.y > 0.5
+        {
+            sizes[f.material.shininess.log2() as usize] += 1;
         }
     }
     assert!(
@@ -146,7 +149,11 @@ fn render_writes_pngs_and_the_difference_map() {
         diff.to_str().unwrap(),
     ]);
     let stdout = String::from_utf8_lossy(&run.stdout);
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
     assert!(stdout.contains("gpu vs reference: max "), "{stdout}");
     for path in [&out, &diff] {
         let (w, h, _) = decode_png(&std::fs::read(path).unwrap()).unwrap();
@@ -186,15 +193,37 @@ fn bad_render_input_exits_2_with_one_line_naming_it() {
     for (args, names) in [
         (vec!["--scene", &no_objects, "--out", out], "objects"),
         (vec!["--scene", &two_shapes, "--out", out], "objects[0]"),
-        (vec!["--scene", &bad_radius, "--out", out], "objects[0].radius"),
+        (
+            vec!["--scene", &bad_radius, "--out", out],
+            "objects[0].radius",
+        ),
         (vec!["--scene", &bad_fov, "--out", out], "camera.fov_deg"),
         (vec!["--scene", &same_place, "--out", out], "camera.look_at"),
-        (vec!["--scene", &good, "--out", out, "--size", "0x10"], "--size"),
-        (vec!["--scene", &good, "--out", out, "--size", "big"], "--size"),
-        (vec!["--scene", &good, "--out", out, "--backend", "gl"], "--backend"),
-        (vec!["--scene", &good, "--out", out, "--variant", "f64"], "--variant"),
         (
-            vec!["--scene", &good, "--out", missing_dir.to_str().unwrap(), "--size", "8x8"],
+            vec!["--scene", &good, "--out", out, "--size", "0x10"],
+            "--size",
+        ),
+        (
+            vec!["--scene", &good, "--out", out, "--size", "big"],
+            "--size",
+        ),
+        (
+            vec!["--scene", &good, "--out", out, "--backend", "gl"],
+            "--backend",
+        ),
+        (
+            vec!["--scene", &good, "--out", out, "--variant", "f64"],
+            "--variant",
+        ),
+        (
+            vec![
+                "--scene",
+                &good,
+                "--out",
+                missing_dir.to_str().unwrap(),
+                "--size",
+                "8x8",
+            ],
             "no/such/dir",
         ),
     ] {
@@ -204,6 +233,9 @@ fn bad_render_input_exits_2_with_one_line_naming_it() {
         let stderr = String::from_utf8_lossy(&run.stderr);
         assert_eq!(run.status.code(), Some(2), "{args:?}: {stderr}");
         assert_eq!(stderr.trim().lines().count(), 1, "{args:?}: {stderr}");
-        assert!(stderr.contains(names), "{args:?} should name {names}: {stderr}");
+        assert!(
+            stderr.contains(names),
+            "{args:?} should name {names}: {stderr}"
+        );
     }
 }

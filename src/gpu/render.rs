@@ -55,7 +55,12 @@ pub fn render(scene: &Scene, camera: &Camera, variant: Variant) -> Result<Image,
         ),
         (
             "directional_lights",
-            storage_bytes(l.directional.iter().map(GpuDirectionalLight::from).collect()),
+            storage_bytes(
+                l.directional
+                    .iter()
+                    .map(GpuDirectionalLight::from)
+                    .collect(),
+            ),
         ),
         (
             "point_lights",
@@ -66,7 +71,7 @@ pub fn render(scene: &Scene, camera: &Camera, variant: Variant) -> Result<Image,
             storage_bytes(l.spot.iter().map(GpuSpotLight::from).collect()),
         ),
     ];
-    let max_binding = u64::from(gpu.limits.max_storage_buffer_binding_size);
+    let max_binding = gpu.limits.max_storage_buffer_binding_size;
     for (name, bytes) in &buffers {
         if bytes.len() as u64 > max_binding {
             return Err(GpuError::Limit(format!(
@@ -133,10 +138,15 @@ pub fn render(scene: &Scene, camera: &Camera, variant: Variant) -> Result<Image,
         binding: 0,
         resource: params.as_entire_binding(),
     }];
-    entries.extend(storage.iter().zip(1..).map(|(b, binding)| wgpu::BindGroupEntry {
-        binding,
-        resource: b.as_entire_binding(),
-    }));
+    entries.extend(
+        storage
+            .iter()
+            .zip(1..)
+            .map(|(b, binding)| wgpu::BindGroupEntry {
+                binding,
+                resource: b.as_entire_binding(),
+            }),
+    );
     let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("render"),
         layout: &pipeline.get_bind_group_layout(0),

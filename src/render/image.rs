@@ -156,7 +156,11 @@ mod tests {
     #[test]
     fn diff_counts_steps_and_the_heat_map_is_black_where_equal() {
         let a = image(vec![Vec3::ZERO, Vec3::splat(0.5), Vec3::ONE]);
-        let b = image(vec![Vec3::ZERO, Vec3::new(0.5, 0.5 + 2.0 / 255.0, 0.5), Vec3::ZERO]);
+        let b = image(vec![
+            Vec3::ZERO,
+            Vec3::new(0.5, 0.5 + 2.0 / 255.0, 0.5),
+            Vec3::ZERO,
+        ]);
         let d = a.diff(&b);
         assert_eq!(d.max_steps, 255);
         assert_eq!(d.differing_pixels, 2);

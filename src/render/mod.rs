@@ -128,7 +128,11 @@ fn check_size(width: u32, height: u32) -> Result<(), RenderError> {
 
 /// Parses `WxH` (e.g. `640x480`).
 pub fn parse_size(text: &str) -> Result<(u32, u32), RenderError> {
-    let bad = || RenderError::Size(format!("expected WIDTHxHEIGHT such as 640x480, got `{text}`"));
+    let bad = || {
+        RenderError::Size(format!(
+            "expected WIDTHxHEIGHT such as 640x480, got `{text}`"
+        ))
+    };
     let (w, h) = text.split_once(['x', 'X']).ok_or_else(bad)?;
     let w: u32 = w.trim().parse().map_err(|_| bad())?;
     let h: u32 = h.trim().parse().map_err(|_| bad())?;

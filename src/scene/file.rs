@@ -32,8 +32,7 @@ use serde::Deserialize;
 
 use super::validate::{self as check, SceneError};
 use super::{
-    DirectionalLight, Fragment, Lights, Material, Object, PointLight, Scene, Shape, SpotLight,
-    View,
+    DirectionalLight, Fragment, Lights, Material, Object, PointLight, Scene, Shape, SpotLight, View,
 };
 
 /// The syntax of a scene file.

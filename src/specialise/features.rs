@@ -111,12 +111,13 @@ impl SceneFeatures {
         }
     }
 
-    /// The features of a scene: specular when any fragment's material is.
+    /// The features of a scene: specular when any fragment's or object's material is.
     pub fn of_scene(scene: &Scene) -> SceneFeatures {
-        let specular = scene
-            .fragments
-            .iter()
-            .any(|f| f.material.specular != glam::Vec3::ZERO);
+        let materials = (scene.fragments.iter().map(|f| &f.material))
+            .chain(scene.objects.iter().map(|o| &o.material));
+        let specular = materials
+            .into_iter()
+            .any(|m| m.specular != glam::Vec3::ZERO);
         SceneFeatures::of_lights(&scene.lights, specular)
     }
 

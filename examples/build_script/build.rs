@@ -1,0 +1,37 @@
+//! Writes `$OUT_DIR/scene.frag.glsl` at build time: the scene shader phongkit specialises
+//! for `scene.json` (one directional and two point lights), as a GLSL 450 fragment shader.
+//! A renderer would ship it, or hand it to its GL/Vulkan shader compiler.
+
+use std::path::PathBuf;
+
+use phongkit::export::{Exported, GlslVersion, Target, scene_shader};
+use phongkit::specialise::{SceneFeatures, Stage};
+
+fn main() {
+    println!("cargo::rerun-if-changed=scene.json");
+    let scene = match phongkit::scene::file::read("scene.json") {
+        Ok(scene) => scene,
+        Err(e) => {
+            // A bad scene fails the build with the field that is wrong.
+            println!("cargo::error=scene.json: {e}");
+            return;
+        }
+    };
+    let features = SceneFeatures::of_scene(&scene);
+    let shader = match scene_shader(
+        &features,
+        Target::Glsl(GlslVersion::Core450),
+        Stage::Fragment,
+    ) {
+        Ok(Exported::Text(text)) => text,
+        Ok(Exported::Spirv(_)) => unreachable!("GLSL is text"),
+        Err(e) => {
+            println!("cargo::error=exporting the scene shader: {e}");
+            return;
+        }
+    };
+    let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
+    if let Err(e) = phongkit::atomic::write(&out.join("scene.frag.glsl"), shader.as_bytes()) {
+        println!("cargo::error=writing scene.frag.glsl: {e}");
+    }
+}

@@ -1,0 +1,153 @@
+//! The examples for dependents are tests too (in the spirit of wgpu's example tests):
+//! `wgsl_include` is compared with a committed reference image, `glsl_include` (wgpu's GL
+//! backend) with the same sphere shaded by the Rust reference.
+
+use glam::Vec3;
+use phongkit::reference::f32 as reference;
+use phongkit::render::image::{decode_png, to_8bit};
+use phongkit::scene::{DirectionalLight, Fragment, Lights, Material, PointLight};
+
+#[allow(dead_code)]
+#[path = "../examples/wgsl_include.rs"]
+mod wgsl_include;
+
+#[allow(dead_code)]
+#[path = "../examples/glsl_include.rs"]
+mod glsl_include;
+
+/// Per-pixel largest channel difference in 8-bit steps of two RGBA8 images.
+fn steps(a: &[u8], b: &[u8]) -> Vec<u8> {
+    assert_eq!(a.len(), b.len());
+    a.chunks_exact(4)
+        .zip(b.chunks_exact(4))
+        .map(|(p, q)| (0..3).map(|i| p[i].abs_diff(q[i])).max().unwrap())
+        .collect()
+}
+
+#[test]
+fn wgsl_include_matches_its_reference_image() {
+    let rgba = wgsl_include::render().unwrap();
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/reference/wgsl_include.png"
+    );
+    let (w, h, reference_image) = decode_png(&std::fs::read(path).unwrap()).unwrap();
+    assert_eq!((w, h), (wgsl_include::SIZE, wgsl_include::SIZE));
+    let d = steps(&rgba, &reference_image);
+    let mean = d.iter().map(|&s| f64::from(s)).sum::<f64>() / d.len() as f64;
+    let far_off = d.iter().filter(|&&s| s > 4).count();
+    // Thresholds: a mean under half a step, and under 0.5% of pixels more than 4 steps
+    // off (rasterisation rules may move an edge pixel). If the change is intended, run
+    // `cargo run --example wgsl_include -- tests/reference/wgsl_include.png`.
+    assert!(
+        mean < 0.5 && far_off * 200 < d.len(),
+        "mean {mean} steps, {far_off} pixels more than 4 steps off"
+    );
+}
+
+#[test]
+fn wgsl_include_centre_is_the_reference_colour_of_the_sphere_front() {
+    let rgba = wgsl_include::render().unwrap();
+    let m = Material {
+        ambient: Vec3::new(0.1, 0.15, 0.4),
+        diffuse: Vec3::new(0.2, 0.35, 0.9),
+        specular: Vec3::splat(0.9),
+        shininess: 48.0,
+    };
+    let lights = Lights {
+        ambient_light: Vec3::splat(0.15),
+        camera: wgsl_include::CAMERA,
+        directional: vec![DirectionalLight {
+            direction: Vec3::new(-1.0, -1.0, -1.5),
+            color: Vec3::splat(0.9),
+            specular: Vec3::ONE,
+        }],
+        point: vec![PointLight {
+            position: Vec3::new(2.0, -1.0, 2.0),
+            color: Vec3::new(1.2, 0.5, 0.1),
+            specular: Vec3::new(1.0, 0.6, 0.2),
+            attenuation: Vec3::new(1.0, 0.2, 0.05),
+        }],
+        spot: vec![],
+    };
+    let front = Fragment {
+        position: Vec3::Z,
+        normal: Vec3::Z,
+        material: m,
+    };
+    let want = reference::shade(&lights, &front);
+    let n = wgsl_include::SIZE as usize;
+    let centre = &rgba[(n / 2 * n + n / 2) * 4..][..3];
+    for c in 0..3 {
+        assert!(
+            centre[c].abs_diff(to_8bit(want[c])) <= 3,
+            "centre {centre:?}, reference {want}"
+        );
+    }
+}
+
+#[test]
+fn glsl_include_on_the_gl_backend_matches_the_reference() {
+    let rgba = glsl_include::render().unwrap();
+    let n = glsl_include::SIZE;
+    let m = Material {
+        ambient: Vec3::new(0.3, 0.1, 0.1),
+        diffuse: Vec3::new(0.8, 0.3, 0.2),
+        specular: Vec3::splat(0.9),
+        shininess: 32.0,
+    };
+    let lights = Lights {
+        ambient_light: Vec3::splat(0.1),
+        camera: Vec3::new(0.0, 0.0, 10.0),
+        directional: vec![DirectionalLight {
+            direction: Vec3::splat(-1.0),
+            color: Vec3::splat(0.8),
+            specular: Vec3::ONE,
+        }],
+        point: vec![PointLight {
+            position: Vec3::new(-2.0, 1.0, 2.0),
+            color: Vec3::new(0.3, 0.5, 1.0),
+            specular: Vec3::splat(0.5),
+            attenuation: Vec3::new(1.0, 0.1, 0.02),
+        }],
+        spot: vec![],
+    };
+    let mut want = Vec::with_capacity(rgba.len());
+    let mut lit = 0;
+    for y in 0..n {
+        for x in 0..n {
+            let px = 2.0 * (x as f32 + 0.5) / n as f32 - 1.0;
+            let py = 1.0 - 2.0 * (y as f32 + 0.5) / n as f32;
+            let rr = glsl_include::RADIUS * glsl_include::RADIUS - (px * px + py * py);
+            let c = if rr < 0.0 {
+                Vec3::ZERO
+            } else {
+                lit += 1;
+                let p = Vec3::new(px, py, rr.sqrt());
+                reference::shade(
+                    &lights,
+                    &Fragment {
+                        position: p,
+                        normal: p,
+                        material: m,
+                    },
+                )
+            };
+            want.extend([to_8bit(c.x), to_8bit(c.y), to_8bit(c.z), 255]);
+        }
+    }
+    assert!(lit > 10_000, "the sphere covers the image: {lit}");
+    let d = steps(&rgba, &want);
+    let off = d.iter().filter(|&&s| s > 1).count();
+    eprintln!(
+        "GL vs reference: max {} steps, {off} of {} pixels more than 1 step off",
+        d.iter().max().unwrap(),
+        d.len()
+    );
+    // GL is not bit-identical to the reference; the edge of the disc may flip.
+    assert!(
+        off * 200 < d.len(),
+        "{off} of {} pixels more than 1 step off the reference",
+        d.len()
+    );
+}
