@@ -14,6 +14,7 @@ pub mod atomic;
 pub mod cli;
 pub mod conformance;
 pub mod export;
+pub mod fuzzing;
 pub mod gpu;
 pub mod layout;
 pub mod reference;

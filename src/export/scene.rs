@@ -4,7 +4,8 @@
 use naga::back::{glsl, hlsl, msl, spv, wgsl};
 
 use super::{ExportError, Exported, GlslVersion, Target, front};
-use crate::specialise::{SceneFeatures, Stage, scene_wgsl};
+use crate::layout::{GpuDirectionalLight, GpuPointLight, GpuSpotLight};
+use crate::specialise::{SceneFeatures, Stage, array_len, scene_wgsl};
 
 fn backend(target: Target) -> impl Fn(String) -> ExportError {
     move |message| ExportError::Backend {
@@ -13,11 +14,40 @@ fn backend(target: Target) -> impl Fn(String) -> ExportError {
     }
 }
 
-/// The compacted, validated module of a scene shader.
+/// The largest uniform binding every WebGPU device offers
+/// (`wgpu::Limits::default().max_uniform_buffer_binding_size`), and so the largest light
+/// array a portable scene shader may declare.
+pub const MAX_UNIFORM_ARRAY_BYTES: u32 = 65536;
+
+/// Fails when a light array of `features` would not fit [`MAX_UNIFORM_ARRAY_BYTES`].
+fn check_array_sizes(features: &SceneFeatures) -> Result<(), ExportError> {
+    for (name, count, bytes) in [
+        ("directional", features.directional, size_of::<GpuDirectionalLight>()),
+        ("point", features.point, size_of::<GpuPointLight>()),
+        ("spot", features.spot, size_of::<GpuSpotLight>()),
+    ] {
+        let bytes = bytes as u64;
+        let n = u64::from(array_len(count));
+        if n * bytes > u64::from(MAX_UNIFORM_ARRAY_BYTES) {
+            return Err(ExportError::Unsupported(format!(
+                "{n} {name} lights need {} bytes of uniform array, more than the \
+                 max_uniform_buffer_binding_size of {MAX_UNIFORM_ARRAY_BYTES} bytes every \
+                 WebGPU device offers (at most {} {name} lights)",
+                n * bytes,
+                u64::from(MAX_UNIFORM_ARRAY_BYTES) / bytes
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The compacted, validated module of a scene shader. Fails with
+/// [`ExportError::Unsupported`] when a light array exceeds [`MAX_UNIFORM_ARRAY_BYTES`].
 pub fn scene_module(
     features: &SceneFeatures,
     stage: Stage,
 ) -> Result<(naga::Module, naga::valid::ModuleInfo), ExportError> {
+    check_array_sizes(features)?;
     let (mut module, _) = front::parse(&scene_wgsl(features, stage))?;
     naga::compact::compact(&mut module, naga::compact::KeepUnused::No);
     let info = naga::valid::Validator::new(

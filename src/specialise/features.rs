@@ -13,9 +13,9 @@ pub enum LightCount {
 }
 
 impl LightCount {
-    /// Whether the shader has any code for this light type.
+    /// Whether the shader has any code for this light type (not for exactly or up to 0).
     pub fn present(self) -> bool {
-        !matches!(self, LightCount::Exactly(0))
+        !matches!(self, LightCount::Exactly(0) | LightCount::UpTo(0))
     }
 }
 
