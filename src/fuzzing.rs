@@ -213,7 +213,8 @@ fn export_request(b: &mut Bytes) -> (SceneFeatures, Target, Stage) {
         spot,
         specular: flags & 1 != 0,
         attenuation: flags & 2 != 0,
-        spot_edge: [SpotEdge::Hard, SpotEdge::Smooth, SpotEdge::Either][usize::from(flags >> 2) % 3],
+        spot_edge: [SpotEdge::Hard, SpotEdge::Smooth, SpotEdge::Either]
+            [usize::from(flags >> 2) % 3],
         clamped: flags & 16 != 0,
         light_range: flags & 32 != 0,
         variant: Variant::ALL[usize::from(b.u8()) % Variant::ALL.len()],
@@ -252,7 +253,11 @@ pub fn export(data: &[u8]) {
             }
         }
         Ok(Exported::Spirv(words)) => {
-            assert_eq!(words.first(), Some(&0x0723_0203), "{features:?}: SPIR-V magic");
+            assert_eq!(
+                words.first(),
+                Some(&0x0723_0203),
+                "{features:?}: SPIR-V magic"
+            );
         }
         Err(ExportError::Source(m)) => {
             panic!("{features:?} {stage:?}: phongkit generated WGSL that does not validate: {m}")
@@ -288,8 +293,7 @@ fn domain_scene(b: &mut Bytes) -> (Lights, Fragment) {
             .map(|_| {
                 let inner = b.within(0.0, 90.0);
                 let outer = inner + b.within(0.0, 90.0);
-                let (cos_inner, cos_outer) =
-                    SpotLight::cutoff_cosines(inner.into(), outer.into());
+                let (cos_inner, cos_outer) = SpotLight::cutoff_cosines(inner.into(), outer.into());
                 SpotLight {
                     position: b.within3(-10.0, 10.0),
                     direction: b.within3(-1.0, 1.0),

@@ -7,7 +7,10 @@ use std::path::Path;
 
 use phongkit::fuzzing;
 
-const TARGETS: [(&str, fn(&[u8])); 4] = [
+/// A fuzz target's body.
+type Target = fn(&[u8]);
+
+const TARGETS: [(&str, Target); 4] = [
     ("scene_file", fuzzing::scene_file),
     ("reference_eval", fuzzing::reference_eval),
     ("export", fuzzing::export),
@@ -16,9 +19,7 @@ const TARGETS: [(&str, fn(&[u8])); 4] = [
 
 /// Every file under `dir/<target>`, sorted.
 fn inputs(dir: &str, target: &str) -> Vec<std::path::PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join(dir)
-        .join(target);
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join(dir).join(target);
     let Ok(entries) = std::fs::read_dir(&dir) else {
         return Vec::new();
     };
@@ -46,7 +47,10 @@ fn replay(dir: &str) -> usize {
 #[test]
 fn committed_regressions_stay_fixed() {
     let n = replay("fuzz/regressions");
-    assert!(n > 0, "fuzz/regressions holds the inputs of every crash found");
+    assert!(
+        n > 0,
+        "fuzz/regressions holds the inputs of every crash found"
+    );
 }
 
 #[test]

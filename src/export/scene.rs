@@ -22,7 +22,11 @@ pub const MAX_UNIFORM_ARRAY_BYTES: u32 = 65536;
 /// Fails when a light array of `features` would not fit [`MAX_UNIFORM_ARRAY_BYTES`].
 fn check_array_sizes(features: &SceneFeatures) -> Result<(), ExportError> {
     for (name, count, bytes) in [
-        ("directional", features.directional, size_of::<GpuDirectionalLight>()),
+        (
+            "directional",
+            features.directional,
+            size_of::<GpuDirectionalLight>(),
+        ),
         ("point", features.point, size_of::<GpuPointLight>()),
         ("spot", features.spot, size_of::<GpuSpotLight>()),
     ] {

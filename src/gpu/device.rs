@@ -94,6 +94,30 @@ impl Gpu {
         )
     }
 
+    /// A buffer holding `contents` (padded to 4 bytes), written through the queue.
+    /// Unlike `wgpu::util::DeviceExt::create_buffer_init`, which panics when the device is
+    /// lost, a lost device here surfaces as an error at the next poll or error scope.
+    pub fn buffer_with(
+        &self,
+        label: &str,
+        contents: &[u8],
+        usage: wgpu::BufferUsages,
+    ) -> wgpu::Buffer {
+        let size = (contents.len() as u64)
+            .next_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT)
+            .max(wgpu::COPY_BUFFER_ALIGNMENT);
+        let buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size,
+            usage: usage | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut padded = contents.to_vec();
+        padded.resize(size as usize, 0);
+        self.queue.write_buffer(&buffer, 0, &padded);
+        buffer
+    }
+
     /// Fails with the first error wgpu reported outside an error scope, if any.
     pub(super) fn take_uncaptured(&self) -> Result<(), GpuError> {
         let mut v = self

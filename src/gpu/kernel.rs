@@ -91,17 +91,24 @@ pub fn spirv_from_wgsl(library: &str) -> Result<Vec<u32>, GpuError> {
 pub fn spirv_from_glsl() -> Result<Vec<u32>, GpuError> {
     static SPIRV: std::sync::OnceLock<Result<Vec<u32>, GpuError>> = std::sync::OnceLock::new();
     SPIRV
-        .get_or_init(|| {
-            let dir =
-                std::env::temp_dir().join(format!("phongkit-glsl-kernel-{}", std::process::id()));
-            let result = compile_glsl_in(&dir);
-            let _ = std::fs::remove_dir_all(&dir);
-            result
-        })
+        .get_or_init(|| spirv_from_glsl_include(PHONG_450))
         .clone()
 }
 
-fn compile_glsl_in(dir: &std::path::Path) -> Result<Vec<u32>, GpuError> {
+/// glslangValidator's SPIR-V of the GLSL kernel `#include`-ing `include` as
+/// `phong-450.glsl` (e.g. an edited copy of the committed include). A broken include is a
+/// [`GpuError::Shader`] naming glslangValidator's first error.
+pub fn spirv_from_glsl_include(include: &str) -> Result<Vec<u32>, GpuError> {
+    static RUN: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(0);
+    let run = RUN.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir =
+        std::env::temp_dir().join(format!("phongkit-glsl-kernel-{}-{run}", std::process::id()));
+    let result = compile_glsl_in(&dir, include);
+    let _ = std::fs::remove_dir_all(&dir);
+    result
+}
+
+fn compile_glsl_in(dir: &std::path::Path, include: &str) -> Result<Vec<u32>, GpuError> {
     let io = |e: std::io::Error| {
         GpuError::Tool(format!(
             "preparing the GLSL kernel in {}: {e}",
@@ -109,7 +116,7 @@ fn compile_glsl_in(dir: &std::path::Path) -> Result<Vec<u32>, GpuError> {
         ))
     };
     std::fs::create_dir_all(dir).map_err(io)?;
-    std::fs::write(dir.join("phong-450.glsl"), PHONG_450).map_err(io)?;
+    std::fs::write(dir.join("phong-450.glsl"), include).map_err(io)?;
     let src = dir.join("conformance.comp");
     std::fs::write(&src, CONFORMANCE_GLSL).map_err(io)?;
     let spv = dir.join("conformance.spv");

@@ -13,8 +13,8 @@ mod scene;
 use std::fmt;
 
 pub use device::Gpu;
-pub use kernel::{Backend, CONFORMANCE_GLSL, CONFORMANCE_WGSL};
-pub use runner::{BackendResults, Batch, Runner};
+pub use kernel::{Backend, CONFORMANCE_GLSL, CONFORMANCE_WGSL, spirv_from_glsl_include};
+pub use runner::{BackendResults, Batch, Runner, check_limits, max_cases};
 pub use scene::{SceneKernel, TimedColors};
 
 /// A GPU step that failed, naming the step.

@@ -4,8 +4,6 @@
 
 use std::borrow::Cow;
 
-use wgpu::util::DeviceExt;
-
 use super::runner::read_pod;
 use super::{Gpu, GpuError};
 use crate::layout::{GpuDirectionalLight, GpuPointLight, GpuRenderObject, GpuSpotLight};
@@ -119,20 +117,14 @@ pub fn render(scene: &Scene, camera: &Camera, variant: Variant) -> Result<Image,
     }
 
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-    let params = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some("render params"),
-        contents: bytemuck::bytes_of(&camera.params(scene)),
-        usage: wgpu::BufferUsages::UNIFORM,
-    });
+    let params = gpu.buffer_with(
+        "render params",
+        bytemuck::bytes_of(&camera.params(scene)),
+        wgpu::BufferUsages::UNIFORM,
+    );
     let storage: Vec<wgpu::Buffer> = buffers
         .iter()
-        .map(|(name, bytes)| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(name),
-                contents: bytes,
-                usage: wgpu::BufferUsages::STORAGE,
-            })
-        })
+        .map(|(name, bytes)| gpu.buffer_with(name, bytes, wgpu::BufferUsages::STORAGE))
         .collect();
     let mut entries = vec![wgpu::BindGroupEntry {
         binding: 0,

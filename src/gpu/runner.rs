@@ -2,8 +2,6 @@
 
 use std::time::{Duration, Instant};
 
-use wgpu::util::DeviceExt;
-
 use super::kernel::{self, Backend, WORKGROUP_SIZE};
 use super::{Gpu, GpuError};
 use crate::layout::{GpuCase, GpuDirectionalLight, GpuPointLight, GpuResult, GpuSpotLight};
@@ -150,40 +148,11 @@ impl Runner {
 
     /// The largest number of cases one batch may hold on this device.
     pub fn max_cases(&self) -> usize {
-        let by_dispatch =
-            self.gpu.limits.max_compute_workgroups_per_dimension as u64 * WORKGROUP_SIZE as u64;
-        let by_binding =
-            self.gpu.limits.max_storage_buffer_binding_size / std::mem::size_of::<GpuCase>() as u64;
-        by_dispatch.min(by_binding) as usize
+        max_cases(&self.gpu.limits)
     }
 
     fn check_limits(&self, batch: &Batch) -> Result<(), GpuError> {
-        if batch.cases.len() > self.max_cases() {
-            return Err(GpuError::Limit(format!(
-                "{} cases in one batch, the device takes at most {}",
-                batch.cases.len(),
-                self.max_cases()
-            )));
-        }
-        let max = self.gpu.limits.max_storage_buffer_binding_size;
-        for (name, bytes) in [
-            (
-                "directional lights",
-                std::mem::size_of_val(batch.directional.as_slice()),
-            ),
-            (
-                "point lights",
-                std::mem::size_of_val(batch.point.as_slice()),
-            ),
-            ("spot lights", std::mem::size_of_val(batch.spot.as_slice())),
-        ] {
-            if bytes as u64 > max {
-                return Err(GpuError::Limit(format!(
-                    "{bytes} bytes of {name} in one batch, max_storage_buffer_binding_size is {max}"
-                )));
-            }
-        }
-        Ok(())
+        check_limits(&self.gpu.limits, batch)
     }
 
     /// Runs `batch` on every backend of this runner, in order.
@@ -198,13 +167,11 @@ impl Runner {
                 .collect());
         }
         let gpu = self.gpu;
-        let params = gpu
-            .device
-            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("params"),
-                contents: bytemuck::cast_slice(&[n as u32, 0, 0, 0]),
-                usage: wgpu::BufferUsages::UNIFORM,
-            });
+        let params = gpu.buffer_with(
+            "params",
+            bytemuck::cast_slice(&[n as u32, 0, 0, 0]),
+            wgpu::BufferUsages::UNIFORM,
+        );
         let [cases, directional, point, spot] = &mut self.inputs;
         let cases = cases
             .upload(gpu, bytemuck::cast_slice(&batch.cases))
@@ -259,6 +226,46 @@ impl Runner {
     }
 }
 
+/// The largest number of cases one batch may hold on a device with `limits`: one
+/// dispatch's workgroups, and the cases one storage binding holds.
+pub fn max_cases(limits: &wgpu::Limits) -> usize {
+    let by_dispatch = limits.max_compute_workgroups_per_dimension as u64 * WORKGROUP_SIZE as u64;
+    let by_binding = limits.max_storage_buffer_binding_size / std::mem::size_of::<GpuCase>() as u64;
+    by_dispatch.min(by_binding) as usize
+}
+
+/// Fails, naming the limit, when `batch` does not fit a device with `limits`. Callers
+/// split their cases into batches of at most [`max_cases`] (as `eval` and `conform` do).
+pub fn check_limits(limits: &wgpu::Limits, batch: &Batch) -> Result<(), GpuError> {
+    if batch.cases.len() > max_cases(limits) {
+        return Err(GpuError::Limit(format!(
+            "{} cases in one batch, the device takes at most {} \
+             (max_compute_workgroups_per_dimension and max_storage_buffer_binding_size)",
+            batch.cases.len(),
+            max_cases(limits)
+        )));
+    }
+    let max = limits.max_storage_buffer_binding_size;
+    for (name, bytes) in [
+        (
+            "directional lights",
+            std::mem::size_of_val(batch.directional.as_slice()),
+        ),
+        (
+            "point lights",
+            std::mem::size_of_val(batch.point.as_slice()),
+        ),
+        ("spot lights", std::mem::size_of_val(batch.spot.as_slice())),
+    ] {
+        if bytes as u64 > max {
+            return Err(GpuError::Limit(format!(
+                "{bytes} bytes of {name} in one batch, max_storage_buffer_binding_size is {max}"
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// Maps the first `bytes` of `buffer` and copies them out as `T`s.
 pub(crate) fn read_pod<T: bytemuck::Pod>(
     gpu: &Gpu,
@@ -284,4 +291,40 @@ pub(crate) fn read_pod<T: bytemuck::Pod>(
     };
     buffer.unmap();
     Ok(values)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::layout::GpuPointLight;
+
+    fn small() -> wgpu::Limits {
+        wgpu::Limits {
+            max_compute_workgroups_per_dimension: 2,
+            max_storage_buffer_binding_size: 1024,
+            ..wgpu::Limits::default()
+        }
+    }
+
+    #[test]
+    fn batches_beyond_the_limits_are_refused_naming_the_limit() {
+        let limits = small();
+        // 1024 bytes hold 8 cases of 128 bytes; 2 workgroups would take 128.
+        assert_eq!(max_cases(&limits), 8);
+        let mut batch = Batch {
+            cases: vec![GpuCase::default(); 8],
+            ..Batch::default()
+        };
+        check_limits(&limits, &batch).unwrap();
+        batch.cases.push(GpuCase::default());
+        let e = check_limits(&limits, &batch).unwrap_err().to_string();
+        assert!(e.contains("9 cases") && e.contains("at most 8"), "{e}");
+        batch.cases.truncate(1);
+        batch.point = vec![GpuPointLight::default(); 17];
+        let e = check_limits(&limits, &batch).unwrap_err().to_string();
+        assert!(
+            e.contains("point lights") && e.contains("max_storage_buffer_binding_size"),
+            "{e}"
+        );
+    }
 }

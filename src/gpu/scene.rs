@@ -4,8 +4,6 @@
 use std::borrow::Cow;
 use std::time::Duration;
 
-use wgpu::util::DeviceExt;
-
 use super::{Gpu, GpuError};
 use crate::export::{self, Exported, Target};
 use crate::layout::{
@@ -93,13 +91,7 @@ impl SceneKernel {
             )));
         }
         let device = &gpu.device;
-        let init = |label, contents: &[u8], usage| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(label),
-                contents,
-                usage,
-            })
-        };
+        let init = |label, contents: &[u8], usage| gpu.buffer_with(label, contents, usage);
         let uniform = wgpu::BufferUsages::UNIFORM;
         let scene = init(
             "scene",
