@@ -49,6 +49,16 @@ fn every_variant_exports_to_every_target() {
     let dir = scratch("variants");
     for v in Variant::ALL {
         for target in Target::ALL {
+            if v == Variant::F16 && matches!(target, Target::Glsl(_)) {
+                // naga's GLSL backend has no f16: a typed refusal, not a backend failure.
+                let e = export::export(v, target).unwrap_err();
+                assert!(
+                    matches!(e, export::ExportError::Unsupported(_)),
+                    "{}: {e:?}",
+                    target.name()
+                );
+                continue;
+            }
             match export::export(v, target).unwrap_or_else(|e| panic!("{} {e}", v.name())) {
                 Exported::Text(text) => {
                     export::check_names(target.name(), &text).unwrap();
@@ -89,6 +99,16 @@ fn every_variant_exports_to_every_target() {
     std::fs::remove_dir_all(dir).unwrap();
 }
 
+/// How far lavapipe's f16 may be from the f16 mirror, which rounds every operation: the
+/// GPU may contract, reorder or evaluate `pow` differently, each a few f16 steps (2^-11
+/// relative), and pow multiplies the relative error of R.V by the exponent.
+fn f16_tolerance(exponent: f32) -> phongkit::conformance::verdict::Tolerance {
+    phongkit::conformance::verdict::Tolerance {
+        atol: 2e-3,
+        rtol: 4.0 * (1.0 + f64::from(exponent)) / 2048.0,
+    }
+}
+
 #[test]
 fn every_variant_on_lavapipe_equals_its_rust_mirror() {
     let cases: Vec<_> = (0..20_000).map(|i| random_case(21, i)).collect();
@@ -103,7 +123,11 @@ fn every_variant_on_lavapipe_equals_its_rust_mirror() {
                 Variant::BlinnPhong => 4.0 * c.fragment.material.shininess,
                 _ => c.fragment.material.shininess,
             };
-            let tol = Rule::DEFAULT.tolerance(exponent);
+            let tol = if v == Variant::F16 {
+                f16_tolerance(exponent)
+            } else {
+                Rule::DEFAULT.tolerance(exponent)
+            };
             for (&got, &want) in r.unclamped.iter().zip(&mirror) {
                 let (got, want) = (f64::from(got), f64::from(want));
                 let err = (got - want).abs();
@@ -115,6 +139,7 @@ fn every_variant_on_lavapipe_equals_its_rust_mirror() {
                 worst = worst.max(err / tol.allowed(want));
             }
         }
+        eprintln!("{}: worst error / tolerance {worst:.3}", v.name());
         assert!(
             worst > 0.0 || v == Variant::PowInt,
             "{}: suspiciously exact",
@@ -279,4 +304,70 @@ fn variant_cli() {
     let out = phongkit(&["stress", "--cases", "0"]);
     assert_eq!(out.status.code(), Some(2));
     std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn f16_saturates_overflowing_terms_and_stays_near_the_oracle() {
+    use phongkit::conformance::cases::Case;
+    use phongkit::scene::{Fragment, Lights, Material, SpotLight};
+    // Colours of 1e6 overflow f16 (max 65504); a spot light's cone factor of 0 must
+    // still give 0, not 0 * inf = NaN, and inside the cone the term saturates.
+    let huge = Vec3::splat(1e6);
+    let spot = |aim: Vec3| SpotLight {
+        position: Vec3::new(0.0, 5.0, 0.0),
+        direction: aim,
+        color: huge,
+        specular: huge,
+        attenuation: Vec3::X,
+        cos_inner: 0.99,
+        cos_outer: 0.98,
+    };
+    let case = |aim| Case {
+        lights: Lights {
+            camera: Vec3::new(0.0, 5.0, 1.0),
+            spot: vec![spot(aim)],
+            ..Lights::default()
+        },
+        fragment: Fragment {
+            position: Vec3::ZERO,
+            normal: Vec3::Y,
+            material: Material {
+                ambient: Vec3::ZERO,
+                diffuse: huge,
+                specular: huge,
+                shininess: 8.0,
+            },
+        },
+    };
+    let cases = [case(-Vec3::Y), case(Vec3::X)];
+    let mut runner = Runner::with_library(&[Backend::Wgsl], &Variant::F16.wgsl()).unwrap();
+    let gpu = runner.run(&pack(&cases)).unwrap().remove(0).1;
+    for (c, r) in cases.iter().zip(&gpu) {
+        let mirror = Variant::F16.shade_unclamped(&c.lights, &c.fragment);
+        assert!(mirror.is_finite(), "mirror {mirror}");
+        assert!(r.unclamped[..3].iter().all(|x| x.is_finite()), "{r:?}");
+    }
+    assert!(
+        gpu[0].unclamped[0] >= 65504.0,
+        "inside the cone: {:?}",
+        gpu[0]
+    );
+    assert_eq!(&gpu[1].unclamped[..3], &[0.0; 3], "outside the cone");
+    // On ordinary cases f16 is within a few f16 steps of the f64 oracle.
+    let mut worst = 0.0f64;
+    for i in 0..2000 {
+        let c = random_case(5, i);
+        let got = Variant::F16
+            .shade_unclamped(&c.lights, &c.fragment)
+            .as_dvec3();
+        let want = phongkit::reference::f64::shade_unclamped(&c.lights, &c.fragment);
+        let allowed = f16_tolerance(c.fragment.material.shininess);
+        for ch in 0..3 {
+            worst = worst.max((got[ch] - want[ch]).abs() / allowed.allowed(want[ch]));
+        }
+    }
+    assert!(
+        worst < 1.0 && worst > 0.01,
+        "f16 against the oracle: {worst}"
+    );
 }

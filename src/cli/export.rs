@@ -94,8 +94,12 @@ fn scene_features(args: &ExportArgs) -> Result<Option<SceneFeatures>, CliError> 
     Ok(Some(features))
 }
 
+/// A request the target cannot express is bad input; any other export failure is ours.
 fn internal(e: export::ExportError) -> CliError {
-    CliError::Internal(e.to_string())
+    match e {
+        export::ExportError::Unsupported(m) => CliError::Input(m),
+        e => CliError::Internal(e.to_string()),
+    }
 }
 
 fn write_file(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
@@ -135,10 +139,7 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
         StageArg::Compute => Stage::Compute,
     };
     let exported = match scene_features(args)? {
-        Some(features) => export::scene_shader(&features, target, stage).map_err(|e| match e {
-            export::ExportError::Unsupported(m) => CliError::Input(m),
-            e => internal(e),
-        })?,
+        Some(features) => export::scene_shader(&features, target, stage).map_err(internal)?,
         None => export::export(args.variant, target).map_err(internal)?,
     };
     let bytes = match exported {

@@ -137,6 +137,7 @@ pub const INCLUDE_GUARD: &str = "PHONGKIT_PHONG_GLSL";
 /// The include has no `#version`, `#extension` or `precision` line: the host shader
 /// supplies them (ES shaders need `precision highp float;` before the include).
 pub fn to_glsl(variant: Variant, version: GlslVersion) -> Result<String, ExportError> {
+    super::check_supported(variant, super::Target::Glsl(version))?;
     let body = strip_shader_parts(&naga_glsl(variant, version)?);
     if body.contains("main(") {
         return Err(ExportError::Backend {

@@ -114,6 +114,18 @@ pub enum Exported {
     Spirv(Vec<u32>),
 }
 
+/// Fails with [`ExportError::Unsupported`] where naga cannot write `variant` in `target`:
+/// naga 30's GLSL backend has no f16 scalars, so the `f16` variant has no GLSL.
+pub fn check_supported(variant: Variant, target: Target) -> Result<(), ExportError> {
+    if variant == Variant::F16 && matches!(target, Target::Glsl(_)) {
+        return Err(ExportError::Unsupported(format!(
+            "{}: naga {NAGA_VERSION}'s GLSL backend has no f16; export the f16 variant to wgsl, spirv, msl or hlsl",
+            target.name()
+        )));
+    }
+    Ok(())
+}
+
 /// Translates the library (`variant`) into `target`.
 pub fn export(variant: Variant, target: Target) -> Result<Exported, ExportError> {
     Ok(match target {

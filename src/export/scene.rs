@@ -78,6 +78,7 @@ pub fn scene_shader(
     target: Target,
     stage: Stage,
 ) -> Result<Exported, ExportError> {
+    super::check_supported(features.variant, target)?;
     let (module, info) = scene_module(features, stage)?;
     let err = backend(target);
     let text = match target {

@@ -59,7 +59,9 @@ impl Gpu {
                 info.name
             )));
         }
-        let features = needed | (adapter.features() & wgpu::Features::TIMESTAMP_QUERY);
+        // Optional: timestamps for the benchmarks, f16 shaders for the `f16` variant.
+        let optional = wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::SHADER_F16;
+        let features = needed | (adapter.features() & optional);
         let limits = adapter.limits();
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {

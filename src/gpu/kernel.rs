@@ -67,9 +67,10 @@ pub fn spirv_from_wgsl(library: &str) -> Result<Vec<u32>, GpuError> {
     let source = kernel_wgsl(library);
     let module =
         naga::front::wgsl::parse_str(&source).map_err(|e| err(e.emit_to_string(&source)))?;
+    // f16 for the `f16` variant's library (the device requests SHADER_F16 where offered).
     let info = naga::valid::Validator::new(
         naga::valid::ValidationFlags::all(),
-        naga::valid::Capabilities::empty(),
+        naga::valid::Capabilities::SHADER_FLOAT16,
     )
     .validate(&module)
     .map_err(|e| err(e.emit_to_string(&source)))?;

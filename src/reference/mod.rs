@@ -59,6 +59,17 @@ macro_rules! precise_attenuation {
     };
 }
 
+/// `diffuse` of `wgsl/phong.wgsl`.
+macro_rules! precise_diffuse {
+    ($v:ty) => {
+        /// Mirrors `phong_diffuse`: k_d * i_d * max(N.L, 0), for unit (or zero) n, l.
+        pub fn diffuse(n: $v, l: $v, kd: $v, light_color: $v) -> $v {
+            let n_dot_l = n.dot(l).max(0.0);
+            kd * light_color * n_dot_l
+        }
+    };
+}
+
 /// `specular` of `wgsl/phong.wgsl` (calls the module's `pow`).
 macro_rules! phong_specular {
     ($s:ty, $v:ty) => {
@@ -80,9 +91,10 @@ macro_rules! phong_specular {
 }
 
 /// The precise library's replaceable functions: `safe_normalize`, `length`, `pow`,
-/// `attenuation`, `specular`.
+/// `attenuation`, `diffuse`, `specular`.
 macro_rules! precise_primitives {
     ($s:ty, $v:ty) => {
+        precise_diffuse!($v);
         precise_normalize!($s, $v);
         precise_length!($s, $v);
         precise_pow!($s);
@@ -109,12 +121,6 @@ macro_rules! phong_evaluator {
         /// Mirrors `phong_ambient`: i_a * k_a.
         pub fn ambient(ambient_light: $v, m: &Material) -> $v {
             ambient_light * w(m.ambient)
-        }
-
-        /// Mirrors `phong_diffuse`: k_d * i_d * max(N.L, 0), for unit (or zero) n, l.
-        pub fn diffuse(n: $v, l: $v, kd: $v, light_color: $v) -> $v {
-            let n_dot_l = n.dot(l).max(0.0);
-            kd * light_color * n_dot_l
         }
 
         /// Mirrors `phong_spot_theta`: -L . normalize(aim).

@@ -128,6 +128,7 @@ macro_rules! variant_evaluators {
     (@precise pow, $s:ty, $v:ty) => { precise_pow!($s); };
     (@precise attenuation, $s:ty, $v:ty) => { precise_attenuation!($s, $v); };
     (@precise specular, $s:ty, $v:ty) => { phong_specular!($s, $v); };
+    (@precise diffuse, $s:ty, $v:ty) => { precise_diffuse!($v); };
 }
 
 /// `pow_int_primitives` takes only the scalar type.
@@ -139,23 +140,121 @@ macro_rules! pow_int_own {
 
 /// `stable`: scale-safe length, normalisation and attenuation.
 pub mod stable {
-    variant_evaluators!(stable_primitives, [pow, specular]);
+    variant_evaluators!(stable_primitives, [pow, diffuse, specular]);
 }
 
 /// `fast`: inverseSqrt normalisation without the zero guard.
 pub mod fast {
-    variant_evaluators!(fast_primitives, [length, pow, attenuation, specular]);
+    variant_evaluators!(
+        fast_primitives,
+        [length, pow, attenuation, diffuse, specular]
+    );
 }
 
 /// `blinn-phong`: the half-vector specular term with exponent 4 * shininess.
 pub mod blinn_phong {
     variant_evaluators!(
         blinn_phong_primitives,
-        [normalize, length, pow, attenuation]
+        [normalize, length, pow, attenuation, diffuse]
     );
 }
 
 /// `pow-int`: repeated squaring for integer shininess, Schlick's approximation otherwise.
 pub mod pow_int {
-    variant_evaluators!(pow_int_own, [normalize, length, attenuation, specular]);
+    variant_evaluators!(
+        pow_int_own,
+        [normalize, length, attenuation, diffuse, specular]
+    );
+}
+
+/// Mirrors of `wgsl/variants/f16.wgsl`: every f16 operation is done in f32 and rounded
+/// to f16 (round to nearest even, `half`), which is exact for +, -, * (f32 holds the
+/// product of two f16 exactly) and how LLVM promotes f16 arithmetic on a CPU without
+/// native f16. The GPU may contract or order a dot product differently, so the GPU is
+/// compared with this mirror within a few f16 steps, not bit for bit.
+macro_rules! f16_primitives {
+    () => {
+        /// f16's largest finite value.
+        const F16_MAX: f32 = 65504.0;
+
+        /// f32 rounded to the nearest f16 (overflow to inf), as f32.
+        fn h(x: f32) -> f32 {
+            half::f16::from_f32(x).to_f32()
+        }
+
+        /// `vec3h(v)`: each component rounded to f16.
+        fn h3(v: glam::Vec3) -> glam::Vec3 {
+            glam::Vec3::new(h(v.x), h(v.y), h(v.z))
+        }
+
+        /// `dot` of two f16 vectors, each product and sum rounded, left to right.
+        fn hdot(a: glam::Vec3, b: glam::Vec3) -> f32 {
+            h(h(h(a.x * b.x) + h(a.y * b.y)) + h(a.z * b.z))
+        }
+
+        /// Mirrors `phong_f16_from`: min(v, 65504) in f16.
+        fn from(v: glam::Vec3) -> glam::Vec3 {
+            h3(v.min(glam::Vec3::splat(F16_MAX)))
+        }
+
+        /// `s * a * b` in f16 (left to right), saturated at 65504.
+        fn scaled(s: f32, a: glam::Vec3, b: glam::Vec3) -> glam::Vec3 {
+            let p = |x: f32, y: f32| h(h(s * x) * y).min(F16_MAX);
+            glam::Vec3::new(p(a.x, b.x), p(a.y, b.y), p(a.z, b.z))
+        }
+
+        /// Mirrors `phong_diffuse` of the f16 variant.
+        pub fn diffuse(
+            n: glam::Vec3,
+            l: glam::Vec3,
+            kd: glam::Vec3,
+            light_color: glam::Vec3,
+        ) -> glam::Vec3 {
+            let n_dot_l = hdot(h3(n), h3(l)).max(0.0);
+            scaled(n_dot_l, from(kd), from(light_color))
+        }
+
+        /// Mirrors `phong_specular` of the f16 variant (pow in f32, rounded once).
+        pub fn specular(
+            n: glam::Vec3,
+            l: glam::Vec3,
+            v: glam::Vec3,
+            ks: glam::Vec3,
+            shininess: f32,
+            light_specular: glam::Vec3,
+        ) -> glam::Vec3 {
+            let (nh, lh) = (h3(n), h3(l));
+            let n_dot_l = hdot(nh, lh);
+            if n_dot_l <= 0.0 {
+                return glam::Vec3::ZERO;
+            }
+            let two_n_dot_l = h(2.0 * n_dot_l);
+            let r = glam::Vec3::new(
+                h(h(two_n_dot_l * nh.x) - lh.x),
+                h(h(two_n_dot_l * nh.y) - lh.y),
+                h(h(two_n_dot_l * nh.z) - lh.z),
+            );
+            let r_dot_v = hdot(r, h3(v));
+            if r_dot_v <= 0.0 {
+                return glam::Vec3::ZERO;
+            }
+            let p = h(r_dot_v.powf(h(shininess.min(F16_MAX))));
+            scaled(p, from(ks), from(light_specular))
+        }
+    };
+}
+
+/// `f16`: the diffuse and specular terms in half precision. Its formulas are the
+/// library's, so its f64 evaluator is the library's oracle ([`super::f64`]).
+pub mod f16 {
+    /// f32 with every f16 operation rounded to f16, mirroring the variant's WGSL.
+    pub mod f32 {
+        phong_evaluator!(f32, glam::Vec3, |v: glam::Vec3| v);
+        f16_primitives!();
+        precise_normalize!(f32, glam::Vec3);
+        precise_length!(f32, glam::Vec3);
+        precise_pow!(f32);
+        precise_attenuation!(f32, glam::Vec3);
+    }
+    pub use super::super::f64;
 }

@@ -29,16 +29,20 @@ pub enum Variant {
     /// Repeated squaring for integer shininess, Schlick's approximation otherwise
     /// (`wgsl/variants/pow_int.wgsl`).
     PowInt,
+    /// Diffuse and specular terms in half precision (`wgsl/variants/f16.wgsl`). Needs a
+    /// device with `Features::SHADER_F16`, and a target with f16 (WGSL, SPIR-V, MSL).
+    F16,
 }
 
 impl Variant {
     /// Every variant, the default first.
-    pub const ALL: [Variant; 5] = [
+    pub const ALL: [Variant; 6] = [
         Variant::Precise,
         Variant::Stable,
         Variant::Fast,
         Variant::BlinnPhong,
         Variant::PowInt,
+        Variant::F16,
     ];
 
     /// Its command-line name.
@@ -49,6 +53,7 @@ impl Variant {
             Variant::Fast => "fast",
             Variant::BlinnPhong => "blinn-phong",
             Variant::PowInt => "pow-int",
+            Variant::F16 => "f16",
         }
     }
 
@@ -70,6 +75,7 @@ impl Variant {
             Variant::Fast => Some("wgsl/variants/fast.wgsl"),
             Variant::BlinnPhong => Some("wgsl/variants/blinn_phong.wgsl"),
             Variant::PowInt => Some("wgsl/variants/pow_int.wgsl"),
+            Variant::F16 => Some("wgsl/variants/f16.wgsl"),
         }
     }
 
@@ -81,6 +87,7 @@ impl Variant {
             Variant::Fast => include_str!("../../wgsl/variants/fast.wgsl"),
             Variant::BlinnPhong => include_str!("../../wgsl/variants/blinn_phong.wgsl"),
             Variant::PowInt => include_str!("../../wgsl/variants/pow_int.wgsl"),
+            Variant::F16 => include_str!("../../wgsl/variants/f16.wgsl"),
         }
     }
 
@@ -100,13 +107,19 @@ impl Variant {
                 base.replace_range(f.start..f.end, "");
             }
         }
+        // Directives (`enable f16;`) must come before every declaration: they go first.
+        let (directives, replacements): (Vec<&str>, Vec<&str>) = self
+            .replacements()
+            .lines()
+            .partition(|l| l.starts_with("enable "));
+        let directives: String = directives.iter().map(|d| format!("{d}\n")).collect();
         format!(
-            "// phongkit variant `{name}`: wgsl/phong.wgsl with {list} replaced by {file}.\n\
+            "{directives}// phongkit variant `{name}`: wgsl/phong.wgsl with {list} replaced by {file}.\n\
              // Composed by phongkit (`phongkit export --variant {name} --target wgsl`); do not edit.\n\
-             {base}\n{replacements}",
+             {base}\n{replacements}\n",
             name = self.name(),
             list = replaced.join(", "),
-            replacements = self.replacements(),
+            replacements = replacements.join("\n"),
         )
     }
 
@@ -118,6 +131,7 @@ impl Variant {
             Variant::Fast => variants::fast::f32::shade_unclamped(lights, fragment),
             Variant::BlinnPhong => variants::blinn_phong::f32::shade_unclamped(lights, fragment),
             Variant::PowInt => variants::pow_int::f32::shade_unclamped(lights, fragment),
+            Variant::F16 => variants::f16::f32::shade_unclamped(lights, fragment),
         }
     }
 
@@ -129,6 +143,7 @@ impl Variant {
             Variant::Fast => variants::fast::f64::shade_unclamped(lights, fragment),
             Variant::BlinnPhong => variants::blinn_phong::f64::shade_unclamped(lights, fragment),
             Variant::PowInt => variants::pow_int::f64::shade_unclamped(lights, fragment),
+            Variant::F16 => variants::f16::f64::shade_unclamped(lights, fragment),
         }
     }
 }
