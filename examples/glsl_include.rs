@@ -130,13 +130,6 @@ pub fn render() -> Result<Vec<u8>, String> {
         usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
         view_formats: &[],
     });
-    let row = (SIZE * 4).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
-    let readback = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("readback"),
-        size: u64::from(row * SIZE),
-        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-        mapped_at_creation: false,
-    });
     let mut encoder = device.create_command_encoder(&Default::default());
     {
         let view = target.create_view(&Default::default());
@@ -159,41 +152,12 @@ pub fn render() -> Result<Vec<u8>, String> {
         pass.set_pipeline(&pipeline);
         pass.draw(0..3, 0..1);
     }
-    encoder.copy_texture_to_buffer(
-        target.as_image_copy(),
-        wgpu::TexelCopyBufferInfo {
-            buffer: &readback,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(row),
-                rows_per_image: None,
-            },
-        },
-        size,
-    );
     queue.submit([encoder.finish()]);
     if let Some(e) = pollster::block_on(scope.pop()) {
         return Err(format!("wgpu (GL): {e}"));
     }
-    let slice = readback.slice(..);
-    let (tx, rx) = std::sync::mpsc::channel();
-    slice.map_async(wgpu::MapMode::Read, move |r| {
-        let _ = tx.send(r);
-    });
-    device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .map_err(|e| e.to_string())?;
-    rx.recv()
-        .map_err(|e| e.to_string())?
-        .map_err(|e| e.to_string())?;
-    let padded = slice
-        .get_mapped_range()
-        .map_err(|e| e.to_string())?
-        .to_vec();
-    Ok(padded
-        .chunks_exact(row as usize)
-        .flat_map(|r| r[..(SIZE * 4) as usize].to_vec())
-        .collect())
+    // Rows from the top, tightly packed: phongkit's helper works on any wgpu device.
+    phongkit::gpu::read_texture(&device, &queue, &target).map_err(|e| e.to_string())
 }
 
 fn main() {

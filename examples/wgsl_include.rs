@@ -207,13 +207,6 @@ pub fn render() -> Result<Vec<u8>, String> {
         wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
     );
     let depth = texture(depth_format, wgpu::TextureUsages::RENDER_ATTACHMENT);
-    let row = (SIZE * 4).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
-    let readback = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("readback"),
-        size: u64::from(row * SIZE),
-        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-        mapped_at_creation: false,
-    });
     let mut encoder = device.create_command_encoder(&Default::default());
     {
         let color_view = color.create_view(&Default::default());
@@ -252,48 +245,11 @@ pub fn render() -> Result<Vec<u8>, String> {
         pass.set_index_buffer(index_buffer.slice(..), wgpu::IndexFormat::Uint32);
         pass.draw_indexed(0..indices.len() as u32, 0, 0..1);
     }
-    encoder.copy_texture_to_buffer(
-        color.as_image_copy(),
-        wgpu::TexelCopyBufferInfo {
-            buffer: &readback,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(row),
-                rows_per_image: None,
-            },
-        },
-        size,
-    );
     gpu.queue.submit([encoder.finish()]);
     if let Some(e) = pollster::block_on(scope.pop()) {
         return Err(format!("wgpu: {e}"));
     }
-    let padded = read(gpu, &readback)?;
-    Ok(padded
-        .chunks_exact(row as usize)
-        .flat_map(|r| r[..(SIZE * 4) as usize].to_vec())
-        .collect())
-}
-
-/// Maps a readback buffer and copies its bytes out.
-fn read(gpu: &phongkit::gpu::Gpu, buffer: &wgpu::Buffer) -> Result<Vec<u8>, String> {
-    let slice = buffer.slice(..);
-    let (tx, rx) = std::sync::mpsc::channel();
-    slice.map_async(wgpu::MapMode::Read, move |r| {
-        let _ = tx.send(r);
-    });
-    gpu.device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .map_err(|e| e.to_string())?;
-    rx.recv()
-        .map_err(|e| e.to_string())?
-        .map_err(|e| e.to_string())?;
-    let bytes = slice
-        .get_mapped_range()
-        .map_err(|e| e.to_string())?
-        .to_vec();
-    buffer.unmap();
-    Ok(bytes)
+    phongkit::gpu::read_texture(device, &gpu.queue, &color).map_err(|e| e.to_string())
 }
 
 fn main() {

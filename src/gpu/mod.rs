@@ -6,6 +6,7 @@
 
 mod device;
 mod kernel;
+mod readback;
 pub mod render;
 mod runner;
 mod scene;
@@ -14,6 +15,7 @@ use std::fmt;
 
 pub use device::Gpu;
 pub use kernel::{Backend, CONFORMANCE_GLSL, CONFORMANCE_WGSL, spirv_from_glsl_include};
+pub use readback::{read_buffer, read_texture};
 pub use runner::{BackendResults, Batch, Runner, check_limits, max_cases};
 pub use scene::{SceneKernel, TimedColors};
 

@@ -4,7 +4,7 @@
 
 use std::borrow::Cow;
 
-use super::runner::read_pod;
+use super::read_texture;
 use super::{Gpu, GpuError};
 use crate::layout::{GpuDirectionalLight, GpuPointLight, GpuRenderObject, GpuSpotLight};
 use crate::render::{Camera, Image};
@@ -15,8 +15,6 @@ use crate::variant::Variant;
 pub const RENDER_WGSL: &str = include_str!("../../wgsl/render.wgsl");
 
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
-/// Bytes per pixel of [`FORMAT`].
-const PIXEL_BYTES: u32 = 16;
 
 /// The full WGSL of the render shader for a variant.
 pub fn render_wgsl(variant: Variant) -> String {
@@ -159,15 +157,6 @@ pub fn render(scene: &Scene, camera: &Camera, variant: Variant) -> Result<Image,
         usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
         view_formats: &[],
     });
-    let row_bytes = camera.width * PIXEL_BYTES;
-    let padded_row = row_bytes.next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
-    let readback_bytes = u64::from(padded_row) * u64::from(camera.height);
-    let readback = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("render readback"),
-        size: readback_bytes,
-        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-        mapped_at_creation: false,
-    });
     let view = target.create_view(&wgpu::TextureViewDescriptor::default());
     let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
         label: Some("render"),
@@ -193,32 +182,16 @@ pub fn render(scene: &Scene, camera: &Camera, variant: Variant) -> Result<Image,
         pass.set_bind_group(0, &bind_group, &[]);
         pass.draw(0..3, 0..1);
     }
-    encoder.copy_texture_to_buffer(
-        target.as_image_copy(),
-        wgpu::TexelCopyBufferInfo {
-            buffer: &readback,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(padded_row),
-                rows_per_image: None,
-            },
-        },
-        size,
-    );
     gpu.queue.submit([encoder.finish()]);
     if let Some(e) = pollster::block_on(scope.pop()) {
         return Err(GpuError::Run(e.to_string()));
     }
-    let floats: Vec<f32> = read_pod(gpu, &readback, readback_bytes)?;
+    let bytes = read_texture(device, &gpu.queue, &target)?;
     gpu.take_uncaptured()?;
-    let row_floats = (padded_row / 4) as usize;
+    let floats: Vec<f32> = bytemuck::pod_collect_to_vec(&bytes);
     let pixels = floats
-        .chunks_exact(row_floats)
-        .flat_map(|row| {
-            row[..(camera.width * 4) as usize]
-                .chunks_exact(4)
-                .map(|p| glam::Vec3::new(p[0], p[1], p[2]))
-        })
+        .chunks_exact(4)
+        .map(|p| glam::Vec3::new(p[0], p[1], p[2]))
         .collect();
     Ok(Image {
         width: camera.width,

@@ -3,7 +3,7 @@
 use std::time::{Duration, Instant};
 
 use super::kernel::{self, Backend, WORKGROUP_SIZE};
-use super::{Gpu, GpuError};
+use super::{Gpu, GpuError, read_buffer};
 use crate::layout::{GpuCase, GpuDirectionalLight, GpuPointLight, GpuResult, GpuSpotLight};
 use crate::scene::{Fragment, Lights};
 
@@ -218,7 +218,7 @@ impl Runner {
             }
             encoder.copy_buffer_to_buffer(&results, 0, &readback, 0, result_bytes);
             gpu.queue.submit([encoder.finish()]);
-            let values = read_pod(gpu, &readback, result_bytes)?;
+            let values = read_buffer(&gpu.device, &readback, result_bytes)?;
             gpu.take_uncaptured()?;
             out.push((*backend, values, start.elapsed()));
         }
@@ -264,33 +264,6 @@ pub fn check_limits(limits: &wgpu::Limits, batch: &Batch) -> Result<(), GpuError
         }
     }
     Ok(())
-}
-
-/// Maps the first `bytes` of `buffer` and copies them out as `T`s.
-pub(crate) fn read_pod<T: bytemuck::Pod>(
-    gpu: &Gpu,
-    buffer: &wgpu::Buffer,
-    bytes: u64,
-) -> Result<Vec<T>, GpuError> {
-    let slice = buffer.slice(0..bytes);
-    let (tx, rx) = std::sync::mpsc::channel();
-    slice.map_async(wgpu::MapMode::Read, move |r| {
-        let _ = tx.send(r);
-    });
-    gpu.device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .map_err(|e| GpuError::Run(format!("waiting for the dispatch: {e}")))?;
-    rx.recv()
-        .map_err(|_| GpuError::Run("the buffer map callback never ran".into()))?
-        .map_err(|e| GpuError::Run(format!("mapping the results: {e}")))?;
-    let values = {
-        let view = slice
-            .get_mapped_range()
-            .map_err(|e| GpuError::Run(format!("reading the mapped results: {e}")))?;
-        bytemuck::pod_collect_to_vec::<u8, T>(&view)
-    };
-    buffer.unmap();
-    Ok(values)
 }
 
 #[cfg(test)]

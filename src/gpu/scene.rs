@@ -217,7 +217,7 @@ impl SceneKernel {
             }
             gpu.queue.submit([encoder.finish()]);
             if queries.is_some() {
-                let t: Vec<u64> = super::runner::read_pod(gpu, &stamps, 16)?;
+                let t: Vec<u64> = super::read_buffer(&gpu.device, &stamps, 16)?;
                 let ticks =
                     t[1].saturating_sub(t[0]) as f64 * f64::from(gpu.queue.get_timestamp_period());
                 times.push(Duration::from_nanos(ticks as u64));
@@ -232,7 +232,7 @@ impl SceneKernel {
         let mut encoder = device.create_command_encoder(&Default::default());
         encoder.copy_buffer_to_buffer(&colors, 0, &readback, 0, color_bytes);
         gpu.queue.submit([encoder.finish()]);
-        let colors = super::runner::read_pod(gpu, &readback, color_bytes)?;
+        let colors = super::read_buffer(&gpu.device, &readback, color_bytes)?;
         gpu.take_uncaptured()?;
         Ok((colors, times))
     }
