@@ -3,6 +3,8 @@
 #              1,000,000-case GPU-vs-CPU conformance run on lavapipe
 #   make test  formatting, lints and the whole test suite (what CI runs)
 #   make images the pictures in docs/ (phongkit render on lavapipe), checked by tests/render.rs
+#   make fuzz  every fuzz target for FUZZ_SECONDS (default 600) each, on stable via
+#              RUSTC_BOOTSTRAP=1 (needs `cargo install cargo-fuzz`)
 #   make bench the conformance throughput target (10M cases), the specialisation and
 #              variant benchmarks, the stress suite, and the CPU micro-benchmarks
 
@@ -12,7 +14,7 @@ PHONGKIT := target/release/phongkit
 export NODEVICE_SELECT := 1
 export MESA_SHADER_CACHE_DISABLE := true
 
-.PHONY: setup run test bench images
+.PHONY: setup run test bench images fuzz
 
 setup:
 	bash scripts/setup-system.sh
@@ -42,3 +44,13 @@ images: setup
 	$(PHONGKIT) render --scene docs/scenes/four-lights.json --size 640x480 --out docs/render-four-lights.png --diff docs/render-four-lights-diff.png
 	$(PHONGKIT) render --scene docs/scenes/low-shininess.json --size 320x320 --out docs/render-low-shininess-phong.png
 	$(PHONGKIT) render --scene docs/scenes/low-shininess.json --size 320x320 --variant blinn-phong --out docs/render-low-shininess-blinn-phong.png
+
+FUZZ_SECONDS ?= 600
+FUZZ_TARGETS := scene_file reference_eval differential export
+
+fuzz:
+	cd fuzz && for t in $(FUZZ_TARGETS); do \
+	  mkdir -p corpus/$$t && \
+	  RUSTC_BOOTSTRAP=1 cargo fuzz run $$t corpus/$$t seeds/$$t -- \
+	    -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 || exit 1; \
+	done
