@@ -265,8 +265,8 @@ impl From<&Fragment> for GpuFragment {
     }
 }
 
-/// Mirror of `RenderParams` of `wgsl/render.wgsl` (112 bytes): the camera basis, the
-/// image size and the light and object counts.
+/// Mirror of `RenderParams` of `wgsl/render.wgsl` (80 bytes): the camera basis, the
+/// image size, the object count and the background.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct GpuRenderParams {
@@ -284,16 +284,12 @@ pub struct GpuRenderParams {
     pub height: f32,
     /// Unit up vector times tan(fov / 2).
     pub up: [f32; 3],
-    /// Number of directional lights.
-    pub directional_count: u32,
-    /// Ambient light.
-    pub ambient_light: [f32; 3],
-    /// Number of point lights.
-    pub point_count: u32,
+    /// Padding.
+    pub _pad0: f32,
     /// Colour of pixels that hit nothing.
     pub background: [f32; 3],
-    /// Number of spot lights.
-    pub spot_count: u32,
+    /// Padding to the struct's 16-byte alignment.
+    pub _pad1: f32,
 }
 
 /// Mirror of `RenderObject` of `wgsl/render.wgsl` (80 bytes): a sphere or a plane with

@@ -9,12 +9,12 @@ use phongkit::layout::{
 
 /// (member name, offset) for each member of the named WGSL struct, and its size.
 fn naga_layout(struct_name: &str) -> (Vec<(String, u32)>, u32) {
-    let kernel = if struct_name.starts_with("Render") {
-        phongkit::gpu::render::RENDER_WGSL
+    let source = if struct_name.starts_with("Render") {
+        let features = phongkit::specialise::SceneFeatures::GENERIC;
+        phongkit::specialise::scene_wgsl(&features, phongkit::specialise::Stage::Render)
     } else {
-        phongkit::gpu::CONFORMANCE_WGSL
+        format!("{}{}", phongkit::WGSL, phongkit::gpu::CONFORMANCE_WGSL)
     };
-    let source = format!("{}{}", phongkit::WGSL, kernel);
     let module = naga::front::wgsl::parse_str(&source).unwrap();
     let mut layouter = naga::proc::Layouter::default();
     layouter.update(module.to_ctx()).unwrap();
@@ -189,11 +189,7 @@ fn render_layouts() {
             right,
             height,
             up,
-            directional_count,
-            ambient_light,
-            point_count,
-            background,
-            spot_count
+            background
         ]
     );
     assert_layout!(

@@ -186,6 +186,13 @@ fn bad_render_input_exits_2_with_one_line_naming_it() {
         "eye.json",
         r#"{"camera":{"position":[0,0,0]},"material":{"diffuse":[1,1,1]},"objects":[{"sphere":{"center":[0,0,3],"radius":1}}]}"#,
     );
+    let many_lights = scene_file(
+        "many.json",
+        &format!(
+            r#"{{"camera":[0,0,5],"material":{{"diffuse":[1,1,1]}},"objects":[{{"sphere":{{"center":[0,0,0],"radius":1}}}}],"point_lights":[{}]}}"#,
+            vec![r#"{"position":[0,3,0],"color":[0.001,0.001,0.001]}"#; 1100].join(",")
+        ),
+    );
     let good = docs("scenes/four-lights.json");
     let out = dir.join("x.png");
     let out = out.to_str().unwrap();
@@ -198,6 +205,10 @@ fn bad_render_input_exits_2_with_one_line_naming_it() {
             "objects[0].radius",
         ),
         (vec!["--scene", &bad_fov, "--out", out], "camera.fov_deg"),
+        (
+            vec!["--scene", &many_lights, "--out", out, "--size", "8x8"],
+            "max_uniform_buffer_binding_size",
+        ),
         (vec!["--scene", &same_place, "--out", out], "camera.look_at"),
         (
             vec!["--scene", &good, "--out", out, "--size", "0x10"],
@@ -237,5 +248,36 @@ fn bad_render_input_exits_2_with_one_line_naming_it() {
             stderr.contains(names),
             "{args:?} should name {names}: {stderr}"
         );
+    }
+}
+
+#[test]
+fn the_render_shader_is_the_scene_shader_and_pays_only_for_what_the_scene_has() {
+    use phongkit::export::{Exported, Target, scene_shader};
+    use phongkit::gpu::render::render_features;
+    use phongkit::specialise::Stage;
+    let shader = |name: &str| {
+        let features = render_features(&scene(name), Variant::Precise);
+        let Exported::Text(text) = scene_shader(&features, Target::Wgsl, Stage::Render).unwrap()
+        else {
+            panic!("WGSL is text")
+        };
+        text
+    };
+    // One directional light: no point or spot code, no attenuation.
+    let exponents = shader("exponents");
+    assert!(exponents.contains("fn render_fragment_main"));
+    assert!(exponents.contains("fn phong_shade_scene"));
+    for absent in ["phong_point", "phong_spot", "phong_attenuation"] {
+        assert!(!exponents.contains(absent), "exponents has {absent}");
+    }
+    // Four lights: every light type.
+    let four = shader("four-lights");
+    for present in [
+        "phong_point_lights",
+        "phong_spot_lights",
+        "phong_attenuation",
+    ] {
+        assert!(four.contains(present), "four-lights lacks {present}");
     }
 }

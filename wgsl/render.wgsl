@@ -1,11 +1,13 @@
-// phongkit renderer: a full-screen triangle whose fragment shader ray-casts the scene's
-// spheres and planes analytically and shades the nearest hit with the library.
+
+// ---- phongkit render stage (wgsl/render.wgsl) ----
+// A full-screen triangle whose fragment shader ray-casts the scene's spheres and planes
+// analytically and shades the nearest hit with the scene shader's `phong_shade_scene`
+// (specialised on the scene's lights, like every scene shader) and the object's material.
 //
-// Appended to a variant's library (wgsl/phong.wgsl by default; the library is not
-// repeated here). src/render/raycast.rs mirrors render_ray, render_hit_sphere,
-// render_hit_plane and render_fragment_main operation by operation, so the CPU reference
-// shades the same points; the light loop is the one of wgsl/conformance.wgsl and of the
-// reference's `shade_unclamped`. The camera basis is computed once on the host.
+// src/render/raycast.rs mirrors render_ray, render_hit_sphere, render_hit_plane and the
+// object loop of render_fragment_main operation by operation, so the CPU reference shades
+// the same points; the shading itself equals the reference's `shade` (the scene shader
+// equals the generic one). The camera basis is computed once on the host.
 
 struct RenderParams {
     eye: vec3f,
@@ -18,11 +20,7 @@ struct RenderParams {
     height: f32,
     // Unit up vector times tan(fov / 2).
     up: vec3f,
-    directional_count: u32,
-    ambient_light: vec3f,
-    point_count: u32,
     background: vec3f,
-    spot_count: u32,
 }
 
 struct RenderObject {
@@ -36,11 +34,8 @@ struct RenderObject {
     radius: f32,
 }
 
-@group(0) @binding(0) var<uniform> params: RenderParams;
-@group(0) @binding(1) var<storage, read> objects: array<RenderObject>;
-@group(0) @binding(2) var<storage, read> directional_lights: array<PhongDirectionalLight>;
-@group(0) @binding(3) var<storage, read> point_lights: array<PhongPointLight>;
-@group(0) @binding(4) var<storage, read> spot_lights: array<PhongSpotLight>;
+@group(0) @binding(9) var<uniform> render_params: RenderParams;
+@group(0) @binding(10) var<storage, read> render_objects: array<RenderObject>;
 
 // No hit: larger than any distance in the scene domain.
 const RENDER_MISS: f32 = 3.0e38;
@@ -49,10 +44,10 @@ const RENDER_NEAR: f32 = 1.0e-4;
 
 // The unit ray through the pixel centre `pixel` (framebuffer coordinates, y down).
 fn render_ray(pixel: vec2f) -> vec3f {
-    let x = 2.0 * pixel.x / params.width - 1.0;
-    let y = 1.0 - 2.0 * pixel.y / params.height;
+    let x = 2.0 * pixel.x / render_params.width - 1.0;
+    let y = 1.0 - 2.0 * pixel.y / render_params.height;
     // Plain division, not the variant's normalisation: every variant casts the same rays.
-    let r = params.forward + x * params.right + y * params.up;
+    let r = render_params.forward + x * render_params.right + y * render_params.up;
     return r / length(r);
 }
 
@@ -100,16 +95,17 @@ fn render_vertex_main(@builtin(vertex_index) i: u32) -> @builtin(position) vec4f
 
 @fragment
 fn render_fragment_main(@builtin(position) pixel: vec4f) -> @location(0) vec4f {
+    let eye = render_params.eye;
     let d = render_ray(pixel.xy);
     var best = RENDER_MISS;
     var hit = 0u;
-    for (var i = 0u; i < params.object_count; i++) {
-        let ob = objects[i];
+    for (var i = 0u; i < render_params.object_count; i++) {
+        let ob = render_objects[i];
         var t = RENDER_MISS;
         if (ob.kind == 0u) {
-            t = render_hit_sphere(params.eye, d, ob.a, ob.radius);
+            t = render_hit_sphere(eye, d, ob.a, ob.radius);
         } else {
-            t = render_hit_plane(params.eye, d, ob.a, ob.b);
+            t = render_hit_plane(eye, d, ob.a, ob.b);
         }
         if (t < best) {
             best = t;
@@ -117,24 +113,13 @@ fn render_fragment_main(@builtin(position) pixel: vec4f) -> @location(0) vec4f {
         }
     }
     if (hit == 0u) {
-        return vec4f(params.background, 1.0);
+        return vec4f(render_params.background, 1.0);
     }
-    let ob = objects[hit - 1u];
-    let position = params.eye + best * d;
+    let ob = render_objects[hit - 1u];
+    let position = eye + best * d;
     var normal = ob.b;
     if (ob.kind == 0u) {
         normal = position - ob.a;
     }
-    let view_dir = params.eye - position;
-    var color = phong_ambient(params.ambient_light, ob.material);
-    for (var k = 0u; k < params.directional_count; k++) {
-        color += phong_directional(directional_lights[k], ob.material, normal, view_dir);
-    }
-    for (var k = 0u; k < params.point_count; k++) {
-        color += phong_point(point_lights[k], ob.material, position, normal, view_dir);
-    }
-    for (var k = 0u; k < params.spot_count; k++) {
-        color += phong_spot(spot_lights[k], ob.material, position, normal, view_dir);
-    }
-    return vec4f(phong_saturate(color), 1.0);
+    return vec4f(phong_shade_scene(position, normal, eye, ob.material), 1.0);
 }

@@ -8,6 +8,7 @@ use clap::{Args, ValueEnum};
 
 use super::CliError;
 use super::export::parse_variant;
+use crate::gpu::GpuError;
 use crate::render::{self, Camera, Image, RenderError, raycast};
 use crate::variant::Variant;
 
@@ -64,9 +65,12 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
     let scene =
         crate::scene::file::read(&args.scene).map_err(|e| CliError::Input(e.to_string()))?;
     let camera = Camera::new(&scene, width, height).map_err(error)?;
+    // A scene beyond the device's limits is the user's to shrink: bad input.
     let gpu = |scene| {
-        crate::gpu::render::render(scene, &camera, args.variant)
-            .map_err(|e| CliError::Internal(e.to_string()))
+        crate::gpu::render::render(scene, &camera, args.variant).map_err(|e| match e {
+            GpuError::Limit(_) => CliError::Input(e.to_string()),
+            e => CliError::Internal(e.to_string()),
+        })
     };
     let start = Instant::now();
     let image = match args.backend {

@@ -1,24 +1,39 @@
-//! The render pipeline of `phongkit render`: a full-screen triangle whose fragment shader
-//! (`wgsl/render.wgsl` on a variant's library) ray-casts and shades every pixel into an
+//! The render pipeline of `phongkit render`: the render stage of the scene's specialised
+//! scene shader (`wgsl/render.wgsl` after the generated `phong_shade_scene`), a
+//! full-screen triangle whose fragment shader ray-casts and shades every pixel into an
 //! `Rgba32Float` target, read back as linear colours.
 
 use std::borrow::Cow;
 
 use super::read_texture;
+use super::scene::light_array;
 use super::{Gpu, GpuError};
-use crate::layout::{GpuDirectionalLight, GpuPointLight, GpuRenderObject, GpuSpotLight};
+use crate::export::{self, Exported, Target};
+use crate::layout::{
+    GpuDirectionalLight, GpuPointLight, GpuRenderObject, GpuSceneUniform, GpuSpotLight,
+};
 use crate::render::{Camera, Image};
 use crate::scene::Scene;
+use crate::specialise::{SceneFeatures, Stage};
 use crate::variant::Variant;
 
-/// The renderer's WGSL (appended to a variant's library).
+/// The render stage's WGSL (appended to a scene shader by
+/// [`crate::specialise::scene_wgsl`] for [`Stage::Render`]).
 pub const RENDER_WGSL: &str = include_str!("../../wgsl/render.wgsl");
 
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 
-/// The full WGSL of the render shader for a variant.
-pub fn render_wgsl(variant: Variant) -> String {
-    format!("{}\n{RENDER_WGSL}", variant.wgsl())
+/// The features the render shader of `scene` is specialised on: its lights, whether any
+/// object is specular, `variant`'s library.
+pub fn render_features(scene: &Scene, variant: Variant) -> SceneFeatures {
+    let specular = scene
+        .objects
+        .iter()
+        .any(|o| o.material.specular != glam::Vec3::ZERO);
+    SceneFeatures {
+        variant,
+        ..SceneFeatures::of_lights(&scene.lights, specular)
+    }
 }
 
 /// `items` as the bytes of a storage buffer, which may not be empty: an unused zero
@@ -32,7 +47,9 @@ fn storage_bytes<T: bytemuck::Pod + Default>(items: Vec<T>) -> Vec<u8> {
     bytemuck::cast_slice(&items).to_vec()
 }
 
-/// Renders `scene` as seen by `camera` with `variant`'s library on the shared device.
+/// Renders `scene` as seen by `camera` with the scene shader of `variant`'s library on
+/// the shared device. A scene with more lights than a uniform array holds fails with the
+/// export's message, which names the limit.
 pub fn render(scene: &Scene, camera: &Camera, variant: Variant) -> Result<Image, GpuError> {
     let gpu = Gpu::shared()?;
     let device = &gpu.device;
@@ -43,44 +60,30 @@ pub fn render(scene: &Scene, camera: &Camera, variant: Variant) -> Result<Image,
             camera.width, camera.height
         )));
     }
-    let l = &scene.lights;
-    let buffers = [
-        (
-            "objects",
-            storage_bytes(scene.objects.iter().map(GpuRenderObject::from).collect()),
-        ),
-        (
-            "directional_lights",
-            storage_bytes(
-                l.directional
-                    .iter()
-                    .map(GpuDirectionalLight::from)
-                    .collect(),
-            ),
-        ),
-        (
-            "point_lights",
-            storage_bytes(l.point.iter().map(GpuPointLight::from).collect()),
-        ),
-        (
-            "spot_lights",
-            storage_bytes(l.spot.iter().map(GpuSpotLight::from).collect()),
-        ),
-    ];
+    let objects = storage_bytes(scene.objects.iter().map(GpuRenderObject::from).collect());
     let max_binding = gpu.limits.max_storage_buffer_binding_size;
-    for (name, bytes) in &buffers {
-        if bytes.len() as u64 > max_binding {
-            return Err(GpuError::Limit(format!(
-                "{name} need {} bytes, more than max_storage_buffer_binding_size = {max_binding}",
-                bytes.len()
-            )));
-        }
+    if objects.len() as u64 > max_binding {
+        return Err(GpuError::Limit(format!(
+            "{} objects need {} bytes, more than max_storage_buffer_binding_size = {max_binding}",
+            scene.objects.len(),
+            objects.len()
+        )));
     }
-
+    let features = render_features(scene, variant);
+    let shader_error = |message: String| GpuError::Shader {
+        backend: "render",
+        message,
+    };
+    let wgsl = match export::scene_shader(&features, Target::Wgsl, Stage::Render) {
+        Ok(Exported::Text(text)) => text,
+        Ok(Exported::Spirv(_)) => return Err(shader_error("WGSL came back binary".into())),
+        Err(export::ExportError::Unsupported(m)) => return Err(GpuError::Limit(m)),
+        Err(e) => return Err(shader_error(e.to_string())),
+    };
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("render"),
-        source: wgpu::ShaderSource::Wgsl(Cow::Owned(render_wgsl(variant))),
+        source: wgpu::ShaderSource::Wgsl(Cow::Owned(wgsl)),
     });
     let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some("render"),
@@ -115,28 +118,62 @@ pub fn render(scene: &Scene, camera: &Camera, variant: Variant) -> Result<Image,
     }
 
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-    let params = gpu.buffer_with(
-        "render params",
-        bytemuck::bytes_of(&camera.params(scene)),
-        wgpu::BufferUsages::UNIFORM,
-    );
-    let storage: Vec<wgpu::Buffer> = buffers
+    let uniform = wgpu::BufferUsages::UNIFORM;
+    let l = &scene.lights;
+    let f = &features;
+    let directional: Vec<GpuDirectionalLight> = l.directional.iter().map(Into::into).collect();
+    let point: Vec<GpuPointLight> = l.point.iter().map(Into::into).collect();
+    let spot: Vec<GpuSpotLight> = l.spot.iter().map(Into::into).collect();
+    let mut buffers = vec![
+        (
+            0,
+            gpu.buffer_with(
+                "scene",
+                bytemuck::bytes_of(&GpuSceneUniform::from(l)),
+                uniform,
+            ),
+        ),
+        (
+            9,
+            gpu.buffer_with(
+                "render params",
+                bytemuck::bytes_of(&camera.params(scene)),
+                uniform,
+            ),
+        ),
+        (
+            10,
+            gpu.buffer_with("objects", &objects, wgpu::BufferUsages::STORAGE),
+        ),
+    ];
+    for (present, binding, bytes) in [
+        (
+            f.directional.present(),
+            2,
+            bytemuck::cast_slice(&light_array(f.directional, directional)).to_vec(),
+        ),
+        (
+            f.point.present(),
+            3,
+            bytemuck::cast_slice(&light_array(f.point, point)).to_vec(),
+        ),
+        (
+            f.spot.present(),
+            4,
+            bytemuck::cast_slice(&light_array(f.spot, spot)).to_vec(),
+        ),
+    ] {
+        if present {
+            buffers.push((binding, gpu.buffer_with("lights", &bytes, uniform)));
+        }
+    }
+    let entries: Vec<wgpu::BindGroupEntry> = buffers
         .iter()
-        .map(|(name, bytes)| gpu.buffer_with(name, bytes, wgpu::BufferUsages::STORAGE))
+        .map(|(binding, b)| wgpu::BindGroupEntry {
+            binding: *binding,
+            resource: b.as_entire_binding(),
+        })
         .collect();
-    let mut entries = vec![wgpu::BindGroupEntry {
-        binding: 0,
-        resource: params.as_entire_binding(),
-    }];
-    entries.extend(
-        storage
-            .iter()
-            .zip(1..)
-            .map(|(b, binding)| wgpu::BindGroupEntry {
-                binding,
-                resource: b.as_entire_binding(),
-            }),
-    );
     let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("render"),
         layout: &pipeline.get_bind_group_layout(0),

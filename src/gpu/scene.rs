@@ -24,7 +24,7 @@ pub struct SceneKernel {
 pub type TimedColors = (Vec<[f32; 4]>, Vec<Duration>);
 
 /// A light array padded to the shader's uniform array length.
-fn light_array<T: bytemuck::Pod + Default>(count: LightCount, lights: Vec<T>) -> Vec<T> {
+pub(super) fn light_array<T: bytemuck::Pod + Default>(count: LightCount, lights: Vec<T>) -> Vec<T> {
     let mut v = lights;
     v.resize((array_len(count) as usize).max(v.len()), T::default());
     v

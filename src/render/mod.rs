@@ -97,9 +97,8 @@ impl Camera {
         })
     }
 
-    /// The render shader's uniform for this camera and the scene's lights.
+    /// The render stage's uniform (`RenderParams`) for this camera.
     pub fn params(&self, scene: &Scene) -> GpuRenderParams {
-        let l = &scene.lights;
         GpuRenderParams {
             eye: self.eye.to_array(),
             object_count: scene.objects.len() as u32,
@@ -108,11 +107,8 @@ impl Camera {
             right: self.right.to_array(),
             height: self.height as f32,
             up: self.up.to_array(),
-            directional_count: l.directional.len() as u32,
-            ambient_light: l.ambient_light.to_array(),
-            point_count: l.point.len() as u32,
             background: scene.background.to_array(),
-            spot_count: l.spot.len() as u32,
+            ..GpuRenderParams::default()
         }
     }
 }
