@@ -188,8 +188,13 @@ pub fn parse(text: &str, format: Format) -> Result<Scene, SceneError> {
 
 fn syntax_error(path: &serde_path_to_error::Path, fallback: String, message: String) -> SceneError {
     let at = path.to_string();
+    // The root (".") or an empty key (`{"": 1}`) locates nothing: use the line and column.
     SceneError::Syntax {
-        at: if at == "." { fallback } else { at },
+        at: if at == "." || at.is_empty() {
+            fallback
+        } else {
+            at
+        },
         message,
     }
 }
