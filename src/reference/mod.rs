@@ -261,6 +261,7 @@ macro_rules! phong_evaluator {
 }
 
 pub mod interval;
+pub mod lanes;
 pub mod variants;
 
 /// The f32 reference evaluator, mirroring `wgsl/phong.wgsl` operation by operation.

@@ -1,13 +1,13 @@
-//! The CPU batch evaluator: a scene's [`ScenePlan`] over many fragments, on every core.
+//! The CPU batch evaluator: the f32 reference eight fragments at a time (structure of
+//! arrays in SIMD lanes, [`crate::reference::lanes`]) on every core.
 //!
-//! Fragments are split into one contiguous chunk per core (scoped threads, no pool); each
-//! thread runs the plan, so a batch does no work its scene lacks. The result is
-//! bit-identical to [`crate::reference::f32::shade`] (the plan is). Not done: explicit
-//! SIMD across fragments (structure of arrays); the per-fragment loop is scalar glam.
+//! Fragments are split into one contiguous chunk per core (scoped threads, no pool), each
+//! a multiple of eight fragments; each thread shades its chunk eight lanes at a time. The
+//! result is bit-identical to [`crate::reference::f32::shade`].
 
 use glam::Vec3;
 
-use super::{SceneFeatures, ScenePlan};
+use crate::reference::lanes;
 use crate::scene::{Fragment, Lights};
 
 /// Fewer fragments than this per thread are not worth a thread.
@@ -20,13 +20,7 @@ pub fn shade_batch(
     fragments: &[Fragment],
     out: &mut [Vec3],
 ) -> Result<(), String> {
-    let specular = fragments.iter().any(|f| f.material.specular != Vec3::ZERO);
-    let features = SceneFeatures::of_lights(lights, specular);
-    let material = fragments
-        .first()
-        .map_or(crate::scene::Material::diffuse(Vec3::ZERO), |f| f.material);
-    let plan = ScenePlan::new(lights, features, &material)?;
-    plan_batch(&plan, fragments, out, threads())
+    shade_batch_on(lights, fragments, out, threads())
 }
 
 /// The number of threads a batch uses: the available parallelism.
@@ -34,9 +28,9 @@ pub fn threads() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
-/// Shades `fragments` with `plan` into `out` on up to `threads` threads.
-pub fn plan_batch(
-    plan: &ScenePlan<'_>,
+/// [`shade_batch`] on up to `threads` threads.
+pub fn shade_batch_on(
+    lights: &Lights,
     fragments: &[Fragment],
     out: &mut [Vec3],
     threads: usize,
@@ -49,14 +43,14 @@ pub fn plan_batch(
         ));
     }
     let threads = threads.clamp(1, fragments.len().div_ceil(MIN_PER_THREAD).max(1));
-    let chunk = fragments.len().div_ceil(threads).max(1);
+    let chunk = fragments
+        .len()
+        .div_ceil(threads)
+        .next_multiple_of(lanes::LANES)
+        .max(lanes::LANES);
     std::thread::scope(|s| {
         for (f, o) in fragments.chunks(chunk).zip(out.chunks_mut(chunk)) {
-            s.spawn(move || {
-                for (f, o) in f.iter().zip(o) {
-                    *o = plan.shade(f);
-                }
-            });
+            s.spawn(move || lanes::shade_all(lights, f, o));
         }
     });
     Ok(())
@@ -80,6 +74,16 @@ mod tests {
                     "{}",
                     scene.name
                 );
+            }
+        }
+        // Lengths that are not multiples of the lanes or of the threads.
+        let scene = &bench::scenes()[3];
+        for (n, threads) in [(1, 1), (13, 2), (8195, 3)] {
+            let frags = bench::fragments(n, 8.0, scene.material);
+            let mut out = vec![Vec3::NAN; n];
+            shade_batch_on(&scene.lights, &frags, &mut out, threads).unwrap();
+            for (f, o) in frags.iter().zip(&out) {
+                assert_eq!(*o, crate::reference::f32::shade(&scene.lights, f));
             }
         }
         let scene = &bench::scenes()[0];
