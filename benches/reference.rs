@@ -113,6 +113,18 @@ fn variants(c: &mut Criterion) {
             },
         );
     }
+    // One thread: the scalar reference against eight SIMD lanes, the same fragments.
+    let mut out = vec![Vec3::ZERO; frags.len()];
+    c.bench_function("scalar reference, 8 mixed, 4096 fragments", |b| {
+        b.iter(|| {
+            for (f, o) in frags.iter().zip(out.iter_mut()) {
+                *o = phongkit::reference::f32::shade(&scene.lights, f);
+            }
+        })
+    });
+    c.bench_function("reference lanes (f32x8), 8 mixed, 4096 fragments", |b| {
+        b.iter(|| phongkit::reference::lanes::shade_all(&scene.lights, &frags, &mut out))
+    });
     let big = scenes::fragments(65_536, 8.0, scene.material);
     let mut out = vec![Vec3::ZERO; big.len()];
     c.bench_function("shade_batch, 8 mixed, 65536 fragments", |b| {
