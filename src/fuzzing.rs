@@ -74,10 +74,7 @@ fn assert_located(e: &SceneError) {
         !at.trim().is_empty() && !message.trim().is_empty(),
         "an error without a location or message: {e:?}"
     );
-    assert!(
-        !e.to_string().contains('\n') || matches!(e, SceneError::Syntax { .. }),
-        "a multi-line error: {e}"
-    );
+    assert!(!e.to_string().contains('\n'), "a multi-line error: {e}");
 }
 
 /// `scene_file`: the bytes as a JSON and as a TOML scene file.

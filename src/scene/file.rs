@@ -188,9 +188,10 @@ pub fn parse(text: &str, format: Format) -> Result<Scene, SceneError> {
 
 fn syntax_error(path: &serde_path_to_error::Path, fallback: String, message: String) -> SceneError {
     let at = path.to_string();
-    // The root (".") or an empty key (`{"": 1}`) locates nothing: use the line and column.
+    // The root (".") or a blank key (`{"": 1}`, `{" ": 1}`) locates nothing: use the line
+    // and column.
     SceneError::Syntax {
-        at: if at == "." || at.is_empty() {
+        at: if at == "." || at.trim().is_empty() {
             fallback
         } else {
             at

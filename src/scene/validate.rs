@@ -47,13 +47,35 @@ pub enum SceneError {
     },
 }
 
+/// `text` with control characters escaped (`\n` for a newline in a key, say), so an
+/// error stays on one line whatever the file holds.
+fn one_line(text: &str) -> String {
+    text.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
+}
+
 impl fmt::Display for SceneError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            SceneError::Io { file, message } => write!(f, "cannot read scene {file}: {message}"),
-            SceneError::Syntax { at, message } => write!(f, "{at}: {message}"),
-            SceneError::Invalid { path, problem } => write!(f, "{path}: {problem}"),
-        }
+        let (a, b) = match self {
+            SceneError::Io { file, message } => {
+                return write!(
+                    f,
+                    "cannot read scene {}: {}",
+                    one_line(file),
+                    one_line(message)
+                );
+            }
+            SceneError::Syntax { at, message } => (at, message),
+            SceneError::Invalid { path, problem } => (path, problem),
+        };
+        write!(f, "{}: {}", one_line(a), one_line(b))
     }
 }
 
