@@ -257,9 +257,8 @@ fn main() {
         .nth(1)
         .unwrap_or_else(|| "wgsl_include.png".into());
     let result = render().and_then(|rgba| {
-        let png =
-            phongkit::render::image::encode_png(SIZE, SIZE, &rgba).map_err(|e| e.to_string())?;
-        phongkit::atomic::write(std::path::Path::new(&out), &png).map_err(|e| format!("{out}: {e}"))
+        phongkit::render::image::write_png(std::path::Path::new(&out), SIZE, SIZE, &rgba)
+            .map_err(|e| e.to_string())
     });
     match result {
         Ok(()) => println!("wrote {out} ({SIZE}x{SIZE})"),

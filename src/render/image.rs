@@ -41,9 +41,7 @@ impl Image {
     /// Writes the image as a PNG, atomically (the old file or the new one, never a torn
     /// one).
     pub fn write_png(&self, path: &Path) -> Result<(), RenderError> {
-        let bytes = self.png()?;
-        crate::atomic::write(path, &bytes)
-            .map_err(|e| RenderError::Write(format!("writing {}: {e}", path.display())))
+        write_png(path, self.width, self.height, &self.to_rgba8())
     }
 
     /// Compares two images of the same size in 8-bit steps (the largest channel
@@ -72,6 +70,13 @@ impl Image {
             heat_map,
         }
     }
+}
+
+/// Writes RGBA8 pixels as a PNG, atomically.
+pub fn write_png(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<(), RenderError> {
+    let bytes = encode_png(width, height, rgba)?;
+    crate::atomic::write(path, &bytes)
+        .map_err(|e| RenderError::Write(format!("writing {}: {e}", path.display())))
 }
 
 /// Encodes RGBA8 pixels as a PNG.
