@@ -281,3 +281,36 @@ fn the_render_shader_is_the_scene_shader_and_pays_only_for_what_the_scene_has() 
         assert!(four.contains(present), "four-lights lacks {present}");
     }
 }
+
+#[test]
+fn the_low_shininess_pictures_show_phongs_cut_off_at_r_dot_v_zero() {
+    // Pixels lit (N.L > 0) but past 90 degrees between R and V: Phong has no specular
+    // there, Blinn-Phong still has some.
+    let scene = scene("low-shininess");
+    let camera = Camera::new(&scene, 160, 160).unwrap();
+    let phong = raycast::render(&scene, &camera, Variant::Precise);
+    let blinn = raycast::render(&scene, &camera, Variant::BlinnPhong);
+    let l = -scene.lights.directional[0].direction.normalize();
+    let (mut past, mut brighter) = (0, 0);
+    for (i, (p, b)) in phong.pixels.iter().zip(&blinn.pixels).enumerate() {
+        let pixel = Vec2::new((i % 160) as f32 + 0.5, (i / 160) as f32 + 0.5);
+        let Some(f) = raycast::hit(&camera, &scene.objects, pixel) else {
+            continue;
+        };
+        let n = f.normal.normalize();
+        let v = (scene.lights.camera - f.position).normalize();
+        let r = 2.0 * n.dot(l) * n - l;
+        if n.dot(l) > 0.05 && r.dot(v) < -0.05 {
+            past += 1;
+            brighter += usize::from(b.x > p.x + 0.05);
+        }
+    }
+    assert!(
+        past > 150,
+        "the picture has a region past the cut-off: {past}"
+    );
+    assert!(
+        brighter * 10 > past * 9,
+        "Blinn-Phong is brighter there: {brighter} of {past}"
+    );
+}
