@@ -98,11 +98,14 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
         let d = image.diff(&other);
         write(&d.heat_map, path)?;
         println!(
-            "gpu vs reference: max {} 8-bit steps, mean {:.5}, {} of {} pixels differ -> {}",
+            "gpu vs reference: max {} 8-bit steps, mean {:.5}, {} of {} pixels differ; \
+             before quantisation max |difference| {:.1e}, {} pixels differ -> {}",
             d.max_steps,
             d.mean_steps,
             d.differing_pixels,
             image.pixels.len(),
+            d.max_abs,
+            d.differing_floats,
             path.display()
         );
     }

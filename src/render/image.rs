@@ -44,9 +44,9 @@ impl Image {
         write_png(path, self.width, self.height, &self.to_rgba8())
     }
 
-    /// Compares two images of the same size in 8-bit steps (the largest channel
-    /// difference of each pixel), and draws the difference as a heat map.
-    /// Precondition: both have the same size.
+    /// Compares two images of the same size: in 8-bit steps (the largest channel
+    /// difference of each pixel) and in their floats, and draws the float difference as a
+    /// heat map. Precondition: both have the same size.
     pub fn diff(&self, other: &Image) -> Diff {
         let steps: Vec<u8> = self
             .to_rgba8()
@@ -54,20 +54,24 @@ impl Image {
             .zip(other.to_rgba8().chunks_exact(4))
             .map(|(a, b)| (0..3).map(|i| a[i].abs_diff(b[i])).max().unwrap_or(0))
             .collect();
-        let max_steps = steps.iter().copied().max().unwrap_or(0);
+        let floats: Vec<f32> = self
+            .pixels
+            .iter()
+            .zip(&other.pixels)
+            .map(|(a, b)| (*a - *b).abs().max_element())
+            .collect();
         let sum: u64 = steps.iter().map(|&s| u64::from(s)).sum();
-        let mean_steps = sum as f64 / steps.len().max(1) as f64;
-        let differing_pixels = steps.iter().filter(|&&s| s > 0).count();
-        let heat_map = Image {
-            width: self.width,
-            height: self.height,
-            pixels: steps.iter().map(|&s| heat(s)).collect(),
-        };
         Diff {
-            max_steps,
-            mean_steps,
-            differing_pixels,
-            heat_map,
+            max_steps: steps.iter().copied().max().unwrap_or(0),
+            mean_steps: sum as f64 / steps.len().max(1) as f64,
+            differing_pixels: steps.iter().filter(|&&s| s > 0).count(),
+            max_abs: floats.iter().copied().fold(0.0, f32::max),
+            differing_floats: floats.iter().filter(|&&d| d != 0.0).count(),
+            heat_map: Image {
+                width: self.width,
+                height: self.height,
+                pixels: floats.iter().map(|&d| heat(d)).collect(),
+            },
         }
     }
 }
@@ -113,23 +117,31 @@ pub fn decode_png(bytes: &[u8]) -> Result<(u32, u32, Vec<u8>), RenderError> {
     Ok((info.width, info.height, rgba))
 }
 
-/// How two images differ, in 8-bit steps.
+/// How two images differ: in 8-bit steps (what a PNG shows) and in their floats.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Diff {
-    /// The largest difference of any channel of any pixel.
+    /// The largest difference of any channel of any pixel, in 8-bit steps.
     pub max_steps: u8,
-    /// The mean over pixels of each pixel's largest channel difference.
+    /// The mean over pixels of each pixel's largest channel difference, in 8-bit steps.
     pub mean_steps: f64,
-    /// How many pixels differ at all.
+    /// How many pixels differ in 8 bits.
     pub differing_pixels: usize,
-    /// Black where the images agree; dark red for 1 step, through red and yellow, to white
-    /// for 255 (a log2 scale).
+    /// The largest difference of any channel of any pixel, before quantisation.
+    pub max_abs: f32,
+    /// How many pixels differ at all before quantisation.
+    pub differing_floats: usize,
+    /// Each pixel's largest float channel difference d on a log scale: black where the
+    /// floats are equal, then dark red (d = 1e-8) through red and yellow (an 8-bit step,
+    /// 3.9e-3, is yellow) to white (d >= 1).
     pub heat_map: Image,
 }
 
-/// The heat-map colour of a difference of `steps` 8-bit steps.
-fn heat(steps: u8) -> Vec3 {
-    let t = (f32::from(steps) + 1.0).log2() / 8.0;
+/// The heat-map colour of a float difference `d`.
+fn heat(d: f32) -> Vec3 {
+    if d == 0.0 {
+        return Vec3::ZERO;
+    }
+    let t = ((d.log10() + 8.0) / 8.0).clamp(0.05, 1.0);
     // black -> red -> yellow -> white, a third of the scale each.
     Vec3::new(
         (3.0 * t).min(1.0),
@@ -170,9 +182,16 @@ mod tests {
         assert_eq!(d.max_steps, 255);
         assert_eq!(d.differing_pixels, 2);
         assert!((d.mean_steps - 257.0 / 3.0).abs() < 1e-9);
+        assert_eq!((d.max_abs, d.differing_floats), (1.0, 2));
         assert_eq!(d.heat_map.pixels[0], Vec3::ZERO);
         assert_eq!(d.heat_map.pixels[2], Vec3::ONE);
-        assert!(d.heat_map.pixels[1].x > 0.0 && d.heat_map.pixels[1].z == 0.0);
+        // Two 8-bit steps (7.8e-3): yellow, not yet white.
+        let p = d.heat_map.pixels[1];
+        assert!(p.x == 1.0 && p.y == 1.0 && p.z < 0.5, "{p}");
+        // A float difference too small for 8 bits still shows.
+        let tiny = image(vec![Vec3::splat(0.5 + 1e-7)]).diff(&image(vec![Vec3::splat(0.5)]));
+        assert_eq!(tiny.max_steps, 0);
+        assert!(tiny.heat_map.pixels[0].x > 0.0 && tiny.heat_map.pixels[0].y == 0.0);
     }
 
     #[test]
