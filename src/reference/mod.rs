@@ -16,7 +16,6 @@ macro_rules! precise_normalize {
         const MIN_LENGTH: $s = 1.0842022e-19_f32 as $s;
 
         /// Mirrors `phong_safe_normalize`: v / |v|, or zero when |v| < `MIN_LENGTH`.
-        #[inline]
         pub fn safe_normalize(v: $v) -> $v {
             let len = v.length();
             if len >= MIN_LENGTH {
@@ -32,7 +31,6 @@ macro_rules! precise_normalize {
 macro_rules! precise_length {
     ($s:ty, $v:ty) => {
         /// Mirrors `phong_length`: |v|.
-        #[inline]
         pub fn length(v: $v) -> $s {
             v.length()
         }
@@ -43,7 +41,6 @@ macro_rules! precise_length {
 macro_rules! precise_pow {
     ($s:ty) => {
         /// Mirrors `phong_pow`: x^e.
-        #[inline]
         pub fn pow(x: $s, e: $s) -> $s {
             x.powf(e)
         }
@@ -54,7 +51,6 @@ macro_rules! precise_pow {
 macro_rules! precise_attenuation {
     ($s:ty, $v:ty) => {
         /// Mirrors `phong_attenuation`: 1 / max(c + l d + q d^2, smallest normal f32).
-        #[inline]
         pub fn attenuation(distance: $s, coefficients: $v) -> $s {
             let c = coefficients;
             let denominator = c.x + c.y * distance + c.z * distance * distance;
@@ -67,7 +63,6 @@ macro_rules! precise_attenuation {
 macro_rules! precise_diffuse {
     ($v:ty) => {
         /// Mirrors `phong_diffuse`: k_d * i_d * max(N.L, 0), for unit (or zero) n, l.
-        #[inline]
         pub fn diffuse(n: $v, l: $v, kd: $v, light_color: $v) -> $v {
             let n_dot_l = n.dot(l).max(0.0);
             kd * light_color * n_dot_l
@@ -80,7 +75,6 @@ macro_rules! phong_specular {
     ($s:ty, $v:ty) => {
         /// Mirrors `phong_specular`: k_s * i_s * (R.V)^shininess, 0 when N.L <= 0 or
         /// R.V <= 0, for unit (or zero) n, l, v.
-        #[inline]
         pub fn specular(n: $v, l: $v, v: $v, ks: $v, shininess: $s, light_specular: $v) -> $v {
             let n_dot_l = n.dot(l);
             if n_dot_l <= 0.0 {
@@ -125,31 +119,26 @@ macro_rules! phong_evaluator {
         }
 
         /// Mirrors `phong_ambient`: i_a * k_a.
-        #[inline]
         pub fn ambient(ambient_light: $v, m: &Material) -> $v {
             ambient_light * w(m.ambient)
         }
 
         /// Mirrors `phong_spot_theta`: -L . normalize(aim).
-        #[inline]
         pub fn spot_theta(light: &SpotLight, l: $v) -> $s {
             (-l).dot(safe_normalize(w(light.direction)))
         }
 
         /// Mirrors `phong_spot_cone_hard`.
-        #[inline]
         pub fn spot_cone_hard(theta: $s, cos_outer: $s) -> $s {
             if theta >= cos_outer { 1.0 } else { 0.0 }
         }
 
         /// Mirrors `phong_spot_cone_smooth`.
-        #[inline]
         pub fn spot_cone_smooth(theta: $s, cos_inner: $s, cos_outer: $s) -> $s {
             ((theta - cos_outer) / (cos_inner - cos_outer)).clamp(0.0, 1.0)
         }
 
         /// Mirrors `phong_spot_factor` for the unit vector l towards the light.
-        #[inline]
         pub fn spot_factor(light: &SpotLight, l: $v) -> $s {
             let theta = spot_theta(light, l);
             let cos_inner = <$s>::from(light.cos_inner);
@@ -161,7 +150,6 @@ macro_rules! phong_evaluator {
         }
 
         /// Mirrors `phong_directional`: diffuse + specular of one light, unclamped.
-        #[inline]
         pub fn directional(light: &DirectionalLight, m: &Material, normal: $v, view_dir: $v) -> $v {
             let n = safe_normalize(normal);
             let v = safe_normalize(view_dir);
@@ -178,7 +166,6 @@ macro_rules! phong_evaluator {
         }
 
         /// Mirrors `phong_point`: attenuated diffuse + specular, unclamped.
-        #[inline]
         pub fn point(
             light: &PointLight,
             m: &Material,
@@ -204,7 +191,6 @@ macro_rules! phong_evaluator {
         }
 
         /// Mirrors `phong_spot`: diffuse + specular shaped by the cone and attenuated.
-        #[inline]
         pub fn spot(light: &SpotLight, m: &Material, position: $v, normal: $v, view_dir: $v) -> $v {
             let n = safe_normalize(normal);
             let v = safe_normalize(view_dir);
@@ -225,7 +211,6 @@ macro_rules! phong_evaluator {
         }
 
         /// Mirrors `phong_saturate`: clamps every channel to [0, 1].
-        #[inline]
         pub fn saturate(color: $v) -> $v {
             color.clamp(<$v>::ZERO, <$v>::ONE)
         }
@@ -233,7 +218,6 @@ macro_rules! phong_evaluator {
         /// The unclamped colour of one fragment: ambient, then every directional, point
         /// and spot light in order, summed left to right. Mirrors the light loop of
         /// `wgsl/conformance.wgsl`.
-        #[inline]
         pub fn shade_unclamped(lights: &Lights, fragment: &Fragment) -> $v {
             let position = w(fragment.position);
             let normal = w(fragment.normal);
@@ -253,7 +237,6 @@ macro_rules! phong_evaluator {
         }
 
         /// The final colour of one fragment, clamped to [0, 1].
-        #[inline]
         pub fn shade(lights: &Lights, fragment: &Fragment) -> $v {
             saturate(shade_unclamped(lights, fragment))
         }

@@ -14,13 +14,11 @@ macro_rules! stable_primitives {
         const MIN_COMPONENT: $s = f32::MIN_POSITIVE as $s;
 
         /// Mirrors `phong_stable_max_abs`: the largest absolute component.
-        #[inline]
         fn max_abs(v: $v) -> $s {
             v.abs().max_element()
         }
 
         /// Mirrors `phong_length` of the stable variant: m |v / m|.
-        #[inline]
         pub fn length(v: $v) -> $s {
             let m = max_abs(v);
             if m >= MIN_COMPONENT {
@@ -31,7 +29,6 @@ macro_rules! stable_primitives {
         }
 
         /// Mirrors `phong_safe_normalize` of the stable variant: (v / m) / |v / m|.
-        #[inline]
         pub fn safe_normalize(v: $v) -> $v {
             let m = max_abs(v);
             if m >= MIN_COMPONENT {
@@ -43,7 +40,6 @@ macro_rules! stable_primitives {
         }
 
         /// Mirrors `phong_attenuation` of the stable variant: no d^2 past d = 1.
-        #[inline]
         pub fn attenuation(distance: $s, coefficients: $v) -> $s {
             let c = coefficients;
             if distance <= 1.0 {
@@ -59,7 +55,6 @@ macro_rules! fast_primitives {
     ($s:ty, $v:ty) => {
         /// Mirrors `phong_safe_normalize` of the fast variant: v * inverseSqrt(v.v), no
         /// guard (NaN for a zero vector: the variant's precondition excludes it).
-        #[inline]
         pub fn safe_normalize(v: $v) -> $v {
             v * (1.0 / v.dot(v).sqrt())
         }
@@ -70,7 +65,6 @@ macro_rules! fast_primitives {
 macro_rules! blinn_phong_primitives {
     ($s:ty, $v:ty) => {
         /// Mirrors `phong_specular` of the Blinn-Phong variant: k_s i_s (N.H)^(4 a).
-        #[inline]
         pub fn specular(n: $v, l: $v, v: $v, ks: $v, shininess: $s, light_specular: $v) -> $v {
             if n.dot(l) <= 0.0 {
                 return <$v>::ZERO;
@@ -89,7 +83,6 @@ macro_rules! blinn_phong_primitives {
 macro_rules! pow_int_primitives {
     ($s:ty) => {
         /// Mirrors `phong_pow_int_squaring`: x^n by repeated squaring.
-        #[inline]
         pub fn pow_int_squaring(x: $s, n: u32) -> $s {
             let (mut result, mut base, mut e) = (1.0, x, n);
             while e != 0 {
@@ -104,7 +97,6 @@ macro_rules! pow_int_primitives {
 
         /// Mirrors `phong_pow` of the pow-int variant: squaring for an integer exponent
         /// in [1, 65535], Schlick's x / (e - e x + x) otherwise.
-        #[inline]
         pub fn pow(x: $s, e: $s) -> $s {
             if (1.0..=65535.0).contains(&e) && e == e.floor() {
                 return pow_int_squaring(x, e as u32);
@@ -186,38 +178,32 @@ macro_rules! f16_primitives {
         const F16_MAX: f32 = 65504.0;
 
         /// f32 rounded to the nearest f16 (overflow to inf), as f32.
-        #[inline]
         fn h(x: f32) -> f32 {
             half::f16::from_f32(x).to_f32()
         }
 
         /// `vec3h(v)`: each component rounded to f16.
-        #[inline]
         fn h3(v: glam::Vec3) -> glam::Vec3 {
             glam::Vec3::new(h(v.x), h(v.y), h(v.z))
         }
 
         /// `dot` of two f16 vectors, each product and sum rounded, left to right.
-        #[inline]
         fn hdot(a: glam::Vec3, b: glam::Vec3) -> f32 {
             h(h(h(a.x * b.x) + h(a.y * b.y)) + h(a.z * b.z))
         }
 
         /// Mirrors `phong_f16_from`: min(v, 65504) in f16.
-        #[inline]
         fn from(v: glam::Vec3) -> glam::Vec3 {
             h3(v.min(glam::Vec3::splat(F16_MAX)))
         }
 
         /// `s * a * b` in f16 (left to right), saturated at 65504.
-        #[inline]
         fn scaled(s: f32, a: glam::Vec3, b: glam::Vec3) -> glam::Vec3 {
             let p = |x: f32, y: f32| h(h(s * x) * y).min(F16_MAX);
             glam::Vec3::new(p(a.x, b.x), p(a.y, b.y), p(a.z, b.z))
         }
 
         /// Mirrors `phong_diffuse` of the f16 variant.
-        #[inline]
         pub fn diffuse(
             n: glam::Vec3,
             l: glam::Vec3,
@@ -229,7 +215,6 @@ macro_rules! f16_primitives {
         }
 
         /// Mirrors `phong_specular` of the f16 variant (pow in f32, rounded once).
-        #[inline]
         pub fn specular(
             n: glam::Vec3,
             l: glam::Vec3,
