@@ -6,12 +6,10 @@
 use std::borrow::Cow;
 
 use super::read_texture;
-use super::scene::light_array;
+use super::scene::light_buffers;
 use super::{Gpu, GpuError};
 use crate::export::{self, Exported, Target};
-use crate::layout::{
-    GpuDirectionalLight, GpuPointLight, GpuRenderObject, GpuSceneUniform, GpuSpotLight,
-};
+use crate::layout::GpuRenderObject;
 use crate::render::{Camera, Image};
 use crate::scene::Scene;
 use crate::specialise::{SceneFeatures, Stage};
@@ -119,54 +117,19 @@ pub fn render(scene: &Scene, camera: &Camera, variant: Variant) -> Result<Image,
 
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let uniform = wgpu::BufferUsages::UNIFORM;
-    let l = &scene.lights;
-    let f = &features;
-    let directional: Vec<GpuDirectionalLight> = l.directional.iter().map(Into::into).collect();
-    let point: Vec<GpuPointLight> = l.point.iter().map(Into::into).collect();
-    let spot: Vec<GpuSpotLight> = l.spot.iter().map(Into::into).collect();
-    let mut buffers = vec![
-        (
-            0,
-            gpu.buffer_with(
-                "scene",
-                bytemuck::bytes_of(&GpuSceneUniform::from(l)),
-                uniform,
-            ),
+    let mut buffers = light_buffers(gpu, &features, &scene.lights);
+    buffers.push((
+        9,
+        gpu.buffer_with(
+            "render params",
+            bytemuck::bytes_of(&camera.params(scene)),
+            uniform,
         ),
-        (
-            9,
-            gpu.buffer_with(
-                "render params",
-                bytemuck::bytes_of(&camera.params(scene)),
-                uniform,
-            ),
-        ),
-        (
-            10,
-            gpu.buffer_with("objects", &objects, wgpu::BufferUsages::STORAGE),
-        ),
-    ];
-    for (present, binding, bytes) in [
-        (
-            f.directional.present(),
-            2,
-            bytemuck::cast_slice(&light_array(f.directional, directional)).to_vec(),
-        ),
-        (
-            f.point.present(),
-            3,
-            bytemuck::cast_slice(&light_array(f.point, point)).to_vec(),
-        ),
-        (
-            f.spot.present(),
-            4,
-            bytemuck::cast_slice(&light_array(f.spot, spot)).to_vec(),
-        ),
-    ] {
-        if present {
-            buffers.push((binding, gpu.buffer_with("lights", &bytes, uniform)));
-        }
-    }
+    ));
+    buffers.push((
+        10,
+        gpu.buffer_with("objects", &objects, wgpu::BufferUsages::STORAGE),
+    ));
     let entries: Vec<wgpu::BindGroupEntry> = buffers
         .iter()
         .map(|(binding, b)| wgpu::BindGroupEntry {

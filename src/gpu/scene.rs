@@ -24,10 +24,62 @@ pub struct SceneKernel {
 pub type TimedColors = (Vec<[f32; 4]>, Vec<Duration>);
 
 /// A light array padded to the shader's uniform array length.
-pub(super) fn light_array<T: bytemuck::Pod + Default>(count: LightCount, lights: Vec<T>) -> Vec<T> {
+fn light_array<T: bytemuck::Pod + Default>(count: LightCount, lights: Vec<T>) -> Vec<T> {
     let mut v = lights;
     v.resize((array_len(count) as usize).max(v.len()), T::default());
     v
+}
+
+/// The uniform buffers every scene shader stage reads, with their bindings: the scene
+/// uniform (0) and, for each light type the shader has, its padded light array (2, 3, 4).
+pub(super) fn light_buffers(
+    gpu: &Gpu,
+    features: &SceneFeatures,
+    lights: &Lights,
+) -> Vec<(u32, wgpu::Buffer)> {
+    let uniform = wgpu::BufferUsages::UNIFORM;
+    let scene = bytemuck::bytes_of(&GpuSceneUniform::from(lights)).to_vec();
+    let f = features;
+    let arrays = [
+        (
+            f.directional.present(),
+            2,
+            bytemuck::cast_slice(&light_array(
+                f.directional,
+                lights
+                    .directional
+                    .iter()
+                    .map(GpuDirectionalLight::from)
+                    .collect(),
+            ))
+            .to_vec(),
+        ),
+        (
+            f.point.present(),
+            3,
+            bytemuck::cast_slice(&light_array(
+                f.point,
+                lights.point.iter().map(GpuPointLight::from).collect(),
+            ))
+            .to_vec(),
+        ),
+        (
+            f.spot.present(),
+            4,
+            bytemuck::cast_slice(&light_array(
+                f.spot,
+                lights.spot.iter().map(GpuSpotLight::from).collect(),
+            ))
+            .to_vec(),
+        ),
+    ];
+    let mut buffers = vec![(0, gpu.buffer_with("scene", &scene, uniform))];
+    for (present, binding, bytes) in arrays {
+        if present {
+            buffers.push((binding, gpu.buffer_with("lights", &bytes, uniform)));
+        }
+    }
+    buffers
 }
 
 impl SceneKernel {
@@ -92,34 +144,13 @@ impl SceneKernel {
         }
         let device = &gpu.device;
         let init = |label, contents: &[u8], usage| gpu.buffer_with(label, contents, usage);
-        let uniform = wgpu::BufferUsages::UNIFORM;
-        let scene = init(
-            "scene",
-            bytemuck::bytes_of(&GpuSceneUniform::from(lights)),
-            uniform,
-        );
         let material = init(
             "material",
             bytemuck::bytes_of(&GpuMaterial::from(material_value)),
-            uniform,
+            wgpu::BufferUsages::UNIFORM,
         );
         let f = &self.features;
-        let directional = light_array(
-            f.directional,
-            lights
-                .directional
-                .iter()
-                .map(GpuDirectionalLight::from)
-                .collect(),
-        );
-        let point = light_array(
-            f.point,
-            lights.point.iter().map(GpuPointLight::from).collect(),
-        );
-        let spot = light_array(f.spot, lights.spot.iter().map(GpuSpotLight::from).collect());
-        let directional = init("directional", bytemuck::cast_slice(&directional), uniform);
-        let point = init("point", bytemuck::cast_slice(&point), uniform);
-        let spot = init("spot", bytemuck::cast_slice(&spot), uniform);
+        let lights_buffers = light_buffers(gpu, f, lights);
         let gpu_fragments: Vec<GpuFragment> = fragments.iter().map(GpuFragment::from).collect();
         let fragment_buffer = init(
             "fragments",
@@ -133,16 +164,11 @@ impl SceneKernel {
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
             mapped_at_creation: false,
         });
-        let mut entries = vec![(0, &scene), (1, &material)];
-        for (count, binding, buffer) in [
-            (f.directional, 2, &directional),
-            (f.point, 3, &point),
-            (f.spot, 4, &spot),
-        ] {
-            if count.present() {
-                entries.push((binding, buffer));
-            }
-        }
+        let mut entries: Vec<(u32, &wgpu::Buffer)> = lights_buffers
+            .iter()
+            .map(|(b, buffer)| (*b, buffer))
+            .collect();
+        entries.push((1, &material));
         // Range culling's bindings, only when the shader culls.
         let mut ranges = Vec::new();
         if f.light_range {
