@@ -44,19 +44,19 @@ pub struct RenderArgs {
     variant: Variant,
 }
 
+/// Bad scenes, sizes and output paths are the user's (exit 2); the rest is ours.
 fn error(e: RenderError) -> CliError {
     match e {
-        RenderError::Scene(_) | RenderError::Size(_) => CliError::Input(e.to_string()),
-        RenderError::Gpu(_) | RenderError::Write(_) => CliError::Internal(e.to_string()),
+        RenderError::Scene(_) | RenderError::Size(_) | RenderError::Write(_) => {
+            CliError::Input(e.to_string())
+        }
+        RenderError::Gpu(_) | RenderError::Png(_) => CliError::Internal(e.to_string()),
     }
 }
 
-/// Writes a PNG; a path that cannot be written is bad input.
+/// Writes a PNG.
 fn write(image: &Image, path: &std::path::Path) -> Result<(), CliError> {
-    image.write_png(path).map_err(|e| match e {
-        RenderError::Write(m) if m.starts_with("writing") => CliError::Input(m),
-        e => error(e),
-    })
+    image.write_png(path).map_err(error)
 }
 
 /// Runs `phongkit render`.

@@ -89,7 +89,7 @@ pub fn encode_png(width: u32, height: u32, rgba: &[u8]) -> Result<Vec<u8>, Rende
     let mut encoder = png::Encoder::new(&mut bytes, width, height);
     encoder.set_color(png::ColorType::Rgba);
     encoder.set_depth(png::BitDepth::Eight);
-    let err = |e: png::EncodingError| RenderError::Write(format!("encoding the PNG: {e}"));
+    let err = |e: png::EncodingError| RenderError::Png(format!("encoding the PNG: {e}"));
     let mut writer = encoder.write_header().map_err(err)?;
     writer.write_image_data(rgba).map_err(err)?;
     writer.finish().map_err(err)?;
@@ -98,17 +98,17 @@ pub fn encode_png(width: u32, height: u32, rgba: &[u8]) -> Result<Vec<u8>, Rende
 
 /// Decodes an 8-bit RGBA PNG (as [`Image::png`] writes) into its size and pixels.
 pub fn decode_png(bytes: &[u8]) -> Result<(u32, u32, Vec<u8>), RenderError> {
-    let err = |e: png::DecodingError| RenderError::Write(format!("decoding the PNG: {e}"));
+    let err = |e: png::DecodingError| RenderError::Png(format!("decoding the PNG: {e}"));
     let mut reader = png::Decoder::new(std::io::Cursor::new(bytes))
         .read_info()
         .map_err(err)?;
     let size = reader
         .output_buffer_size()
-        .ok_or_else(|| RenderError::Write("decoding the PNG: image too large".into()))?;
+        .ok_or_else(|| RenderError::Png("decoding the PNG: image too large".into()))?;
     let mut rgba = vec![0; size];
     let info = reader.next_frame(&mut rgba).map_err(err)?;
     if info.color_type != png::ColorType::Rgba || info.bit_depth != png::BitDepth::Eight {
-        return Err(RenderError::Write(format!(
+        return Err(RenderError::Png(format!(
             "decoding the PNG: expected 8-bit RGBA, got {:?} {:?}",
             info.color_type, info.bit_depth
         )));

@@ -33,7 +33,9 @@ pub enum RenderError {
     Size(String),
     /// A GPU step failed.
     Gpu(GpuError),
-    /// An image could not be encoded or written.
+    /// A PNG could not be encoded or decoded.
+    Png(String),
+    /// An image file could not be written (names the path).
     Write(String),
 }
 
@@ -43,7 +45,7 @@ impl fmt::Display for RenderError {
             RenderError::Scene(e) => write!(f, "{e}"),
             RenderError::Size(m) => write!(f, "--size: {m}"),
             RenderError::Gpu(e) => write!(f, "{e}"),
-            RenderError::Write(m) => f.write_str(m),
+            RenderError::Png(m) | RenderError::Write(m) => f.write_str(m),
         }
     }
 }
