@@ -15,10 +15,6 @@ use crate::scene::Scene;
 use crate::specialise::{SceneFeatures, Stage};
 use crate::variant::Variant;
 
-/// The render stage's WGSL (appended to a scene shader by
-/// [`crate::specialise::scene_wgsl`] for [`Stage::Render`]).
-pub const RENDER_WGSL: &str = include_str!("../../wgsl/render.wgsl");
-
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 
 /// The features the render shader of `scene` is specialised on: its lights, whether any

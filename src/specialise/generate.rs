@@ -65,6 +65,10 @@ impl Stage {
     }
 }
 
+/// The render stage (`wgsl/render.wgsl`): `phongkit render`'s ray-cast and entry points,
+/// appended after `phong_shade_scene` for [`Stage::Render`].
+const RENDER_WGSL: &str = include_str!("../../wgsl/render.wgsl");
+
 /// Workgroup size of the compute entry point.
 pub const WORKGROUP_SIZE: u32 = 64;
 
@@ -270,7 +274,7 @@ fn light_bindings(f: &SceneFeatures) -> String {
 
 fn entry_point(stage: Stage) -> String {
     match stage {
-        Stage::Render => crate::gpu::render::RENDER_WGSL.to_string(),
+        Stage::Render => RENDER_WGSL.to_string(),
         Stage::Fragment => "
 struct PhongFragmentInput {
     @location(0) world_position: vec3f,
