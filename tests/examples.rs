@@ -4,7 +4,7 @@
 
 use glam::Vec3;
 use phongkit::reference::f32 as reference;
-use phongkit::render::image::{decode_png, to_8bit};
+use phongkit::render::image::{decode_png, steps, to_8bit};
 use phongkit::scene::{DirectionalLight, Fragment, Lights, Material, PointLight};
 
 #[allow(dead_code)]
@@ -15,15 +15,6 @@ mod wgsl_include;
 #[path = "../examples/glsl_include.rs"]
 mod glsl_include;
 
-/// Per-pixel largest channel difference in 8-bit steps of two RGBA8 images.
-fn steps(a: &[u8], b: &[u8]) -> Vec<u8> {
-    assert_eq!(a.len(), b.len());
-    a.chunks_exact(4)
-        .zip(b.chunks_exact(4))
-        .map(|(p, q)| (0..3).map(|i| p[i].abs_diff(q[i])).max().unwrap())
-        .collect()
-}
-
 #[test]
 fn wgsl_include_matches_its_reference_image() {
     let rgba = wgsl_include::render().unwrap();
@@ -33,6 +24,7 @@ fn wgsl_include_matches_its_reference_image() {
     );
     let (w, h, reference_image) = decode_png(&std::fs::read(path).unwrap()).unwrap();
     assert_eq!((w, h), (wgsl_include::SIZE, wgsl_include::SIZE));
+    assert_eq!(rgba.len(), reference_image.len());
     let d = steps(&rgba, &reference_image);
     let mean = d.iter().map(|&s| f64::from(s)).sum::<f64>() / d.len() as f64;
     let far_off = d.iter().filter(|&&s| s > 4).count();
@@ -137,6 +129,7 @@ fn glsl_include_on_the_gl_backend_matches_the_reference() {
         }
     }
     assert!(lit > 10_000, "the sphere covers the image: {lit}");
+    assert_eq!(rgba.len(), want.len());
     let d = steps(&rgba, &want);
     let off = d.iter().filter(|&&s| s > 1).count();
     eprintln!(

@@ -48,12 +48,7 @@ impl Image {
     /// difference of each pixel) and in their floats, and draws the float difference as a
     /// heat map. Precondition: both have the same size.
     pub fn diff(&self, other: &Image) -> Diff {
-        let steps: Vec<u8> = self
-            .to_rgba8()
-            .chunks_exact(4)
-            .zip(other.to_rgba8().chunks_exact(4))
-            .map(|(a, b)| (0..3).map(|i| a[i].abs_diff(b[i])).max().unwrap_or(0))
-            .collect();
+        let steps = steps(&self.to_rgba8(), &other.to_rgba8());
         let floats: Vec<f32> = self
             .pixels
             .iter()
@@ -74,6 +69,15 @@ impl Image {
             },
         }
     }
+}
+
+/// Each pixel's largest colour-channel difference, in 8-bit steps, of two RGBA8 images
+/// (alpha ignored). Precondition: both have the same length.
+pub fn steps(a: &[u8], b: &[u8]) -> Vec<u8> {
+    a.chunks_exact(4)
+        .zip(b.chunks_exact(4))
+        .map(|(p, q)| (0..3).map(|i| p[i].abs_diff(q[i])).max().unwrap_or(0))
+        .collect()
 }
 
 /// Writes RGBA8 pixels as a PNG, atomically.
