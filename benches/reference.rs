@@ -71,7 +71,8 @@ fn bench(c: &mut Criterion) {
 
 /// The CPU plan of each specialisation benchmark scene against the generic reference.
 fn plans(c: &mut Criterion) {
-    use phongkit::specialise::{SceneFeatures, ScenePlan, bench as scenes};
+    use phongkit::bench::scenes;
+    use phongkit::specialise::{SceneFeatures, ScenePlan};
     for scene in scenes::scenes() {
         let features =
             SceneFeatures::of_lights(&scene.lights, scene.material.specular != Vec3::ZERO);
@@ -96,7 +97,8 @@ fn plans(c: &mut Criterion) {
 
 /// Each variant's f32 mirror on the 8-mixed scene, and the batch evaluator.
 fn variants(c: &mut Criterion) {
-    use phongkit::specialise::{bench as scenes, shade_batch};
+    use phongkit::bench::scenes;
+    use phongkit::specialise::shade_batch;
     use phongkit::variant::Variant;
     let scene = &scenes::scenes()[3];
     let frags = scenes::fragments(4096, 8.0, scene.material);

@@ -11,6 +11,7 @@
 //! The model is specified in `shared/phong-model.md`; a short version is in the README.
 
 pub mod atomic;
+pub mod bench;
 pub mod cli;
 pub mod conformance;
 pub mod export;

@@ -50,10 +50,7 @@ fn every_class_of_bad_command_line_input_exits_2_naming_it() {
             &["bench", "variants", "--repetitions", "0"],
             "--repetitions",
         ),
-        (
-            &["bench", "specialisation", "--fragments", "0"],
-            "--fragments",
-        ),
+        (&["bench", "specialisation", "--sizes", "0"], "--sizes"),
         // Paths that cannot be read.
         (
             &["eval", "--scene", "/nonexistent/scene.json"],

@@ -6,11 +6,12 @@ mod common;
 
 use common::tools::{phongkit, run_ok, scratch, spirv_val};
 use glam::Vec3;
+use phongkit::bench::scenes as bench;
 use phongkit::conformance::cases::random_case;
 use phongkit::export::{self, Exported, GlslVersion, Target};
 use phongkit::gpu::SceneKernel;
 use phongkit::reference::{self, interval};
-use phongkit::specialise::{LightCount, SceneFeatures, ScenePlan, SpotEdge, Stage, bench, range};
+use phongkit::specialise::{LightCount, SceneFeatures, ScenePlan, SpotEdge, Stage, range};
 use phongkit::variant::Variant;
 
 /// One directional light, no specular: the example of a scene that must not pay.

@@ -5,13 +5,14 @@ mod common;
 
 use common::tools::{phongkit, run_ok, scratch, spirv_val};
 use glam::Vec3;
+use phongkit::bench::stress;
 use phongkit::conformance::cases::random_case;
 use phongkit::conformance::run::pack;
 use phongkit::conformance::verdict::Rule;
 use phongkit::export::{self, Exported, GlslVersion, Target};
 use phongkit::gpu::{Backend, Runner};
 use phongkit::reference::variants::pow_int;
-use phongkit::variant::{Variant, functions, stress};
+use phongkit::variant::{Variant, functions};
 
 #[test]
 fn every_variant_replaces_library_functions_and_keeps_every_public_name() {

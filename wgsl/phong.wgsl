@@ -46,12 +46,12 @@ struct PhongSpotLight {
 // v / |v|, or the zero vector when v is zero, so that every term using it is 0.
 // "Zero" includes |v| < sqrt(smallest normal f32) = 1.0842022e-19: there dot(v, v) is
 // subnormal (or flushed to 0 by the GPU) and the direction it gives is not unit length.
+// A `select`, not a branch: both sides are cheap, and a branch on a value that comes only
+// from a uniform (a light's direction) makes drivers that inline such uniforms (Mesa's
+// lavapipe) recompile the shader whenever it is bound (docs/specialisation.md).
 fn phong_safe_normalize(v: vec3f) -> vec3f {
     let len = length(v);
-    if (len >= 1.0842022e-19) {
-        return v / len;
-    }
-    return vec3f(0.0);
+    return select(vec3f(0.0), v / len, len >= 1.0842022e-19);
 }
 
 // |v|. Its own function so that a variant can replace it (wgsl/variants/stable.wgsl).
@@ -117,13 +117,14 @@ fn phong_spot_cone_smooth(theta: f32, cos_inner: f32, cos_outer: f32) -> f32 {
 }
 
 // The spot cone for the unit vector l from the fragment to the light: smooth between the
-// cut-offs, or a hard edge when the two cut-offs are equal.
+// cut-offs, or a hard edge when the two cut-offs are equal. A `select` of both cones
+// (the smooth one's division by zero on a hard edge is discarded), not a branch on the
+// light's uniform cut-offs: see `phong_safe_normalize`.
 fn phong_spot_factor(light: PhongSpotLight, l: vec3f) -> f32 {
     let theta = phong_spot_theta(light, l);
-    if (light.cos_inner <= light.cos_outer) {
-        return phong_spot_cone_hard(theta, light.cos_outer);
-    }
-    return phong_spot_cone_smooth(theta, light.cos_inner, light.cos_outer);
+    let hard = phong_spot_cone_hard(theta, light.cos_outer);
+    let soft = phong_spot_cone_smooth(theta, light.cos_inner, light.cos_outer);
+    return select(soft, hard, light.cos_inner <= light.cos_outer);
 }
 
 // Diffuse + specular of one directional light, unclamped.

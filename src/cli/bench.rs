@@ -5,9 +5,9 @@ use std::path::PathBuf;
 use clap::{Args, Subcommand};
 
 use super::CliError;
+use crate::bench::specialisation as bench;
+use crate::bench::variants;
 use crate::gpu::Gpu;
-use crate::specialise::bench;
-use crate::variant::bench as variants;
 
 /// Arguments of `phongkit bench`.
 #[derive(Args, Debug)]
@@ -18,19 +18,24 @@ pub struct BenchArgs {
 
 #[derive(Subcommand, Debug)]
 enum BenchWhat {
-    /// Specialised against generic scene shaders (GPU, timestamp queries) and the CPU plan
-    /// against the generic reference, for six scenes.
+    /// Specialised and generic scene shaders against a hand-written baseline kernel (GPU,
+    /// timestamp queries, at several fragment counts: fixed cost, per-fragment-light cost,
+    /// ratios), and the CPU plan against the generic reference, for six scenes.
     Specialisation {
-        /// Fragments per GPU dispatch.
-        #[arg(long, default_value_t = 1 << 20, value_parser = clap::value_parser!(u64).range(1..=4_194_240))]
-        fragments: u64,
+        /// Fragment counts per GPU dispatch, ascending, at least two (1 to 4,194,240
+        /// each): the first gives the fixed cost, the last two the slope.
+        #[arg(long, value_delimiter = ',', default_values_t = bench::DEFAULT_SIZES.map(|n| n as u64), value_parser = clap::value_parser!(u64).range(1..=4_194_240))]
+        sizes: Vec<u64>,
         /// Fragments shaded on the CPU per run.
-        #[arg(long, default_value_t = 1 << 17, value_parser = clap::value_parser!(u64).range(1..))]
+        #[arg(long, default_value_t = 1 << 17, value_parser = clap::value_parser!(u64).range(1..=16_777_216))]
         cpu_fragments: u64,
-        /// Alternating runs of each side; the medians are reported.
-        #[arg(long, default_value_t = 9, value_parser = clap::value_parser!(u64).range(1..=1000))]
+        /// Alternating rounds; each kernel's time is the median of its round medians.
+        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..=100))]
+        rounds: u64,
+        /// Dispatches of each kernel per round.
+        #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u64).range(1..=1000))]
         repetitions: u64,
-        /// Also write the Markdown table to this file.
+        /// Also write the Markdown tables to this file.
         #[arg(long)]
         report: Option<PathBuf>,
     },
@@ -62,20 +67,28 @@ enum BenchWhat {
 pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     match &args.what {
         BenchWhat::Specialisation {
-            fragments,
+            sizes,
             cpu_fragments,
+            rounds,
             repetitions,
             report,
         } => {
-            let (n, cpu, reps) = (
-                *fragments as usize,
-                *cpu_fragments as usize,
-                *repetitions as usize,
-            );
+            let sizes: Vec<usize> = sizes.iter().map(|&n| n as usize).collect();
+            if sizes.len() < 2 || sizes.windows(2).any(|w| w[0] >= w[1]) {
+                return Err(CliError::Input(
+                    "--sizes: give at least two fragment counts, ascending".into(),
+                ));
+            }
             let internal = |e: crate::gpu::GpuError| CliError::Internal(e.to_string());
-            let rows = bench::run(n, cpu, reps).map_err(internal)?;
+            let measured = bench::run(
+                &sizes,
+                *cpu_fragments as usize,
+                *rounds as usize,
+                *repetitions as usize,
+            )
+            .map_err(internal)?;
             let adapter = Gpu::shared().map_err(internal)?.describe();
-            let table = bench::table(&rows, &adapter, n, cpu, reps);
+            let table = bench::table(&measured, &adapter);
             print!("{table}");
             if let Some(path) = report {
                 crate::atomic::write(path, table.as_bytes())

@@ -5,7 +5,8 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::CliError;
-use crate::variant::{Variant, stress};
+use crate::bench::stress;
+use crate::variant::Variant;
 
 /// Arguments of `phongkit stress`.
 #[derive(Args, Debug)]

@@ -38,6 +38,8 @@ pub(super) fn light_buffers(
     lights: &Lights,
 ) -> Vec<(u32, wgpu::Buffer)> {
     let uniform = wgpu::BufferUsages::UNIFORM;
+    // Binding 0 is a storage buffer in the compute stage (src/specialise/generate.rs).
+    let scene_usage = uniform | wgpu::BufferUsages::STORAGE;
     let scene = bytemuck::bytes_of(&GpuSceneUniform::from(lights)).to_vec();
     let f = features;
     let arrays = [
@@ -73,7 +75,7 @@ pub(super) fn light_buffers(
             .to_vec(),
         ),
     ];
-    let mut buffers = vec![(0, gpu.buffer_with("scene", &scene, uniform))];
+    let mut buffers = vec![(0, gpu.buffer_with("scene", &scene, scene_usage))];
     for (present, binding, bytes) in arrays {
         if present {
             buffers.push((binding, gpu.buffer_with("lights", &bytes, uniform)));
@@ -86,15 +88,33 @@ impl SceneKernel {
     /// Builds the compute scene shader for `features` (naga's compacted WGSL, compiled by
     /// wgpu).
     pub fn new(features: &SceneFeatures) -> Result<SceneKernel, GpuError> {
+        let Exported::Text(wgsl) = export::scene_shader(features, Target::Wgsl, Stage::Compute)
+            .map_err(|e| GpuError::Shader {
+                backend: "scene",
+                message: e.to_string(),
+            })?
+        else {
+            return Err(GpuError::Shader {
+                backend: "scene",
+                message: "the WGSL target returned binary".into(),
+            });
+        };
+        SceneKernel::from_wgsl(features, wgsl, Stage::Compute.entry_point())
+    }
+
+    /// A kernel of any WGSL compute shader that reads the compute scene shader's bindings
+    /// (the documented layout of [`crate::specialise::scene_wgsl`]) with the array sizes
+    /// of `layout`, from entry point `entry_point`: a hand-written kernel run on exactly
+    /// the buffers phongkit's own shaders get (`phongkit bench specialisation`'s baseline).
+    pub fn from_wgsl(
+        layout: &SceneFeatures,
+        wgsl: String,
+        entry_point: &str,
+    ) -> Result<SceneKernel, GpuError> {
         let gpu = Gpu::shared()?;
         let shader_error = |message: String| GpuError::Shader {
             backend: "scene",
             message,
-        };
-        let Exported::Text(wgsl) = export::scene_shader(features, Target::Wgsl, Stage::Compute)
-            .map_err(|e| shader_error(e.to_string()))?
-        else {
-            return Err(shader_error("the WGSL target returned binary".into()));
         };
         let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let module = gpu
@@ -109,7 +129,7 @@ impl SceneKernel {
                 label: Some("scene"),
                 layout: None,
                 module: &module,
-                entry_point: Some(Stage::Compute.entry_point()),
+                entry_point: Some(entry_point),
                 compilation_options: Default::default(),
                 cache: None,
             });
@@ -118,7 +138,7 @@ impl SceneKernel {
         }
         Ok(SceneKernel {
             gpu,
-            features: *features,
+            features: *layout,
             pipeline,
         })
     }

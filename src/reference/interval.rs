@@ -410,6 +410,7 @@ fn branch<T>(
 const MIN_LENGTH: f64 = 1.0842022e-19_f32 as f64;
 
 /// Mirrors `phong_safe_normalize`: `v / length(v)` when `length(v) >= 1.0842022e-19`.
+/// The WGSL `select` is a branch here: only the chosen side's value reaches the result.
 pub fn safe_normalize(v: IVec3) -> IVec3 {
     let len = v.length();
     branch(

@@ -15,7 +15,8 @@ macro_rules! precise_normalize {
         /// smallest normal f32.
         const MIN_LENGTH: $s = 1.0842022e-19_f32 as $s;
 
-        /// Mirrors `phong_safe_normalize`: v / |v|, or zero when |v| < `MIN_LENGTH`.
+        /// Mirrors `phong_safe_normalize`: v / |v|, or zero when |v| < `MIN_LENGTH` (a
+        /// `select` there: the branch here gives the value of the side it chooses).
         pub fn safe_normalize(v: $v) -> $v {
             let len = v.length();
             if len >= MIN_LENGTH {
@@ -138,7 +139,8 @@ macro_rules! phong_evaluator {
             ((theta - cos_outer) / (cos_inner - cos_outer)).clamp(0.0, 1.0)
         }
 
-        /// Mirrors `phong_spot_factor` for the unit vector l towards the light.
+        /// Mirrors `phong_spot_factor` for the unit vector l towards the light (a `select`
+        /// of both cones there; the branch here gives the value of the side it chooses).
         pub fn spot_factor(light: &SpotLight, l: $v) -> $s {
             let theta = spot_theta(light, l);
             let cos_inner = <$s>::from(light.cos_inner);

@@ -59,7 +59,7 @@ pub fn shade_batch_on(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::specialise::bench;
+    use crate::bench::scenes as bench;
 
     #[test]
     fn a_batch_equals_the_reference_bit_for_bit() {

@@ -7,7 +7,7 @@
 //!
 //! | binding | resource | WGSL type | present |
 //! |---|---|---|---|
-//! | 0 | uniform | `PhongSceneUniform` (ambient light, camera, runtime counts; 48 bytes) | always |
+//! | 0 | uniform (storage, read in the compute stage) | `PhongSceneUniform` (ambient light, camera, runtime counts; 48 bytes) | always |
 //! | 1 | uniform | `PhongMaterial` (48 bytes) | always |
 //! | 2 | uniform | `array<PhongDirectionalLight, N>` (48 bytes each) | directional lights |
 //! | 3 | uniform | `array<PhongPointLight, N>` (64 bytes each) | point lights |
@@ -20,8 +20,11 @@
 //! | 10 | storage, read | `array<RenderObject>` (spheres and planes with materials) | render stage |
 //!
 //! `N` is the exact count, or the maximum of an "up to" count. The uniform always holds
-//! the runtime counts; with an exact count it must equal `N` (precondition: the shader
-//! loops to it without a cap when `N > 1`). Light arrays are uniform buffers so that GLSL 330 and ES 300, which
+//! the runtime counts; with an exact count it must equal `N` (precondition). Nothing a
+//! compute scene shader branches or loops on is a uniform value: with exact counts only,
+//! the loop bounds are constants; with an "up to" count, binding 0 is a read-only storage
+//! buffer in the compute stage; material and light switches are `select`s
+//! (docs/specialisation.md explains the driver trap this avoids). Light arrays are uniform buffers so that GLSL 330 and ES 300, which
 //! have no storage buffers, take the same shader. The ranges are storage buffers: as a
 //! fourth uniform array they crash lavapipe 22.3 (SIGSEGV in its shader threads), so range
 //! culling needs a target with storage buffers (not GLSL 330 or ES 300). The fragment stage reads `@location(0)` world position and `@location(1)` normal and
@@ -72,29 +75,54 @@ const RENDER_WGSL: &str = include_str!("../../wgsl/render.wgsl");
 /// Workgroup size of the compute entry point.
 pub const WORKGROUP_SIZE: u32 = 64;
 
-const UNIFORMS: &str = "
-struct PhongSceneUniform {
+/// Whether the shader loops on runtime light counts: it has an "up to" count.
+fn runtime_counts(f: &SceneFeatures) -> bool {
+    [f.directional, f.point, f.spot]
+        .iter()
+        .any(|c| matches!(c, LightCount::UpTo(n) if *n > 0))
+}
+
+/// The scene uniform's struct and the bindings 0 and 1.
+///
+/// Mesa's lavapipe inlines uniform values that decide a branch or a loop bound and
+/// recompiles the shader with LLVM every time the pipeline is bound (50-90 ms a dispatch;
+/// docs/specialisation.md). So a compute shader that loops on runtime counts reads
+/// binding 0 as a read-only storage buffer (same bytes, same layout), whose values are not
+/// inlined. A shader with exact counts only keeps the uniform: it reads no count (its loop
+/// bounds are constants), and lavapipe 22.3 crashes (SIGSEGV in its shader threads) on
+/// constant-bound loops over three uniform light arrays when binding 0 is a storage
+/// buffer. The fragment and render stages keep a uniform: GLSL 330 and ES 300 have no
+/// storage buffers.
+fn uniforms(f: &SceneFeatures, stage: Stage) -> String {
+    let space = if stage == Stage::Compute && runtime_counts(f) {
+        "storage, read"
+    } else {
+        "uniform"
+    };
+    format!(
+        "
+struct PhongSceneUniform {{
     ambient_light: vec3f,
     directional_count: u32,
     camera: vec3f,
     point_count: u32,
     spot_count: u32,
+}}
+
+@group(0) @binding(0) var<{space}> phong_scene: PhongSceneUniform;
+@group(0) @binding(1) var<uniform> phong_material: PhongMaterial;
+"
+    )
 }
 
-@group(0) @binding(0) var<uniform> phong_scene: PhongSceneUniform;
-@group(0) @binding(1) var<uniform> phong_material: PhongMaterial;
-";
-
-/// The loop bound of a light type: the constant 1 for a single light (the driver folds
-/// the loop away), the runtime count for several (exact counts: the uniform holds exactly
-/// `N`), or the runtime count capped at the maximum ("up to" counts).
-///
-/// Several exact lights are not given a constant bound on purpose: lavapipe's LLVM then
-/// unrolls the loop, and the unrolled kernel measured slower than the generic one (8 mixed
-/// lights: 197 ms against 153 ms on 1M fragments); with the runtime bound they are equal.
-fn bound(count: LightCount, runtime: &str) -> String {
+/// The loop bound of a light type. In a shader with exact counts only: the constant `N`
+/// (the driver sees a fixed trip count when it compiles the pipeline). In a shader with
+/// runtime counts (binding 0 a storage buffer in the compute stage): `1u` for a single
+/// light, the runtime count for several exact lights (the uniform holds exactly `N`),
+/// or the runtime count capped at the maximum ("up to" counts).
+fn bound(f: &SceneFeatures, count: LightCount, runtime: &str) -> String {
     match count {
-        LightCount::Exactly(1) => "1u".into(),
+        LightCount::Exactly(n) if n == 1 || !runtime_counts(f) => format!("{n}u"),
         LightCount::Exactly(_) => format!("phong_scene.{runtime}"),
         LightCount::UpTo(n) => format!("min(phong_scene.{runtime}, {n}u)"),
     }
@@ -105,7 +133,7 @@ fn terms(f: &SceneFeatures) -> String {
     let mut s = String::from("        var c = phong_diffuse(n, l, m.diffuse, light.color);\n");
     if f.specular {
         s.push_str(
-            "        if (shiny) {\n            c += phong_specular(n, l, v, m.specular, m.shininess, light.specular);\n        }\n",
+            "        c += select(vec3f(0.0), phong_specular(n, l, v, m.specular, m.shininess, light.specular), shiny);\n",
         );
     }
     s
@@ -161,14 +189,15 @@ fn shade_function(f: &SceneFeatures, stage: Stage) -> String {
         "    var color = phong_ambient(phong_scene.ambient_light, m);"
     );
     if f.specular {
-        // Per-fragment skip: a material without specular pays no pow.
+        // A material without specular adds exactly 0. A `select`, not a branch: the
+        // material is a uniform, and a branch on it is what lavapipe recompiles for.
         let _ = writeln!(s, "    let shiny = any(m.specular != vec3f(0.0));");
     }
     if f.directional.present() {
         let _ = writeln!(
             s,
             "    for (var i = 0u; i < {}; i++) {{",
-            bound(f.directional, "directional_count")
+            bound(f, f.directional, "directional_count")
         );
         s.push_str("        let light = phong_directional_lights[i];\n");
         s.push_str("        let l = phong_safe_normalize(-light.direction);\n");
@@ -179,7 +208,7 @@ fn shade_function(f: &SceneFeatures, stage: Stage) -> String {
         let _ = writeln!(
             s,
             "    for (var i = 0u; i < {}; i++) {{",
-            bound(f.point, "point_count")
+            bound(f, f.point, "point_count")
         );
         s.push_str("        let light = phong_point_lights[i];\n");
         s.push_str("        let to_light = light.position - position;\n");
@@ -200,7 +229,7 @@ fn shade_function(f: &SceneFeatures, stage: Stage) -> String {
         let _ = writeln!(
             s,
             "    for (var i = 0u; i < {}; i++) {{",
-            bound(f.spot, "spot_count")
+            bound(f, f.spot, "spot_count")
         );
         s.push_str("        let light = phong_spot_lights[i];\n");
         s.push_str("        let to_light = light.position - position;\n");
@@ -315,8 +344,9 @@ fn phong_compute_main(@builtin(global_invocation_id) id: vec3u) {{
 /// then the scene's part.
 pub fn scene_wgsl(features: &SceneFeatures, stage: Stage) -> String {
     format!(
-        "{}\n// ---- scene shader generated by phongkit for {features:?} ----\n{UNIFORMS}{}\n{}{}",
+        "{}\n// ---- scene shader generated by phongkit for {features:?} ----\n{}{}\n{}{}",
         features.variant.wgsl(),
+        uniforms(features, stage),
         light_bindings(features),
         shade_function(features, stage),
         entry_point(stage)

@@ -2,7 +2,6 @@
 //! them ([`scene_wgsl`]), and the CPU plan that does the same work ([`ScenePlan`]).
 
 pub mod batch;
-pub mod bench;
 mod features;
 mod generate;
 mod plan;

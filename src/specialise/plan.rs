@@ -61,13 +61,18 @@ impl<'a> ScenePlan<'a> {
         let n = r::safe_normalize(fragment.normal);
         let v = r::safe_normalize(self.lights.camera - position);
         let mut color = r::ambient(self.lights.ambient_light, m);
-        let shiny = f.specular && m.specular != Vec3::ZERO;
+        let shiny = m.specular != Vec3::ZERO;
         let terms = |l: Vec3, color: Vec3, specular: Vec3| {
-            let mut c = r::diffuse(n, l, m.diffuse, color);
-            if shiny {
-                c += r::specular(n, l, v, m.specular, m.shininess, specular);
+            let c = r::diffuse(n, l, m.diffuse, color);
+            if !f.specular {
+                return c;
             }
-            c
+            // The shader adds `select(0, specular, shiny)`: 0 is added, not skipped.
+            c + if shiny {
+                r::specular(n, l, v, m.specular, m.shininess, specular)
+            } else {
+                Vec3::ZERO
+            }
         };
         for light in &self.lights.directional {
             color += terms(

@@ -6,9 +6,6 @@
 //! functions taken out and the variant's file appended (WGSL declarations may come in any
 //! order), so every function a variant does not replace is the library's own text.
 
-pub mod bench;
-pub mod stress;
-
 use glam::{DVec3, Vec3};
 
 use crate::reference::{self, variants};

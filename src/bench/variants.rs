@@ -6,13 +6,14 @@ use std::time::{Duration, Instant};
 
 use glam::Vec3;
 
-use super::Variant;
+use super::scenes as bench;
+use super::stats::median;
 use crate::conformance::cases::random_case;
 use crate::conformance::run::pack;
 use crate::gpu::{Backend, GpuError, Runner, SceneKernel};
 use crate::reference;
-use crate::specialise::bench::median;
-use crate::specialise::{SceneFeatures, bench};
+use crate::specialise::SceneFeatures;
+use crate::variant::Variant;
 
 /// One row of the benchmark: a variant, and whether the shininess is an integer (which
 /// decides the `pow-int` variant's path).

@@ -13,11 +13,11 @@ use std::fmt::Write as _;
 
 use glam::{Vec3, vec3};
 
-use super::Variant;
 use crate::conformance::cases::{Case, Rng};
 use crate::conformance::run::pack;
 use crate::gpu::{Backend, GpuError, Runner};
 use crate::scene::{DirectionalLight, Fragment, Lights, Material, PointLight};
+use crate::variant::Variant;
 
 /// One bucket of a sweep: the cases shaded and, for each, the case its oracle shades.
 pub struct Bucket {

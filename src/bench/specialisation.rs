@@ -1,0 +1,249 @@
+//! `phongkit bench specialisation`: every scene's specialised scene shader against the
+//! generic one and against a hand-written baseline kernel (`baseline.wgsl`, a measuring
+//! stick), on the GPU (timestamp queries) at several fragment counts, so that a fixed
+//! per-dispatch cost (a driver compile, say) shows up by itself; and the CPU plan against
+//! the generic reference.
+
+use std::fmt::Write as _;
+use std::time::{Duration, Instant};
+
+use glam::Vec3;
+
+use super::scenes::{BenchScene, fragments, patch_size, scenes};
+use super::stats::median;
+use crate::gpu::{GpuError, SceneKernel};
+use crate::reference;
+use crate::specialise::{SceneFeatures, ScenePlan};
+
+/// The hand-written baseline kernel's WGSL, without its constants.
+const BASELINE_WGSL: &str = include_str!("baseline.wgsl");
+
+/// The default fragment counts: the fixed cost (1,024), and two sizes for the slope.
+pub const DEFAULT_SIZES: [usize; 3] = [1024, 65_536, 1 << 20];
+
+/// The baseline kernel for `scene`: its light counts and specular switch as constants.
+fn baseline(scene: &BenchScene) -> Result<SceneKernel, GpuError> {
+    let l = &scene.lights;
+    let wgsl = format!(
+        "const DIRECTIONAL_COUNT: u32 = {}u;\nconst POINT_COUNT: u32 = {}u;\nconst SPOT_COUNT: u32 = {}u;\nconst SPECULAR: bool = {};\n{BASELINE_WGSL}",
+        l.directional.len(),
+        l.point.len(),
+        l.spot.len(),
+        scene.material.specular != Vec3::ZERO
+    );
+    SceneKernel::from_wgsl(&SceneFeatures::GENERIC, wgsl, "baseline_main")
+}
+
+/// The kernels of one row group, in table order.
+pub const KERNELS: [&str; 4] = ["baseline", "specialised", "generic", "range-culled"];
+
+/// One kernel on one scene.
+pub struct KernelRow {
+    /// Which kernel ([`KERNELS`]).
+    pub kernel: &'static str,
+    /// Median GPU time of one dispatch at each size.
+    pub times: Vec<Duration>,
+    /// Largest |this - specialised| over the GPU colours at the largest size.
+    pub difference: f32,
+}
+
+/// One scene's measurements.
+pub struct SceneRow {
+    /// Scene name.
+    pub name: &'static str,
+    /// Number of lights.
+    pub lights: usize,
+    /// The GPU kernels, in [`KERNELS`] order.
+    pub kernels: Vec<KernelRow>,
+    /// Median CPU time of the plan and of the generic reference.
+    pub cpu: (Duration, Duration),
+}
+
+/// What `phongkit bench specialisation` measured.
+pub struct Measured {
+    /// Fragment counts, ascending.
+    pub sizes: Vec<usize>,
+    /// Fragments shaded on the CPU per run.
+    pub cpu_fragments: usize,
+    /// Alternating rounds, and dispatches per kernel in each round.
+    pub rounds: usize,
+    /// Dispatches per kernel in each round.
+    pub repetitions: usize,
+    /// One row group per scene.
+    pub scenes: Vec<SceneRow>,
+}
+
+fn max_difference(a: &[[f32; 4]], b: &[[f32; 4]]) -> f32 {
+    a.iter()
+        .zip(b)
+        .flat_map(|(a, b)| (0..3).map(move |i| (a[i] - b[i]).abs()))
+        .fold(0.0, f32::max)
+}
+
+fn cpu_times(
+    scene: &BenchScene,
+    n: usize,
+    repetitions: usize,
+) -> Result<(Duration, Duration), GpuError> {
+    let features = SceneFeatures::of_lights(&scene.lights, scene.material.specular != Vec3::ZERO);
+    let plan = ScenePlan::new(&scene.lights, features, &scene.material).map_err(GpuError::Limit)?;
+    let frags = fragments(n, patch_size(scene), scene.material);
+    let (mut cs, mut cg) = (Vec::new(), Vec::new());
+    for _ in 0..repetitions {
+        let t = Instant::now();
+        std::hint::black_box(frags.iter().map(|f| plan.shade(f).x).sum::<f32>());
+        cs.push(t.elapsed());
+        let t = Instant::now();
+        std::hint::black_box(
+            frags
+                .iter()
+                .map(|f| reference::f32::shade(&scene.lights, f).x)
+                .sum::<f32>(),
+        );
+        cg.push(t.elapsed());
+    }
+    Ok((median(cs), median(cg)))
+}
+
+/// Runs every scene: at each of `sizes` (ascending) fragments, `rounds` rounds in which
+/// every kernel in turn dispatches `repetitions` times; a kernel's time at a size is the
+/// median of its round medians. The CPU side shades `cpu_fragments` fragments.
+pub fn run(
+    sizes: &[usize],
+    cpu_fragments: usize,
+    rounds: usize,
+    repetitions: usize,
+) -> Result<Measured, GpuError> {
+    // The CPU side first: lavapipe's worker threads keep the other core busy for a while
+    // after GPU work, which would slow whichever CPU measurement followed it.
+    let cpu = scenes()
+        .iter()
+        .map(|s| cpu_times(s, cpu_fragments, rounds * repetitions))
+        .collect::<Result<Vec<_>, _>>()?;
+    let generic = SceneKernel::new(&SceneFeatures::GENERIC)?;
+    let mut rows = Vec::new();
+    for (scene, cpu) in scenes().into_iter().zip(cpu) {
+        let features =
+            SceneFeatures::of_lights(&scene.lights, scene.material.specular != Vec3::ZERO);
+        let special = SceneKernel::new(&features)?;
+        let ranged = SceneKernel::new(&SceneFeatures {
+            light_range: true,
+            ..features
+        })?;
+        let base = baseline(&scene)?;
+        let kernels = [&base, &special, &generic, &ranged];
+        let mut times = vec![Vec::new(); kernels.len()];
+        let mut colors = vec![Vec::new(); kernels.len()];
+        for &n in sizes {
+            let frags = fragments(n, patch_size(&scene), scene.material);
+            let mut round_medians = vec![Vec::new(); kernels.len()];
+            for _ in 0..rounds {
+                for (k, kernel) in kernels.iter().enumerate() {
+                    let (c, t) = kernel.run(&scene.lights, &scene.material, &frags, repetitions)?;
+                    round_medians[k].push(median(t));
+                    colors[k] = c;
+                }
+            }
+            for (k, m) in round_medians.into_iter().enumerate() {
+                times[k].push(median(m));
+            }
+        }
+        let lights =
+            scene.lights.directional.len() + scene.lights.point.len() + scene.lights.spot.len();
+        rows.push(SceneRow {
+            name: scene.name,
+            lights,
+            kernels: KERNELS
+                .iter()
+                .zip(times)
+                .zip(&colors)
+                .map(|((&kernel, times), c)| KernelRow {
+                    kernel,
+                    times,
+                    difference: max_difference(c, &colors[1]),
+                })
+                .collect(),
+            cpu,
+        });
+    }
+    Ok(Measured {
+        sizes: sizes.to_vec(),
+        cpu_fragments,
+        rounds,
+        repetitions,
+        scenes: rows,
+    })
+}
+
+/// The cost of one more fragment-light: the slope between the two largest sizes, in ns.
+pub fn per_fragment_light_ns(sizes: &[usize], times: &[Duration], lights: usize) -> f64 {
+    let [.., a, b] = sizes else { return f64::NAN };
+    let [.., ta, tb] = times else { return f64::NAN };
+    (tb.as_secs_f64() - ta.as_secs_f64()) * 1e9 / ((b - a) as f64 * lights.max(1) as f64)
+}
+
+/// The Markdown tables of `m`: the GPU kernels, then the CPU plan.
+pub fn table(m: &Measured, adapter: &str) -> String {
+    let ms = |d: Duration| d.as_secs_f64() * 1e3;
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "GPU: {adapter}; compute pass timed with timestamp queries; per size, {} alternating rounds of {} dispatches of each kernel, the median of the round medians. The first size's time is the fixed cost of a dispatch; ns per fragment-light is the slope between the two largest sizes; the ratios are to the hand-written baseline kernel (src/bench/baseline.wgsl) at each size.\n",
+        m.rounds, m.repetitions
+    );
+    let sizes: Vec<String> = m.sizes.iter().map(|n| n.to_string()).collect();
+    let _ = writeln!(
+        t,
+        "| scene | kernel | {} | ns per fragment-light | ratio to baseline ({}) | max abs difference to specialised |",
+        sizes
+            .iter()
+            .map(|s| format!("ms at {s}"))
+            .collect::<Vec<_>>()
+            .join(" | "),
+        sizes.join(" / ")
+    );
+    let _ = writeln!(t, "|---|---|{}---|---|---|", "---|".repeat(m.sizes.len()));
+    for s in &m.scenes {
+        let base = &s.kernels[0].times;
+        for k in &s.kernels {
+            let cells: Vec<String> = k.times.iter().map(|&d| format!("{:.3}", ms(d))).collect();
+            let ratios: Vec<String> = k
+                .times
+                .iter()
+                .zip(base)
+                .map(|(a, b)| format!("{:.2}", a.as_secs_f64() / b.as_secs_f64().max(1e-12)))
+                .collect();
+            let _ = writeln!(
+                t,
+                "| {} ({} lights) | {} | {} | {:.2} | {} | {:.1e} |",
+                s.name,
+                s.lights,
+                k.kernel,
+                cells.join(" | "),
+                per_fragment_light_ns(&m.sizes, &k.times, s.lights),
+                ratios.join(" / "),
+                k.difference
+            );
+        }
+    }
+    let _ = writeln!(
+        t,
+        "\nCPU: one thread, {} fragments, median of {} alternating runs.\n",
+        m.cpu_fragments,
+        m.rounds * m.repetitions
+    );
+    let _ = writeln!(t, "| scene | CPU plan ms | CPU generic ms | CPU speed-up |");
+    let _ = writeln!(t, "|---|---|---|---|");
+    for s in &m.scenes {
+        let (a, b) = s.cpu;
+        let _ = writeln!(
+            t,
+            "| {} | {:.3} | {:.3} | {:.2}x |",
+            s.name,
+            ms(a),
+            ms(b),
+            b.as_secs_f64() / a.as_secs_f64().max(1e-12)
+        );
+    }
+    t
+}
