@@ -6,7 +6,9 @@ mod common;
 use common::tools::phongkit;
 use glam::Vec3;
 use phongkit::conformance::cases::{self, Expect};
+use phongkit::conformance::report::Report;
 use phongkit::conformance::run::{self, Options, pack};
+use phongkit::conformance::shard::Shard;
 use phongkit::conformance::verdict::{self, Kind, Output, Rule};
 use phongkit::gpu::{Backend, Runner};
 use phongkit::reference;
@@ -19,6 +21,7 @@ fn options(cases: u64, seed: u64) -> Options {
         verdict: Kind::Intervals,
         rule: Rule::DEFAULT,
         batch_size: Options::DEFAULT_BATCH,
+        shard: None,
     }
 }
 
@@ -254,5 +257,66 @@ fn a_kernel_with_a_missing_normalize_fails_the_interval_verdict() {
             "{}: only {failures} of 2000 cases caught",
             b.name()
         );
+    }
+}
+
+/// The fields of a report that a merge must reproduce exactly (not the timings).
+fn outcome(r: &Report) -> String {
+    let backends: Vec<String> = r
+        .backends
+        .iter()
+        .map(|(name, s)| {
+            format!(
+                "{name}: {} {} {} {} {} {} {:?}",
+                s.cases,
+                s.failures,
+                s.max_abs_error_vs_oracle,
+                s.max_abs_error_vs_reference,
+                s.max_ratio,
+                s.unbounded_cases,
+                s.worst
+            )
+        })
+        .collect();
+    format!(
+        "{} {} {} {:?} {:?} {:?}\n{}",
+        r.cases,
+        r.seed,
+        r.passed,
+        r.shard,
+        r.verdict,
+        r.tolerance,
+        backends.join("\n")
+    )
+}
+
+#[test]
+fn merged_shard_reports_equal_the_unsharded_run() {
+    let whole = run::run(&options(3_000, 77), |_| {}).unwrap();
+    for count in [2u64, 3, 7] {
+        // Through JSON, as `phongkit conform merge` reads them.
+        let shards: Vec<Report> = (1..=count)
+            .rev()
+            .map(|index| {
+                let r = run::run(
+                    &Options {
+                        shard: Some(Shard { index, count }),
+                        ..options(3_000, 77)
+                    },
+                    |_| {},
+                )
+                .unwrap();
+                serde_json::from_str(&serde_json::to_string(&r).unwrap()).unwrap()
+            })
+            .collect();
+        let per_shard: u64 = shards.iter().map(|r| r.backends["wgsl"].cases).sum();
+        assert_eq!(per_shard, whole.backends["wgsl"].cases, "{count} shards");
+        let merged = Report::merge(&shards).unwrap();
+        assert_eq!(outcome(&merged), outcome(&whole), "{count} shards");
+        // A missing or repeated shard is refused.
+        assert!(Report::merge(&shards[1..]).is_err());
+        let mut twice = shards.clone();
+        twice[0] = shards[1].clone();
+        assert!(Report::merge(&twice).is_err());
     }
 }

@@ -3,9 +3,11 @@
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
-use clap::Args;
+use clap::{Args, Subcommand};
 
 use super::CliError;
+use crate::conformance::report::Report;
+use crate::conformance::shard::Shard;
 use crate::conformance::verdict::{Kind, Rule};
 use crate::conformance::{self, run::Options};
 use crate::gpu::Backend;
@@ -39,7 +41,10 @@ enum VerdictArg {
 
 /// Arguments of `phongkit conform`.
 #[derive(Args, Debug)]
+#[command(args_conflicts_with_subcommands = true)]
 pub struct ConformArgs {
+    #[command(subcommand)]
+    merge: Option<ConformCommand>,
     /// Number of random cases (the edge-case catalogue always runs as well).
     #[arg(long, default_value_t = 100_000, value_parser = clap::value_parser!(u64).range(1..))]
     cases: u64,
@@ -62,6 +67,69 @@ pub struct ConformArgs {
     /// Cases per GPU batch.
     #[arg(long, default_value_t = Options::DEFAULT_BATCH as u64, value_parser = clap::value_parser!(u64).range(1..=4_194_240))]
     batch_size: u64,
+    /// Run only shard K of N (1 <= K <= N): the random cases [cases (K-1)/N, cases K/N),
+    /// and the catalogue in shard 1. `phongkit conform merge` combines the shards'
+    /// `--report` files into the report of the whole run.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<Shard>,
+}
+
+#[derive(Subcommand, Debug)]
+enum ConformCommand {
+    /// Combine the JSON reports of every shard of one run (`--shard K/N --report F`) into
+    /// the report of the unsharded run; exit 1 when any shard failed.
+    Merge {
+        /// The shard reports, each shard exactly once, in any order.
+        #[arg(required = true, value_name = "REPORT")]
+        reports: Vec<PathBuf>,
+        /// Write the merged report as JSON to this file.
+        #[arg(long)]
+        report: Option<PathBuf>,
+    },
+}
+
+/// Reads a JSON report.
+fn read_report(path: &std::path::Path) -> Result<Report, CliError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+    serde_json::from_str(&text).map_err(|e| {
+        CliError::Input(format!(
+            "{}: not a phongkit conform report: {e}",
+            path.display()
+        ))
+    })
+}
+
+/// Writes `report` as JSON to `path`.
+fn write_report(report: &Report, path: &std::path::Path) -> Result<(), CliError> {
+    let json = serde_json::to_string_pretty(report)
+        .map_err(|e| CliError::Internal(format!("formatting the report: {e}")))?;
+    crate::atomic::write(path, json.as_bytes())
+        .map_err(|e| CliError::Input(format!("--report {}: {e}", path.display())))
+}
+
+/// The exit of a finished run: 0 when it passed.
+fn verdict_of(report: &Report) -> Result<(), CliError> {
+    if report.passed {
+        Ok(())
+    } else {
+        Err(CliError::Internal(
+            "conformance failed: see the worst cases above".into(),
+        ))
+    }
+}
+
+fn merge(reports: &[PathBuf], out: Option<&std::path::Path>) -> Result<(), CliError> {
+    let read = reports
+        .iter()
+        .map(|p| read_report(p))
+        .collect::<Result<Vec<_>, _>>()?;
+    let merged = Report::merge(&read).map_err(|e| CliError::Input(format!("merge: {e}")))?;
+    if let Some(path) = out {
+        write_report(&merged, path)?;
+    }
+    print!("{}", merged.table());
+    verdict_of(&merged)
 }
 
 fn progress_bar(total: u64) -> Option<indicatif::ProgressBar> {
@@ -78,6 +146,9 @@ fn progress_bar(total: u64) -> Option<indicatif::ProgressBar> {
 
 /// Runs `phongkit conform`.
 pub fn run(args: &ConformArgs) -> Result<(), CliError> {
+    if let Some(ConformCommand::Merge { reports, report }) = &args.merge {
+        return merge(reports, report.as_deref());
+    }
     let backends = args.backends.0.clone();
     let rule = Rule::DEFAULT;
     let verdict = match args.verdict {
@@ -102,9 +173,16 @@ pub fn run(args: &ConformArgs) -> Result<(), CliError> {
         verdict,
         rule,
         batch_size: args.batch_size as usize,
+        shard: args.shard,
     };
-    let catalogue = conformance::cases::catalogue().len() as u64;
-    let bar = progress_bar(args.cases + catalogue);
+    let shard = args.shard.unwrap_or(Shard::WHOLE);
+    let catalogue = if shard.has_catalogue() {
+        conformance::cases::catalogue().len() as u64
+    } else {
+        0
+    };
+    let range = shard.range(args.cases);
+    let bar = progress_bar(range.end - range.start + catalogue);
     let report = conformance::run::run(&options, |done| {
         if let Some(b) = &bar {
             b.set_position(done);
@@ -114,18 +192,10 @@ pub fn run(args: &ConformArgs) -> Result<(), CliError> {
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    print!("{}", report.table());
+    // The results file first: a failing stdout must not lose a finished run.
     if let Some(path) = &args.report {
-        let json = serde_json::to_string_pretty(&report)
-            .map_err(|e| CliError::Internal(format!("formatting the report: {e}")))?;
-        crate::atomic::write(path, json.as_bytes())
-            .map_err(|e| CliError::Input(format!("--report {}: {e}", path.display())))?;
+        write_report(&report, path)?;
     }
-    if report.passed {
-        Ok(())
-    } else {
-        Err(CliError::Internal(
-            "conformance failed: see the worst cases above".into(),
-        ))
-    }
+    print!("{}", report.table());
+    verdict_of(&report)
 }

@@ -5,6 +5,7 @@ pub mod cases;
 mod explain;
 pub mod report;
 pub mod run;
+pub mod shard;
 pub mod verdict;
 
 pub use explain::{explain, find};

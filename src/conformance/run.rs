@@ -9,6 +9,7 @@ use glam::{DVec3, Vec3};
 
 use super::cases::{self, Case, Expect};
 use super::report::{BackendStats, CaseId, Report};
+use super::shard::Shard;
 use super::verdict::{self, Kind, Output, Rule, Tolerance, Verdict};
 use crate::gpu::{Backend, Batch, GpuError, Runner};
 use crate::layout::GpuCase;
@@ -31,6 +32,8 @@ pub struct Options {
     pub rule: Rule,
     /// Cases per GPU batch.
     pub batch_size: usize,
+    /// Which share of the cases to run (`None`: all of them).
+    pub shard: Option<Shard>,
 }
 
 impl Options {
@@ -158,8 +161,8 @@ fn to_output(r: &crate::layout::GpuResult) -> Output {
     }
 }
 
-/// Runs the catalogue and `options.cases` random cases on every backend, calling
-/// `progress` with the number of cases done after each batch.
+/// Runs the catalogue and `options.cases` random cases (or the shard's share of them) on
+/// every backend, calling `progress` with the number of cases done after each batch.
 pub fn run(options: &Options, mut progress: impl FnMut(u64)) -> Result<Report, GpuError> {
     let start = Instant::now();
     let mut runner = Runner::new(&options.backends)?;
@@ -171,13 +174,15 @@ pub fn run(options: &Options, mut progress: impl FnMut(u64)) -> Result<Report, G
     let (tx, rx) = mpsc::sync_channel::<Prepared>(1);
     let (seed, total, rule, kind) = (options.seed, options.cases, options.rule, options.verdict);
     std::thread::scope(|scope| -> Result<(), GpuError> {
+        let shard = options.shard.unwrap_or(Shard::WHOLE);
         scope.spawn(move || {
-            if tx.send(catalogue_batch(rule, kind)).is_err() {
+            if shard.has_catalogue() && tx.send(catalogue_batch(rule, kind)).is_err() {
                 return;
             }
-            let mut next = 0;
-            while next < total {
-                let end = (next + batch_size).min(total);
+            let cases = shard.range(total);
+            let mut next = cases.start;
+            while next < cases.end {
+                let end = (next + batch_size).min(cases.end);
                 if tx.send(random_batch(seed, next..end, rule, kind)).is_err() {
                     return;
                 }

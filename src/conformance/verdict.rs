@@ -63,7 +63,8 @@ impl Tolerance {
 }
 
 /// Which rule judges the results.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Kind {
     /// Per-case intervals from WGSL's accuracy rules.
     Intervals,
