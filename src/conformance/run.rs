@@ -67,21 +67,36 @@ struct Prepared {
     reference_time: Duration,
 }
 
-fn prepare(
-    ids: Vec<CaseId>,
-    cases: Vec<Case>,
-    expect: Vec<Expect>,
-    rule: Rule,
-    kind: Kind,
-) -> Prepared {
-    let bounds = match kind {
-        Kind::Intervals => intervals(&cases),
-        Kind::Tolerance => Vec::new(),
-    };
-    let tolerance = cases
-        .iter()
-        .map(|c| rule.tolerance(c.fragment.material.shininess))
-        .collect();
+/// `f` over `items` split into one contiguous chunk per core, the results in order.
+fn on_every_core<T: Sync, R: Send>(items: &[T], f: impl Fn(&[T]) -> R + Sync) -> Vec<R> {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let chunk = items.len().div_ceil(threads).max(1);
+    let f = &f;
+    std::thread::scope(|scope| {
+        let parts: Vec<_> = items
+            .chunks(chunk)
+            .map(|part| scope.spawn(move || f(part)))
+            .collect();
+        parts
+            .into_iter()
+            .map(|p| p.join().expect("case evaluation does not panic"))
+            .collect()
+    })
+}
+
+/// The CPU's answers for some cases.
+#[derive(Default)]
+struct Answers {
+    tolerance: Vec<Tolerance>,
+    bounds: Vec<[Interval; 3]>,
+    oracle: Vec<DVec3>,
+    reference: Vec<Output>,
+    reference_time: Duration,
+}
+
+/// The CPU's answers for `cases`. The interval evaluator is the most expensive part of a
+/// run (about 25x the f64 oracle).
+fn answers(cases: &[Case], rule: Rule, kind: Kind) -> Answers {
     let start = Instant::now();
     let reference = cases
         .iter()
@@ -94,43 +109,55 @@ fn prepare(
         })
         .collect();
     let reference_time = start.elapsed();
-    let oracle = cases
-        .iter()
-        .map(|c| reference::f64::shade_unclamped(&c.lights, &c.fragment))
-        .collect();
-    Prepared {
-        ids,
-        tolerance,
+    let bounds = match kind {
+        Kind::Intervals => cases
+            .iter()
+            .map(|c| interval::shade_unclamped(&c.lights, &c.fragment).to_array())
+            .collect(),
+        Kind::Tolerance => Vec::new(),
+    };
+    Answers {
+        tolerance: cases
+            .iter()
+            .map(|c| rule.tolerance(c.fragment.material.shininess))
+            .collect(),
         bounds,
-        expect,
-        oracle,
+        oracle: cases
+            .iter()
+            .map(|c| reference::f64::shade_unclamped(&c.lights, &c.fragment))
+            .collect(),
         reference,
-        batch: pack(&cases),
         reference_time,
     }
 }
 
-/// The intervals of every case, on every core: the interval evaluator is the most
-/// expensive CPU part of a run (about 10x the f64 oracle).
-fn intervals(cases: &[Case]) -> Vec<[Interval; 3]> {
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let chunk = cases.len().div_ceil(threads).max(1);
-    std::thread::scope(|scope| {
-        let parts: Vec<_> = cases
-            .chunks(chunk)
-            .map(|part| {
-                scope.spawn(move || {
-                    part.iter()
-                        .map(|c| interval::shade_unclamped(&c.lights, &c.fragment).to_array())
-                        .collect::<Vec<_>>()
-                })
-            })
-            .collect();
-        parts
-            .into_iter()
-            .flat_map(|p| p.join().expect("interval evaluation does not panic"))
-            .collect()
-    })
+/// Evaluates `cases` on every core and packs them for the GPU.
+fn prepare(
+    ids: Vec<CaseId>,
+    cases: Vec<Case>,
+    expect: Vec<Expect>,
+    rule: Rule,
+    kind: Kind,
+) -> Prepared {
+    let mut all = Answers::default();
+    for part in on_every_core(&cases, |part| answers(part, rule, kind)) {
+        all.tolerance.extend(part.tolerance);
+        all.bounds.extend(part.bounds);
+        all.oracle.extend(part.oracle);
+        all.reference.extend(part.reference);
+        // CPU time: the reference backend's own work.
+        all.reference_time += part.reference_time;
+    }
+    Prepared {
+        ids,
+        tolerance: all.tolerance,
+        bounds: all.bounds,
+        expect,
+        oracle: all.oracle,
+        reference: all.reference,
+        batch: pack(&cases),
+        reference_time: all.reference_time,
+    }
 }
 
 /// The catalogue as one batch.
@@ -148,8 +175,14 @@ fn catalogue_batch(rule: Rule, kind: Kind) -> Prepared {
 }
 
 fn random_batch(seed: u64, range: std::ops::Range<u64>, rule: Rule, kind: Kind) -> Prepared {
-    let ids = range.clone().map(CaseId::Random).collect();
-    let cases: Vec<Case> = range.map(|i| cases::random_case(seed, i)).collect();
+    let indices: Vec<u64> = range.collect();
+    let cases: Vec<Case> = on_every_core(&indices, |part| {
+        part.iter()
+            .map(|&i| cases::random_case(seed, i))
+            .collect::<Vec<_>>()
+    })
+    .concat();
+    let ids = indices.into_iter().map(CaseId::Random).collect();
     let expect = vec![Expect::Oracle; cases.len()];
     prepare(ids, cases, expect, rule, kind)
 }

@@ -34,28 +34,44 @@ const MIN_NORMAL: f64 = f32::MIN_POSITIVE as f64;
 /// The largest finite f32, as f64.
 const MAX_F32: f64 = f32::MAX as f64;
 
-/// The largest f32 <= x (as f64); -inf below the f32 range.
-fn f32_floor(x: f64) -> f64 {
-    if x < -MAX_F32 {
-        return f64::NEG_INFINITY;
+/// The f32 just below `f` (finite or +inf, not NaN); -inf below -f32::MAX.
+#[inline]
+fn f32_below(f: f32) -> f32 {
+    if f > 0.0 {
+        f32::from_bits(f.to_bits() - 1)
+    } else if f == 0.0 {
+        -f32::from_bits(1)
+    } else {
+        f32::from_bits(f.to_bits() + 1)
     }
+}
+
+/// The largest f32 <= x (as f64); -inf below the f32 range. (`x as f32` rounds to
+/// nearest and saturates to an infinity; one step down when it rounded up.)
+#[inline]
+fn f32_floor(x: f64) -> f64 {
     let f = x as f32;
-    f64::from(if f64::from(f) > x { f.next_down() } else { f })
+    let d = f64::from(f);
+    if d > x { f64::from(f32_below(f)) } else { d }
 }
 
 /// The smallest f32 >= x (as f64); +inf above the f32 range.
+#[inline]
 fn f32_ceil(x: f64) -> f64 {
-    if x > MAX_F32 {
-        return f64::INFINITY;
-    }
-    let f = x as f32;
-    f64::from(if f64::from(f) < x { f.next_up() } else { f })
+    -f32_floor(-x)
 }
 
-/// The f32 spacing just above |x|: at least one WGSL ULP of any real of magnitude |x|.
+/// The f32 spacing just above |x|: at least one WGSL ULP of any real of magnitude |x|
+/// (infinite from f32::MAX up).
+#[inline]
 fn ulp(x: f64) -> f64 {
-    let m = f32_ceil(x.abs()).max(MIN_NORMAL) as f32;
-    f64::from(m.next_up()) - f64::from(m)
+    let m = f32_ceil(x.abs()).max(MIN_NORMAL);
+    if m >= MAX_F32 {
+        return f64::INFINITY;
+    }
+    // m is a normal f32: its spacing is 2^(exponent - 23), an f64 with m's exponent field
+    // less 23.
+    f64::from_bits((m.to_bits() & 0x7ff0_0000_0000_0000) - (23 << 52))
 }
 
 impl Interval {
@@ -84,16 +100,19 @@ impl Interval {
     }
 
     /// Whether every value is allowed.
+    #[inline]
     pub fn is_any(self) -> bool {
         self.lo == f64::NEG_INFINITY && self.hi == f64::INFINITY
     }
 
     /// Whether both bounds are finite.
+    #[inline]
     pub fn is_bounded(self) -> bool {
         self.lo.is_finite() && self.hi.is_finite()
     }
 
     /// The smallest interval holding both.
+    #[inline]
     pub fn hull(self, other: Interval) -> Interval {
         Interval {
             lo: self.lo.min(other.lo),
@@ -113,6 +132,7 @@ impl Interval {
 
     /// The f32 results a correctly rounded operation can give for exact results in
     /// `[lo, hi]` (already rounded outward in f64), with flush-to-zero and overflow.
+    #[inline]
     fn rounded(lo: f64, hi: f64) -> Interval {
         if lo.is_nan() || hi.is_nan() {
             return Interval::ANY;
@@ -128,6 +148,7 @@ impl Interval {
     }
 
     /// Holds 0 as well when any value lies in the subnormal range.
+    #[inline]
     fn flushed(self) -> Interval {
         if self.lo < MIN_NORMAL && self.hi > -MIN_NORMAL {
             self.hull(Interval::ZERO)
@@ -137,6 +158,7 @@ impl Interval {
     }
 
     /// Widens an f32 result interval by `n` ULP on each side.
+    #[inline]
     fn widen_ulp(self, n: f64) -> Interval {
         Interval::rounded(
             (self.lo - n * ulp(self.lo)).next_down(),
@@ -188,11 +210,13 @@ pub fn le(a: Interval, b: Interval) -> Truth {
 }
 
 /// Correctly rounded `a + b`.
+#[inline]
 pub fn add(a: Interval, b: Interval) -> Interval {
     Interval::rounded((a.lo + b.lo).next_down(), (a.hi + b.hi).next_up())
 }
 
 /// Exact `-a`.
+#[inline]
 pub fn neg(a: Interval) -> Interval {
     Interval {
         lo: -a.hi,
@@ -201,14 +225,20 @@ pub fn neg(a: Interval) -> Interval {
 }
 
 /// Correctly rounded `a - b`.
+#[inline]
 pub fn sub(a: Interval, b: Interval) -> Interval {
     add(a, neg(b))
 }
 
 /// Correctly rounded `a * b`.
+#[inline]
 pub fn mul(a: Interval, b: Interval) -> Interval {
     if a.is_any() || b.is_any() {
         return Interval::ANY;
+    }
+    // Both non-negative (most products here): the bounds' products are the extremes.
+    if a.lo >= 0.0 && b.lo >= 0.0 {
+        return Interval::rounded((a.lo * b.lo).next_down(), (a.hi * b.hi).next_up());
     }
     let p = [a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi];
     let lo = p.iter().copied().fold(f64::INFINITY, f64::min);
@@ -217,6 +247,7 @@ pub fn mul(a: Interval, b: Interval) -> Interval {
 }
 
 /// `a / b` within 2.5 ULP; any value when |b| may lie outside [2^-126, 2^126].
+#[inline]
 pub fn div(a: Interval, b: Interval) -> Interval {
     let in_domain = |x: f64| (MIN_NORMAL..=2f64.powi(126)).contains(&x.abs());
     if a.is_any() || !(in_domain(b.lo) && in_domain(b.hi)) || (b.lo < 0.0 && b.hi > 0.0) {
@@ -279,6 +310,7 @@ pub fn pow(x: Interval, y: Interval) -> Interval {
 }
 
 /// Exact max.
+#[inline]
 pub fn max(a: Interval, b: Interval) -> Interval {
     Interval {
         lo: a.lo.max(b.lo),
@@ -287,6 +319,7 @@ pub fn max(a: Interval, b: Interval) -> Interval {
 }
 
 /// Exact min.
+#[inline]
 pub fn min(a: Interval, b: Interval) -> Interval {
     Interval {
         lo: a.lo.min(b.lo),
@@ -412,7 +445,12 @@ const MIN_LENGTH: f64 = 1.0842022e-19_f32 as f64;
 /// Mirrors `phong_safe_normalize`: `v / length(v)` when `length(v) >= 1.0842022e-19`.
 /// The WGSL `select` is a branch here: only the chosen side's value reaches the result.
 pub fn safe_normalize(v: IVec3) -> IVec3 {
-    let len = v.length();
+    normalize_by(v, v.length())
+}
+
+/// `safe_normalize(v)` given `len`, the interval of `length(v)` (computed once where the
+/// WGSL computes `length(v)` again: the same operations give the same interval).
+fn normalize_by(v: IVec3, len: Interval) -> IVec3 {
     branch(
         ge(len, Interval::exact(MIN_LENGTH)),
         || v.div_scalar(len.at_least(MIN_LENGTH)),
@@ -428,8 +466,12 @@ pub fn ambient(ambient_light: IVec3, m: &Material) -> IVec3 {
 
 /// Mirrors `phong_diffuse`.
 pub fn diffuse(n: IVec3, l: IVec3, kd: IVec3, light_color: IVec3) -> IVec3 {
-    let n_dot_l = max(n.dot(l), Interval::ZERO);
-    kd.mul(light_color).scale(n_dot_l)
+    diffuse_by(n.dot(l), kd, light_color)
+}
+
+/// `diffuse` given the interval of `dot(n, l)` (shared with `specular_by`).
+fn diffuse_by(n_dot_l: Interval, kd: IVec3, light_color: IVec3) -> IVec3 {
+    kd.mul(light_color).scale(max(n_dot_l, Interval::ZERO))
 }
 
 /// Mirrors `phong_specular`.
@@ -441,7 +483,19 @@ pub fn specular(
     shininess: Interval,
     light_specular: IVec3,
 ) -> IVec3 {
-    let n_dot_l = n.dot(l);
+    specular_by(n, l, n.dot(l), v, ks, shininess, light_specular)
+}
+
+/// `specular` given the interval of `dot(n, l)` (shared with `diffuse_by`).
+fn specular_by(
+    n: IVec3,
+    l: IVec3,
+    n_dot_l: Interval,
+    v: IVec3,
+    ks: IVec3,
+    shininess: Interval,
+    light_specular: IVec3,
+) -> IVec3 {
     let lit = || {
         let r = n
             .scale(mul(Interval::exact(2.0), n_dot_l.positive()))
@@ -532,9 +586,11 @@ fn light_terms(
     color: Vec3,
     specular_color: Vec3,
 ) -> IVec3 {
-    diffuse(n, l, IVec3::input(m.diffuse), IVec3::input(color)).add(specular(
+    let n_dot_l = n.dot(l);
+    diffuse_by(n_dot_l, IVec3::input(m.diffuse), IVec3::input(color)).add(specular_by(
         n,
         l,
+        n_dot_l,
         v,
         IVec3::input(m.specular),
         Interval::input(m.shininess),
@@ -578,8 +634,9 @@ pub fn point(
 /// `phong_point` after its first two lines.
 fn point_unit(light: &PointLight, m: &Material, position: IVec3, n: IVec3, v: IVec3) -> IVec3 {
     let to_light = IVec3::input(light.position).sub(position);
-    let l = safe_normalize(to_light);
-    let a = attenuation(to_light.length(), IVec3::input(light.attenuation));
+    let distance = to_light.length();
+    let l = normalize_by(to_light, distance);
+    let a = attenuation(distance, IVec3::input(light.attenuation));
     light_terms(n, l, v, m, light.color, light.specular).scale(a)
 }
 
@@ -603,10 +660,11 @@ pub fn spot(
 /// `phong_spot` after its first two lines.
 fn spot_unit(light: &SpotLight, m: &Material, position: IVec3, n: IVec3, v: IVec3) -> IVec3 {
     let to_light = IVec3::input(light.position).sub(position);
-    let l = safe_normalize(to_light);
+    let distance = to_light.length();
+    let l = normalize_by(to_light, distance);
     let factor = mul(
         spot_factor(light, l),
-        attenuation(to_light.length(), IVec3::input(light.attenuation)),
+        attenuation(distance, IVec3::input(light.attenuation)),
     );
     light_terms(n, l, v, m, light.color, light.specular).scale(factor)
 }
