@@ -33,10 +33,7 @@ struct PhongSpotLight {
 
 vec3 phong_safe_normalize(vec3 v) {
     float len = length(v);
-    if ((len >= 1.0842022e-19)) {
-        return (v / vec3(len));
-    }
-    return vec3(0.0);
+    return ((len >= 1.0842022e-19) ? (v / vec3(len)) : vec3(0.0));
 }
 
 float phong_length(vec3 v_1) {
@@ -90,12 +87,9 @@ float phong_spot_cone_smooth(float theta_1, float cos_inner, float cos_outer_1) 
 
 float phong_spot_factor(PhongSpotLight light_1, vec3 l_3) {
     float _e2 = phong_spot_theta(light_1, l_3);
-    if ((light_1.cos_inner <= light_1.cos_outer)) {
-        float _e7 = phong_spot_cone_hard(_e2, light_1.cos_outer);
-        return _e7;
-    }
-    float _e10 = phong_spot_cone_smooth(_e2, light_1.cos_inner, light_1.cos_outer);
-    return _e10;
+    float _e4 = phong_spot_cone_hard(_e2, light_1.cos_outer);
+    float _e7 = phong_spot_cone_smooth(_e2, light_1.cos_inner, light_1.cos_outer);
+    return ((light_1.cos_inner <= light_1.cos_outer) ? _e4 : _e7);
 }
 
 vec3 phong_directional(PhongDirectionalLight light_2, PhongMaterial m_1, vec3 normal, vec3 view_dir) {

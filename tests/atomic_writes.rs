@@ -22,9 +22,12 @@ fn spawn(args: &[&str]) -> Child {
 
 /// Whether a temporary file of `atomic::write` is in `dir`.
 fn temporary_in(dir: &Path) -> bool {
-    std::fs::read_dir(dir)
-        .unwrap()
-        .any(|e| e.unwrap().file_name().to_string_lossy().contains(".tmp-"))
+    std::fs::read_dir(dir).unwrap().any(|e| {
+        e.unwrap()
+            .file_name()
+            .to_string_lossy()
+            .ends_with(phongkit::atomic::TEMP_SUFFIX)
+    })
 }
 
 #[test]
@@ -67,7 +70,7 @@ fn killing_a_render_while_it_writes_keeps_the_old_image() {
         // Temporaries left by the kill are removed before the next round.
         for e in std::fs::read_dir(&dir).unwrap() {
             let p = e.unwrap().path();
-            if p.to_string_lossy().contains(".tmp-") {
+            if p.to_string_lossy().ends_with(phongkit::atomic::TEMP_SUFFIX) {
                 std::fs::remove_file(p).unwrap();
             }
         }

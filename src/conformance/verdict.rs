@@ -415,4 +415,42 @@ mod interval_tests {
         );
         assert!(!v.passed(), "NaN is in no interval");
     }
+
+    /// Soundness of the verdict as a whole: on real cases, with the evaluator's full
+    /// intervals, the f32 reference passes, and the same output moved one f32 ULP outside
+    /// a bounded interval (above or below) fails.
+    #[test]
+    fn one_ulp_outside_the_full_interval_of_real_cases_fails() {
+        use crate::conformance::cases::random_case;
+        use crate::reference;
+        let mut moved = 0;
+        for i in 0..3_000 {
+            let c = random_case(11, i);
+            let bounds = interval::shade_unclamped(&c.lights, &c.fragment).to_array();
+            let oracle = reference::f64::shade_unclamped(&c.lights, &c.fragment);
+            let unclamped = reference::f32::shade_unclamped(&c.lights, &c.fragment);
+            let got = |u: Vec3| Output {
+                unclamped: u,
+                clamped: u.clamp(Vec3::ZERO, Vec3::ONE),
+            };
+            let v = judge_intervals(got(unclamped), bounds, oracle, Expect::Oracle, TOL);
+            assert!(v.passed(), "case {i}: the reference fails: {v:?}");
+            for (ch, b) in bounds.iter().enumerate() {
+                if !b.is_bounded() {
+                    continue;
+                }
+                for outside in [(b.hi as f32).next_up(), (b.lo as f32).next_down()] {
+                    let mut u = unclamped;
+                    u[ch] = outside;
+                    let v = judge_intervals(got(u), bounds, oracle, Expect::Oracle, TOL);
+                    assert!(
+                        !v.passed(),
+                        "case {i}, channel {ch}: {outside:e} passed {b:?}"
+                    );
+                    moved += 1;
+                }
+            }
+        }
+        assert!(moved > 10_000, "only {moved} outputs moved outside");
+    }
 }
