@@ -38,27 +38,38 @@ fn target(path: &Path) -> std::io::Result<Target> {
     if path.as_os_str().is_empty() {
         return Err(invalid("empty path"));
     }
-    // Follow symbolic links (a chain too) to the file they name.
+    match std::fs::metadata(path) {
+        // Following every link, the kernel's own (`/dev/stdout` -> `/proc/self/fd/1`) too.
+        Ok(m) if m.is_dir() => Err(invalid("is a directory")),
+        Ok(m) if !m.is_file() => Ok(Target::Special(path.to_path_buf())),
+        // A regular file behind a descriptor (`--out /dev/stdout > file`): the shell's
+        // file, written in place like any descriptor.
+        Ok(_) if path.starts_with("/dev") || path.starts_with("/proc") => {
+            Ok(Target::Special(path.to_path_buf()))
+        }
+        Ok(_) => Ok(Target::Replace(std::fs::canonicalize(path)?)),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => new_file(path),
+        Err(e) => Err(e),
+    }
+}
+
+/// Where a path that names no existing file is created: at the end of its chain of
+/// symbolic links (a dangling link creates its target), in a directory that exists.
+fn new_file(path: &Path) -> std::io::Result<Target> {
     let mut resolved = path.to_path_buf();
     for _ in 0..40 {
         match std::fs::symlink_metadata(&resolved) {
             Ok(m) if m.file_type().is_symlink() => {
                 let link = std::fs::read_link(&resolved)?;
-                resolved = match resolved.parent() {
-                    Some(dir) => dir.join(link),
-                    None => link,
-                };
+                resolved = parent(&resolved).join(link);
             }
-            Ok(m) if m.is_dir() => return Err(invalid("is a directory")),
-            Ok(m) if m.is_file() => return Ok(Target::Replace(resolved)),
-            Ok(_) => return Ok(Target::Special(resolved)),
+            Ok(_) => return target(&resolved),
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-                let dir = parent(&resolved);
-                return match std::fs::metadata(dir) {
-                    Ok(m) if m.is_dir() => match resolved.file_name() {
-                        Some(_) => Ok(Target::Replace(resolved)),
-                        None => Err(invalid("not a file path")),
-                    },
+                if resolved.file_name().is_none() {
+                    return Err(invalid("not a file path"));
+                }
+                return match std::fs::metadata(parent(&resolved)) {
+                    Ok(m) if m.is_dir() => Ok(Target::Replace(resolved)),
                     Ok(_) => Err(invalid("its directory is not a directory")),
                     Err(e) if e.kind() == std::io::ErrorKind::NotFound => Err(std::io::Error::new(
                         e.kind(),

@@ -7,7 +7,11 @@ fn main() {
         unsafe { std::env::set_var("NODEVICE_SELECT", "1") };
     }
     if let Err(e) = phongkit::cli::run(std::env::args_os()) {
-        eprintln!("phongkit: {e}");
+        if !matches!(e, phongkit::cli::CliError::BrokenPipe) {
+            // A closed stderr is not worth a panic: the exit status still tells.
+            use std::io::Write as _;
+            let _ = writeln!(std::io::stderr(), "phongkit: {e}");
+        }
         std::process::exit(e.exit_code());
     }
 }

@@ -11,6 +11,7 @@ use crate::gpu::Gpu;
 
 /// Arguments of `phongkit bench`.
 #[derive(Args, Debug)]
+#[command(subcommand_required = true, arg_required_else_help = false)]
 pub struct BenchArgs {
     #[command(subcommand)]
     what: BenchWhat,
@@ -46,13 +47,14 @@ enum BenchWhat {
         #[arg(long, default_value_t = 1 << 19, value_parser = clap::value_parser!(u64).range(1..=4_194_240))]
         fragments: u64,
         /// Fragments shaded on the CPU per run.
-        #[arg(long, default_value_t = 1 << 16, value_parser = clap::value_parser!(u64).range(1..))]
+        #[arg(long, default_value_t = 1 << 16, value_parser = clap::value_parser!(u64).range(1..=16_777_216))]
         cpu_fragments: u64,
         /// Runs of each side; the medians are reported.
         #[arg(long, default_value_t = 7, value_parser = clap::value_parser!(u64).range(1..=1000))]
         repetitions: u64,
-        /// Random cases for the error columns.
-        #[arg(long, default_value_t = 200_000, value_parser = clap::value_parser!(u64).range(1..=100_000_000))]
+        /// Random cases for the error columns (at most 2,000,000: they are held in memory,
+        /// about 1 KiB each with their results).
+        #[arg(long, default_value_t = 200_000, value_parser = clap::value_parser!(u64).range(1..=2_000_000))]
         cases: u64,
         /// Also write the Markdown table to this file.
         #[arg(long)]
@@ -73,6 +75,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
             repetitions,
             report,
         } => {
+            super::check_outputs(&[("--report", report.as_deref())])?;
             let sizes: Vec<usize> = sizes.iter().map(|&n| n as usize).collect();
             if sizes.len() < 2 || sizes.windows(2).any(|w| w[0] >= w[1]) {
                 return Err(CliError::Input(
@@ -89,12 +92,10 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
             .map_err(internal)?;
             let adapter = Gpu::shared().map_err(internal)?.describe();
             let table = bench::table(&measured, &adapter);
-            print!("{table}");
             if let Some(path) = report {
-                crate::atomic::write(path, table.as_bytes())
-                    .map_err(|e| CliError::Input(format!("--report {}: {e}", path.display())))?;
+                super::write_output("--report", path, table.as_bytes())?;
             }
-            Ok(())
+            super::stdout(table.as_bytes())
         }
         BenchWhat::Variants {
             fragments,
@@ -104,22 +105,21 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
             report,
             plot,
         } => {
+            super::check_outputs(&[("--report", report.as_deref()), ("--plot", plot.as_deref())])?;
             let internal = |e: crate::gpu::GpuError| CliError::Internal(e.to_string());
             let (n, cases) = (*fragments as usize, *cases as usize);
             let measured = variants::run(n, *cpu_fragments as usize, *repetitions as usize, cases)
                 .map_err(internal)?;
             let adapter = Gpu::shared().map_err(internal)?.describe();
             let table = variants::table(&measured, &adapter, n, cases);
-            print!("{table}");
             if let Some(path) = report {
-                crate::atomic::write(path, table.as_bytes())
-                    .map_err(|e| CliError::Input(format!("--report {}: {e}", path.display())))?;
+                super::write_output("--report", path, table.as_bytes())?;
             }
             if let Some(path) = plot {
                 variants::plot(&measured.rows, path)
-                    .map_err(|e| CliError::Input(format!("--plot {}: {e}", path.display())))?;
+                    .map_err(|e| super::output_error("--plot", path, e))?;
             }
-            Ok(())
+            super::stdout(table.as_bytes())
         }
     }
 }

@@ -41,6 +41,7 @@ enum VerdictArg {
 
 /// Arguments of `phongkit conform`.
 #[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
 #[command(args_conflicts_with_subcommands = true)]
 pub struct ConformArgs {
     #[command(subcommand)]
@@ -64,8 +65,9 @@ pub struct ConformArgs {
     /// How results are judged.
     #[arg(long, value_enum, default_value_t = VerdictArg::Intervals)]
     verdict: VerdictArg,
-    /// Cases per GPU batch.
-    #[arg(long, default_value_t = Options::DEFAULT_BATCH as u64, value_parser = clap::value_parser!(u64).range(1..=4_194_240))]
+    /// Cases per GPU batch (at most 1,048,576; memory grows by about 0.5 KiB a case of
+    /// the batch, 550 MiB at the maximum).
+    #[arg(long, default_value_t = Options::DEFAULT_BATCH as u64, value_parser = clap::value_parser!(u64).range(1..=1_048_576))]
     batch_size: u64,
     /// Run only shard K of N (1 <= K <= N): the random cases [cases (K-1)/N, cases K/N),
     /// and the catalogue in shard 1. `phongkit conform merge` combines the shards'
@@ -104,8 +106,7 @@ fn read_report(path: &std::path::Path) -> Result<Report, CliError> {
 fn write_report(report: &Report, path: &std::path::Path) -> Result<(), CliError> {
     let json = serde_json::to_string_pretty(report)
         .map_err(|e| CliError::Internal(format!("formatting the report: {e}")))?;
-    crate::atomic::write(path, json.as_bytes())
-        .map_err(|e| CliError::Input(format!("--report {}: {e}", path.display())))
+    super::write_output("--report", path, json.as_bytes())
 }
 
 /// The exit of a finished run: 0 when it passed.
@@ -120,6 +121,7 @@ fn verdict_of(report: &Report) -> Result<(), CliError> {
 }
 
 fn merge(reports: &[PathBuf], out: Option<&std::path::Path>) -> Result<(), CliError> {
+    super::check_outputs(&[("--report", out)])?;
     let read = reports
         .iter()
         .map(|p| read_report(p))
@@ -128,7 +130,7 @@ fn merge(reports: &[PathBuf], out: Option<&std::path::Path>) -> Result<(), CliEr
     if let Some(path) = out {
         write_report(&merged, path)?;
     }
-    print!("{}", merged.table());
+    super::stdout(merged.table().as_bytes())?;
     verdict_of(&merged)
 }
 
@@ -149,6 +151,7 @@ pub fn run(args: &ConformArgs) -> Result<(), CliError> {
     if let Some(ConformCommand::Merge { reports, report }) = &args.merge {
         return merge(reports, report.as_deref());
     }
+    super::check_outputs(&[("--report", args.report.as_deref())])?;
     let backends = args.backends.0.clone();
     let rule = Rule::DEFAULT;
     let verdict = match args.verdict {
@@ -163,8 +166,7 @@ pub fn run(args: &ConformArgs) -> Result<(), CliError> {
         })?;
         let out = conformance::explain(args.seed, id, &case, expect, &backends, verdict, rule)
             .map_err(|e| CliError::Internal(e.to_string()))?;
-        print!("{out}");
-        return Ok(());
+        return super::stdout(out.as_bytes());
     }
     let options = Options {
         cases: args.cases,
@@ -196,6 +198,6 @@ pub fn run(args: &ConformArgs) -> Result<(), CliError> {
     if let Some(path) = &args.report {
         write_report(&report, path)?;
     }
-    print!("{}", report.table());
+    super::stdout(report.table().as_bytes())?;
     verdict_of(&report)
 }

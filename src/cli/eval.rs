@@ -1,7 +1,5 @@
 //! `phongkit eval`: shade a scene file's fragments on one backend.
 
-use std::io::Write;
-
 use clap::{Args, ValueEnum};
 
 use super::CliError;
@@ -37,6 +35,7 @@ impl EvalBackend {
 
 /// Arguments of `phongkit eval`.
 #[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct EvalArgs {
     /// Scene file: JSON, or TOML by the .toml extension; `-` reads JSON from stdin.
     #[arg(long)]
@@ -108,6 +107,5 @@ pub fn run(args: &EvalArgs) -> Result<(), CliError> {
     };
     let json = to_json(colors, args.backend)
         .map_err(|e| CliError::Internal(format!("cannot format colours: {e}")))?;
-    writeln!(std::io::stdout().lock(), "{json}")
-        .map_err(|e| CliError::Internal(format!("cannot write to stdout: {e}")))
+    super::stdout(format!("{json}\n").as_bytes())
 }

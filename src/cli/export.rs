@@ -1,6 +1,5 @@
 //! `phongkit export`: write the library in one target, or every GLSL include.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
@@ -24,6 +23,7 @@ fn parse_target(name: &str) -> Result<Target, String> {
 
 /// Arguments of `phongkit export`.
 #[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
 #[command(group(clap::ArgGroup::new("what").required(true).args(["target", "all"])))]
 pub struct ExportArgs {
     /// Target: wgsl, glsl-330, glsl-450, glsl-300es, glsl-310es, spirv, msl, hlsl.
@@ -102,11 +102,6 @@ fn internal(e: export::ExportError) -> CliError {
     }
 }
 
-fn write_file(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
-    crate::atomic::write(path, bytes)
-        .map_err(|e| CliError::Input(format!("cannot write {}: {e}", path.display())))
-}
-
 /// Runs `phongkit export`.
 pub fn run(args: &ExportArgs) -> Result<(), CliError> {
     if let Some(dir) = &args.out_dir {
@@ -124,11 +119,15 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
                     .file_name()
                     .replacen("phong-", &format!("phong-{}-", v.name()), 1),
             };
-            write_file(&dir.join(name), text.as_bytes())?;
+            super::write_output("--out-dir", &dir.join(name), text.as_bytes())?;
         }
         return Ok(());
     }
-    let target = args.target.expect("clap requires --target or --all");
+    let out = args.out.as_deref().filter(|p| *p != "-").map(Path::new);
+    super::check_outputs(&[("--out", out)])?;
+    let target = args
+        .target
+        .ok_or_else(|| CliError::Input("give --target or --all".into()))?;
     if args.disassemble && target != Target::Spirv {
         return Err(CliError::Input(
             "--disassemble: only valid with --target spirv".into(),
@@ -150,10 +149,7 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
         Exported::Spirv(words) => export::spirv_bytes(&words),
     };
     match args.out.as_deref() {
-        None | Some("-") => std::io::stdout()
-            .lock()
-            .write_all(&bytes)
-            .map_err(|e| CliError::Internal(format!("cannot write to stdout: {e}"))),
-        Some(path) => write_file(Path::new(path), &bytes),
+        None | Some("-") => super::stdout(&bytes),
+        Some(path) => super::write_output("--out", Path::new(path), &bytes),
     }
 }

@@ -9,6 +9,7 @@ mod render;
 mod stress;
 
 use std::fmt;
+use std::io::Write as _;
 
 use clap::{Parser, Subcommand};
 
@@ -19,6 +20,9 @@ pub enum CliError {
     Input(String),
     /// Anything else: exit status 1.
     Internal(String),
+    /// Standard output was closed by its reader (`phongkit conform | head`): the process
+    /// ends quietly with the status a shell gives a process killed by SIGPIPE (141).
+    BrokenPipe,
 }
 
 impl CliError {
@@ -27,6 +31,7 @@ impl CliError {
         match self {
             CliError::Input(_) => 2,
             CliError::Internal(_) => 1,
+            CliError::BrokenPipe => 141,
         }
     }
 }
@@ -35,13 +40,79 @@ impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             CliError::Input(m) | CliError::Internal(m) => f.write_str(m),
+            CliError::BrokenPipe => f.write_str("standard output closed"),
         }
     }
 }
 
+/// Writes `bytes` to standard output and flushes. A closed pipe is
+/// [`CliError::BrokenPipe`]; any other failure (a full disk behind a redirection) is an
+/// internal error with one line.
+pub(crate) fn stdout(bytes: &[u8]) -> Result<(), CliError> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(bytes)
+        .and_then(|()| out.flush())
+        .map_err(|e| {
+            if e.kind() == std::io::ErrorKind::BrokenPipe {
+                CliError::BrokenPipe
+            } else {
+                CliError::Internal(format!("cannot write to standard output: {e}"))
+            }
+        })
+}
+
+/// `text` with control characters escaped, so a message stays on one line.
+pub(crate) fn one_line(text: &str) -> String {
+    text.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
+}
+
+/// A bad output path: `FLAG PATH: problem`, on one line.
+pub(crate) fn output_error(flag: &str, path: &std::path::Path, e: impl fmt::Display) -> CliError {
+    let path = one_line(&path.display().to_string());
+    let path = if path.is_empty() {
+        "''".to_string()
+    } else {
+        path
+    };
+    CliError::Input(format!("{flag} {path}: {}", one_line(&e.to_string())))
+}
+
+/// Checks output paths before any work, so a refused command writes nothing.
+pub(crate) fn check_outputs(outputs: &[(&str, Option<&std::path::Path>)]) -> Result<(), CliError> {
+    for (flag, path) in outputs {
+        if let Some(p) = path {
+            crate::atomic::check(p).map_err(|e| output_error(flag, p, e))?;
+        }
+    }
+    Ok(())
+}
+
+/// Writes an output file atomically ([`crate::atomic::write`]), naming `flag` on failure.
+pub(crate) fn write_output(
+    flag: &str,
+    path: &std::path::Path,
+    bytes: &[u8],
+) -> Result<(), CliError> {
+    crate::atomic::write(path, bytes).map_err(|e| output_error(flag, path, e))
+}
+
 /// Phong lighting written once in WGSL: evaluate, export, check.
 #[derive(Parser, Debug)]
-#[command(name = "phongkit", version, about)]
+#[command(
+    name = "phongkit",
+    version,
+    about,
+    subcommand_required = true,
+    arg_required_else_help = false
+)]
 pub struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -76,8 +147,7 @@ where
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => {
             // --help, --version: clap's text on stdout.
-            print!("{e}");
-            return Ok(());
+            return stdout(e.to_string().as_bytes());
         }
         Err(e) => {
             // clap's message up to its usage block, folded onto one line.

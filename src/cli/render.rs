@@ -23,6 +23,7 @@ pub enum RenderBackend {
 
 /// Arguments of `phongkit render`.
 #[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct RenderArgs {
     /// Scene file with `objects` and a camera (see README, "Rendering").
     #[arg(long)]
@@ -30,8 +31,8 @@ pub struct RenderArgs {
     /// The PNG to write.
     #[arg(long)]
     out: PathBuf,
-    /// Image size, WIDTHxHEIGHT.
-    #[arg(long, default_value = "640x480")]
+    /// Image size, WIDTHxHEIGHT (each side 1 to 8192, at most 4096 x 4096 pixels).
+    #[arg(long, default_value = "640x480", allow_hyphen_values = true)]
     size: String,
     /// Who renders `--out`.
     #[arg(long, value_enum, default_value_t = RenderBackend::Gpu)]
@@ -55,12 +56,14 @@ fn error(e: RenderError) -> CliError {
 }
 
 /// Writes a PNG.
-fn write(image: &Image, path: &std::path::Path) -> Result<(), CliError> {
-    image.write_png(path).map_err(error)
+fn write(flag: &str, image: &Image, path: &std::path::Path) -> Result<(), CliError> {
+    let bytes = image.encode_png().map_err(error)?;
+    super::write_output(flag, path, &bytes)
 }
 
 /// Runs `phongkit render`.
 pub fn run(args: &RenderArgs) -> Result<(), CliError> {
+    super::check_outputs(&[("--out", Some(&args.out)), ("--diff", args.diff.as_deref())])?;
     let (width, height) = render::parse_size(&args.size).map_err(error)?;
     let scene =
         crate::scene::file::read(&args.scene).map_err(|e| CliError::Input(e.to_string()))?;
@@ -78,9 +81,23 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
         RenderBackend::Reference => raycast::render(&scene, &camera, args.variant),
     };
     let elapsed = start.elapsed();
-    write(&image, &args.out)?;
-    println!(
-        "{} {width}x{height} ({}, {} variant) in {:.1} ms -> {}",
+    // Every file first, then what is printed: a failing stdout loses nothing.
+    let diff = match &args.diff {
+        Some(_) => {
+            let other = match args.backend {
+                RenderBackend::Gpu => raycast::render(&scene, &camera, args.variant),
+                RenderBackend::Reference => gpu(&scene)?,
+            };
+            Some(image.diff(&other))
+        }
+        None => None,
+    };
+    write("--out", &image, &args.out)?;
+    if let (Some(d), Some(path)) = (&diff, &args.diff) {
+        write("--diff", &d.heat_map, path)?;
+    }
+    let mut text = format!(
+        "{} {width}x{height} ({}, {} variant) in {:.1} ms -> {}\n",
         match args.backend {
             RenderBackend::Gpu => "rendered on the GPU",
             RenderBackend::Reference => "rendered by the CPU reference",
@@ -90,16 +107,10 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
         elapsed.as_secs_f64() * 1e3,
         args.out.display()
     );
-    if let Some(path) = &args.diff {
-        let other = match args.backend {
-            RenderBackend::Gpu => raycast::render(&scene, &camera, args.variant),
-            RenderBackend::Reference => gpu(&scene)?,
-        };
-        let d = image.diff(&other);
-        write(&d.heat_map, path)?;
-        println!(
+    if let (Some(d), Some(path)) = (&diff, &args.diff) {
+        text.push_str(&format!(
             "gpu vs reference: max {} 8-bit steps, mean {:.5}, {} of {} pixels differ; \
-             before quantisation max |difference| {:.1e}, {} pixels differ -> {}",
+             before quantisation max |difference| {:.1e}, {} pixels differ -> {}\n",
             d.max_steps,
             d.mean_steps,
             d.differing_pixels,
@@ -107,7 +118,7 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
             d.max_abs,
             d.differing_floats,
             path.display()
-        );
+        ));
     }
-    Ok(())
+    super::stdout(text.as_bytes())
 }

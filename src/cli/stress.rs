@@ -10,6 +10,7 @@ use crate::variant::Variant;
 
 /// Arguments of `phongkit stress`.
 #[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct StressArgs {
     /// Cases per bucket.
     #[arg(long, default_value_t = 2000, value_parser = clap::value_parser!(u64).range(1..=100_000))]
@@ -24,6 +25,7 @@ pub const STABLE_LIMIT: f64 = 1e-5;
 
 /// Runs `phongkit stress`.
 pub fn run(args: &StressArgs) -> Result<(), CliError> {
+    super::check_outputs(&[("--report", args.report.as_deref())])?;
     let n = args.cases as usize;
     let rows = stress::run(n, true).map_err(|e| CliError::Internal(e.to_string()))?;
     let mut text = stress::table(&rows, n, true);
@@ -38,10 +40,8 @@ pub fn run(args: &StressArgs) -> Result<(), CliError> {
             v.name()
         ));
     }
-    print!("{text}");
     if let Some(path) = &args.report {
-        crate::atomic::write(path, text.as_bytes())
-            .map_err(|e| CliError::Input(format!("--report {}: {e}", path.display())))?;
+        super::write_output("--report", path, text.as_bytes())?;
     }
-    Ok(())
+    super::stdout(text.as_bytes())
 }

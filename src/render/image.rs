@@ -44,6 +44,11 @@ impl Image {
         write_png(path, self.width, self.height, &self.to_rgba8())
     }
 
+    /// The image as PNG bytes.
+    pub fn encode_png(&self) -> Result<Vec<u8>, RenderError> {
+        encode_png(self.width, self.height, &self.to_rgba8())
+    }
+
     /// Compares two images of the same size: in 8-bit steps (the largest channel
     /// difference of each pixel) and in their floats, and draws the float difference as a
     /// heat map. Precondition: both have the same size.

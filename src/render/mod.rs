@@ -24,6 +24,11 @@ pub use image::{Diff, Image};
 /// `max_texture_dimension_2d`; lavapipe allows as much).
 pub const MAX_SIDE: u32 = 8192;
 
+/// The most pixels `phongkit render` accepts: 4096 x 4096. A render peaks at about 64
+/// bytes a pixel (the float image, the GPU texture and its read-back, the RGBA8 copy and
+/// the PNG), so about 1.1 GiB at this bound.
+pub const MAX_PIXELS: u64 = 4096 * 4096;
+
 /// A render that could not be made.
 #[derive(Debug)]
 pub enum RenderError {
@@ -119,6 +124,11 @@ fn check_size(width: u32, height: u32) -> Result<(), RenderError> {
     if width == 0 || height == 0 || width > MAX_SIDE || height > MAX_SIDE {
         return Err(RenderError::Size(format!(
             "each side must lie in 1..={MAX_SIDE}, got {width}x{height}"
+        )));
+    }
+    if u64::from(width) * u64::from(height) > MAX_PIXELS {
+        return Err(RenderError::Size(format!(
+            "at most {MAX_PIXELS} pixels (4096x4096; about 64 bytes each while rendering), got {width}x{height}"
         )));
     }
     Ok(())

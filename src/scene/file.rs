@@ -25,6 +25,7 @@
 //! one of them; `ambient` defaults to the resulting diffuse, `specular` to 0, `shininess`
 //! to 32. A light's `specular` defaults to its `color`; `attenuation` to (1, 0, 0).
 
+use std::io::Read as _;
 use std::path::Path;
 
 use glam::Vec3;
@@ -136,11 +137,41 @@ struct ViewFile {
 }
 
 /// `camera`: a position, or a position with an orientation.
-#[derive(Deserialize)]
-#[serde(untagged)]
 enum CameraFile {
     Position(V3),
     View(ViewFile),
+}
+
+/// By shape, not `untagged`: an array is a position, a table the view, whose own errors
+/// (an unknown key, a missing `position`) then name the field.
+impl<'de> Deserialize<'de> for CameraFile {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<CameraFile, D::Error> {
+        struct Shape;
+        impl<'de> serde::de::Visitor<'de> for Shape {
+            type Value = CameraFile;
+
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a position [x, y, z] or {position, look_at, up, fov_deg}")
+            }
+
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                seq: A,
+            ) -> Result<CameraFile, A::Error> {
+                V3::deserialize(serde::de::value::SeqAccessDeserializer::new(seq))
+                    .map(CameraFile::Position)
+            }
+
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> Result<CameraFile, A::Error> {
+                ViewFile::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+                    .map(CameraFile::View)
+            }
+        }
+        d.deserialize_any(Shape)
+    }
 }
 
 #[derive(Deserialize)]
@@ -169,16 +200,42 @@ pub fn read(path: &str) -> Result<Scene, SceneError> {
         file: path.to_string(),
         message: e.to_string(),
     };
-    if path == "-" {
-        let text = std::io::read_to_string(std::io::stdin()).map_err(io_error)?;
-        return parse(&text, Format::Json);
+    let (text, format) = if path == "-" {
+        (
+            read_limited(std::io::stdin()).map_err(io_error)?,
+            Format::Json,
+        )
+    } else {
+        let file = std::fs::File::open(path).map_err(io_error)?;
+        (
+            read_limited(file).map_err(io_error)?,
+            Format::from_path(Path::new(path)),
+        )
+    };
+    parse(&text, format)
+}
+
+/// The largest scene file read: 16 MiB (a scene of a few thousand lights and objects is
+/// well under 1 MiB; `/dev/zero` must not exhaust memory).
+pub const MAX_SCENE_BYTES: u64 = 16 << 20;
+
+/// Reads at most [`MAX_SCENE_BYTES`] of UTF-8 text, refusing anything longer.
+fn read_limited(reader: impl std::io::Read) -> std::io::Result<String> {
+    let mut text = String::new();
+    reader.take(MAX_SCENE_BYTES + 1).read_to_string(&mut text)?;
+    if text.len() as u64 > MAX_SCENE_BYTES {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("longer than the limit of {MAX_SCENE_BYTES} bytes"),
+        ));
     }
-    let text = std::fs::read_to_string(path).map_err(io_error)?;
-    parse(&text, Format::from_path(Path::new(path)))
+    Ok(text)
 }
 
 /// Parses and validates a scene from text.
 pub fn parse(text: &str, format: Format) -> Result<Scene, SceneError> {
+    // A UTF-8 byte-order mark, which some editors write, is accepted in either format.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let file: SceneFile = match format {
         Format::Json => parse_json(text)?,
         Format::Toml => parse_toml(text)?,
@@ -281,7 +338,26 @@ fn merge(scene: &MaterialFile, own: &MaterialFile, path: &str) -> Result<Materia
 
 const DEFAULT_ATTENUATION: V3 = [1.0, 0.0, 0.0];
 
+/// Checks every field the scene-level material gives, whether or not a fragment or an
+/// object uses it: a file is valid or not whatever command reads it.
+fn check_scene_material(m: &MaterialFile) -> Result<(), SceneError> {
+    for (name, value) in [
+        ("ambient", m.ambient),
+        ("diffuse", m.diffuse),
+        ("specular", m.specular),
+    ] {
+        if let Some(v) = value {
+            check::color(&format!("material.{name}"), v3(v))?;
+        }
+    }
+    if let Some(s) = m.shininess {
+        check::shininess("material.shininess", s)?;
+    }
+    Ok(())
+}
+
 fn resolve(file: SceneFile) -> Result<Scene, SceneError> {
+    check_scene_material(&file.material)?;
     let directional = file
         .directional_lights
         .iter()
@@ -357,6 +433,7 @@ fn resolve(file: SceneFile) -> Result<Scene, SceneError> {
         });
     }
     let default_view = View::default();
+    let view_given = matches!(file.camera, Some(CameraFile::View(_)));
     let (camera, view) = match file.camera {
         None => (Vec3::ZERO, default_view),
         Some(CameraFile::Position(p)) => (v3(p), default_view),
@@ -369,6 +446,10 @@ fn resolve(file: SceneFile) -> Result<Scene, SceneError> {
             },
         ),
     };
+    // A view the file gives is checked by every command, not only by `render`.
+    if view_given {
+        check::view(camera, &view)?;
+    }
     let background = v3(file.background.unwrap_or([0.0; 3]));
     check::color("background", background)?;
     let scene = Scene {

@@ -282,7 +282,7 @@ const MIN_DIRECTION: f32 = 1e-6;
 
 /// The camera orientation: a defined view direction, an up vector not parallel to it
 /// and a field of view in (0, 180) degrees.
-fn view(camera: Vec3, v: &View) -> Result<(), SceneError> {
+pub(crate) fn view(camera: Vec3, v: &View) -> Result<(), SceneError> {
     coordinate("camera.look_at", v.look_at)?;
     coordinate("camera.up", v.up)?;
     let forward = v.look_at - camera;
