@@ -14,6 +14,38 @@ fn every_class_of_bad_command_line_input_exits_2_naming_it() {
     let missing = missing.to_str().unwrap();
     let lecture = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/scenes/lecture.json");
     let docs = concat!(env!("CARGO_MANIFEST_DIR"), "/docs");
+    let scene = |name: &str, text: &str| {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        path.to_str().unwrap().to_string()
+    };
+    let negative_shininess = scene(
+        "negative-shininess.json",
+        r#"{"material":{"diffuse":[1,1,1],"shininess":-1}}"#,
+    );
+    let negative_ambient = scene(
+        "negative-ambient.json",
+        r#"{"material":{"diffuse":[1,1,1],"ambient":[-1,0,0]}}"#,
+    );
+    let negative_specular = scene(
+        "negative-specular.json",
+        r#"{"material":{"diffuse":[1,1,1],"specular":[-1,0,0]}}"#,
+    );
+    let negative_fov = scene(
+        "negative-fov.json",
+        r#"{"camera":{"position":[0,0,5],"fov_deg":-5}}"#,
+    );
+    let far_look_at = scene(
+        "far-look-at.json",
+        r#"{"camera":{"position":[0,0,5],"look_at":[1e30,0,0]}}"#,
+    );
+    let camera_typo = scene(
+        "camera-typo.json",
+        r#"{"camera":{"position":[0,0,5],"fov":40}}"#,
+    );
+    let newline_out = dir.join("no\nsuch/out.txt");
+    let newline_out = newline_out.to_str().unwrap();
+    let not_a_report = scene("not-a-report.json", "{}");
     let rows: &[(&[&str], &str)] = &[
         // Unknown names.
         (
@@ -68,9 +100,95 @@ fn every_class_of_bad_command_line_input_exits_2_naming_it() {
         ),
         (
             &["export", "--target", "wgsl", "--out", docs],
-            "Is a directory",
+            "is a directory",
         ),
-        (&["export", "--all", "--out-dir", missing], "--out-dir"),
+        (&["export", "--all", "--out-dir", lecture], "--out-dir"),
+        (&["export", "--target", "wgsl", "--out", ""], "--out ''"),
+        // An output path with a newline is shown escaped, on one line.
+        (
+            &["export", "--target", "wgsl", "--out", newline_out],
+            "no\\nsuch",
+        ),
+        // Output paths are checked before any work: nothing is written.
+        (
+            &[
+                "render", "--scene", lecture, "--out", out, "--diff", missing,
+            ],
+            "--diff",
+        ),
+        (
+            &["stress", "--cases", "10", "--report", missing],
+            "--report",
+        ),
+        // Negative numbers reach the value parser, which names the flag.
+        (&["conform", "--cases", "-1"], "--cases"),
+        (&["conform", "--seed", "-1"], "--seed"),
+        (&["conform", "--batch-size", "-1"], "--batch-size"),
+        (&["conform", "--case", "-1"], "--case"),
+        (
+            &["bench", "variants", "--repetitions", "-1"],
+            "--repetitions",
+        ),
+        (
+            &["render", "--scene", lecture, "--out", out, "--size", "-5x5"],
+            "--size",
+        ),
+        // A subcommand is required.
+        (&[], "requires a subcommand"),
+        (&["bench"], "requires a subcommand"),
+        // Sizes beyond their documented bounds, refused before any allocation.
+        (
+            &[
+                "bench",
+                "specialisation",
+                "--cpu-fragments",
+                "18446744073709551615",
+            ],
+            "--cpu-fragments",
+        ),
+        (
+            &["bench", "variants", "--cpu-fragments", "100000000000"],
+            "--cpu-fragments",
+        ),
+        (&["bench", "variants", "--cases", "100000000"], "--cases"),
+        (&["conform", "--batch-size", "4194240"], "--batch-size"),
+        (
+            &[
+                "render",
+                "--scene",
+                lecture,
+                "--out",
+                out,
+                "--size",
+                "8192x8192",
+            ],
+            "4096x4096",
+        ),
+        (&["eval", "--scene", "/dev/zero"], "limit"),
+        // The whole scene file is validated, used or not.
+        (
+            &["eval", "--scene", &negative_shininess],
+            "material.shininess",
+        ),
+        (
+            &["export", "--scene", &negative_ambient, "--target", "wgsl"],
+            "material.ambient",
+        ),
+        (
+            &["export", "--scene", &negative_specular, "--target", "wgsl"],
+            "material.specular",
+        ),
+        (&["eval", "--scene", &negative_fov], "camera.fov_deg"),
+        (&["eval", "--scene", &far_look_at], "camera.look_at"),
+        (&["eval", "--scene", &camera_typo], "camera.fov"),
+        // Shards and their reports.
+        (&["conform", "--shard", "0/3"], "--shard"),
+        (&["conform", "--shard", "4/3"], "--shard"),
+        (&["conform", "merge", missing], "no/such/dir"),
+        (
+            &["conform", "merge", &not_a_report],
+            "not a phongkit conform report",
+        ),
         (
             &["conform", "--cases", "10", "--report", missing],
             "--report",
@@ -83,6 +201,7 @@ fn every_class_of_bad_command_line_input_exits_2_naming_it() {
         ),
     ];
     for (args, names) in rows {
+        let args: &[&str] = args;
         let run = phongkit(args);
         let stderr = String::from_utf8_lossy(&run.stderr);
         assert_eq!(run.status.code(), Some(2), "{args:?}: {stderr}");

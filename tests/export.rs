@@ -249,7 +249,7 @@ fn cli_bad_targets_and_paths_exit_2_with_one_line() {
             "/nonexistent-dir/phong.wgsl",
         ],
         &["export", "--target", "wgsl", "--out", "/"],
-        &["export", "--all", "--out-dir", "/nonexistent-dir"],
+        &["export", "--all", "--out-dir", "/dev/null/glsl"],
         &["export", "--all"],
         &["export"],
         &["export", "--target", "msl", "--disassemble"],
@@ -260,6 +260,18 @@ fn cli_bad_targets_and_paths_exit_2_with_one_line() {
         assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
         assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr}");
     }
+}
+
+#[test]
+fn export_all_creates_a_missing_out_dir() {
+    let dir = scratch("export-new-dir").join("a/b");
+    let out = phongkit(&["export", "--all", "--out-dir", dir.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(dir.join("phong-450.glsl").is_file());
 }
 
 #[test]

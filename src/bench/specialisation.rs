@@ -132,6 +132,12 @@ pub fn run(
         })?;
         let base = baseline(&scene)?;
         let kernels = [&base, &special, &generic, &ranged];
+        // llvmpipe compiles a pipeline's shader at its first dispatch: a one-time cost,
+        // paid here, untimed.
+        let warm_up = fragments(1024, patch_size(&scene), scene.material);
+        for kernel in kernels {
+            kernel.run(&scene.lights, &scene.material, &warm_up, 1)?;
+        }
         let mut times = vec![Vec::new(); kernels.len()];
         let mut colors = vec![Vec::new(); kernels.len()];
         for &n in sizes {

@@ -156,7 +156,10 @@ pub fn run(
         };
         let kernel = SceneKernel::new(&features)?;
         let frags = bench::fragments(fragments, 8.0, material(&c));
-        let (_, times) = kernel.run(&scene.lights, &material(&c), &frags, repetitions)?;
+        // One more dispatch than timed: llvmpipe compiles a pipeline's shader at its
+        // first dispatch, a one-time cost that is not the kernel's.
+        let (_, mut times) = kernel.run(&scene.lights, &material(&c), &frags, repetitions + 1)?;
+        times.drain(..times.len().min(1));
         let gpu_per_million = per_million(median(times), fragments);
         let (max_error, p999_error, byte_mismatch, max_error_own) = errors(&c, cases)?;
         rows.push(Row {

@@ -38,7 +38,8 @@ pub struct ExportArgs {
     /// Write every GLSL include (phong-330.glsl, ...) into --out-dir.
     #[arg(long, requires = "out_dir")]
     all: bool,
-    /// Directory for --all (must exist).
+    /// Directory for --all, created when missing. Each file in it is replaced atomically;
+    /// the set of files is not.
     #[arg(long, requires = "all")]
     out_dir: Option<PathBuf>,
     /// Write the scene shader specialised for this scene file instead of the library.
@@ -105,12 +106,9 @@ fn internal(e: export::ExportError) -> CliError {
 /// Runs `phongkit export`.
 pub fn run(args: &ExportArgs) -> Result<(), CliError> {
     if let Some(dir) = &args.out_dir {
-        if !dir.is_dir() {
-            return Err(CliError::Input(format!(
-                "--out-dir {}: not an existing directory",
-                dir.display()
-            )));
-        }
+        // Created when missing. Each file is replaced atomically on its own; the set is
+        // not (a killed run can leave some files new and the others old).
+        std::fs::create_dir_all(dir).map_err(|e| super::output_error("--out-dir", dir, e))?;
         for version in GlslVersion::ALL {
             let text = export::to_glsl(args.variant, version).map_err(internal)?;
             let name = match args.variant {

@@ -371,6 +371,73 @@ fn ambient_only(case: &Case) -> Expect {
     ))
 }
 
+/// Lit: the oracle's colour, which must be brighter than ambient alone (the cases on a
+/// hard edge, where `>=` against `>` decides).
+fn lit(case: &Case) -> Expect {
+    let c = oracle::shade(&case.lights, &case.fragment);
+    let ambient = case.lights.ambient_light * case.fragment.material.ambient;
+    assert!(c.x > f64::from(ambient.x) + 0.1, "the edge case is lit");
+    Expect::Close(c)
+}
+
+/// A matte fragment lit from straight above by an attenuated point light 2 away.
+fn attenuated_case() -> Case {
+    let material = Material {
+        ambient: vec3(0.2, 0.4, 0.6),
+        diffuse: vec3(0.5, 0.25, 0.75),
+        specular: Vec3::ZERO,
+        shininess: 8.0,
+    };
+    up_case(material, |l| {
+        l.point.push(PointLight {
+            position: vec3(0.0, 2.0, 0.0),
+            color: Vec3::splat(0.6),
+            specular: Vec3::ZERO,
+            attenuation: vec3(1.0, 0.5, 0.25),
+        })
+    })
+}
+
+/// [`attenuated_case`] by hand, not by the oracle: ambient 0.1 k_a plus k_d 0.6 (N.L = 1)
+/// over 1 + 0.5 * 2 + 0.25 * 2^2 = 3.
+fn attenuated_by_hand() -> DVec3 {
+    let ka = DVec3::new(0.2, 0.4, 0.6).as_vec3().as_dvec3();
+    let kd = DVec3::new(0.5, 0.25, 0.75).as_vec3().as_dvec3();
+    0.1f32 as f64 * ka + kd * (0.6f32 as f64) / 3.0
+}
+
+/// A matte fragment at the origin under a smooth spot light (cut-offs 10 and 20
+/// degrees) 2 above and about 15 degrees off its axis.
+fn smooth_spot_case() -> Case {
+    let (cos_inner, cos_outer) = SpotLight::cutoff_cosines(10.0, 20.0);
+    let x = (2.0 * 15f64.to_radians().tan()) as f32;
+    up_case(attenuated_case().fragment.material, |l| {
+        l.spot.push(SpotLight {
+            position: vec3(x, 2.0, 0.0),
+            direction: vec3(0.0, -1.0, 0.0),
+            color: Vec3::splat(0.6),
+            specular: Vec3::ZERO,
+            attenuation: Vec3::X,
+            cos_inner,
+            cos_outer,
+        })
+    })
+}
+
+/// [`smooth_spot_case`] by hand: with L = (x, 2, 0) / |(x, 2, 0)| both N.L and theta are
+/// 2 / |(x, 2, 0)|; the cone factor is (theta - cos_outer) / (cos_inner - cos_outer).
+fn smooth_spot_by_hand(case: &Case) -> DVec3 {
+    let light = &case.lights.spot[0];
+    let m = &case.fragment.material;
+    let x = f64::from(light.position.x);
+    let cos_theta = 2.0 / (x * x + 4.0).sqrt();
+    let (ci, co) = (f64::from(light.cos_inner), f64::from(light.cos_outer));
+    let factor = ((cos_theta - co) / (ci - co)).clamp(0.0, 1.0);
+    assert!(factor > 0.2 && factor < 0.8, "on the smooth part: {factor}");
+    0.1f32 as f64 * m.ambient.as_dvec3()
+        + m.diffuse.as_dvec3() * (0.6f32 as f64) * cos_theta * factor
+}
+
 /// The oracle's colour of `case` with the material's specular switched off.
 fn without_specular(case: &Case) -> Expect {
     let mut f = case.fragment;
@@ -548,15 +615,50 @@ pub fn catalogue() -> Vec<CatalogueCase> {
     );
     add(
         "spot-on-hard-edge",
-        "theta = 1 exactly on a hard edge at cos = 1: lit (theta >= cos_outer)",
+        "a 0-degree hard cone (cos = 1) with the fragment exactly on its axis: theta = 1 = cos_outer, lit (theta >= cos_outer)",
         spot_above(1.0, 1.0, 0.0),
-        |c| {
-            assert!(
-                oracle::shade(&c.lights, &c.fragment).x > 0.2,
-                "the edge case is lit"
-            );
-            Expect::Oracle
-        },
+        lit,
+    );
+    add(
+        "spot-180-degree-cone-behind",
+        "a 180-degree hard cone (cos = -1) pointing away, the fragment exactly behind it: theta = -1 = cos_outer, lit",
+        up_case(shiny(), |l| {
+            l.spot.push(SpotLight {
+                position: vec3(0.0, 2.0, 0.0),
+                direction: vec3(0.0, 1.0, 0.0),
+                color: Vec3::splat(0.6),
+                specular: Vec3::splat(0.6),
+                attenuation: Vec3::X,
+                cos_inner: -1.0,
+                cos_outer: -1.0,
+            })
+        }),
+        lit,
+    );
+    add(
+        "point-attenuated",
+        "a point light 2 above with attenuation (1, 0.5, 0.25): 1 / (1 + 0.5 * 2 + 0.25 * 4) = 1/3 of its diffuse light (expected by hand)",
+        attenuated_case(),
+        |_| Expect::Close(attenuated_by_hand()),
+    );
+    add(
+        "spot-smooth-edge",
+        "a smooth cone (10 to 20 degrees) seen at about 15 degrees: (theta - cos 20) / (cos 10 - cos 20) of its light (expected by hand)",
+        smooth_spot_case(),
+        |c| Expect::Close(smooth_spot_by_hand(c)),
+    );
+    add(
+        "light-behind-surface-highlight-through",
+        "N.L < 0 with R.V > 0: a shader without the N.L gate on specular draws a highlight through the back; ambient only",
+        up_case(shiny(), |l| {
+            l.camera = vec3(-3.0, -4.0, 0.0);
+            l.directional.push(DirectionalLight {
+                direction: vec3(-0.6, 0.8, 0.0),
+                color: Vec3::splat(0.5),
+                specular: Vec3::splat(4.0),
+            });
+        }),
+        ambient_only,
     );
     add(
         "spot-just-inside-hard-edge",
@@ -693,6 +795,9 @@ mod tests {
         let g = geometry("viewer-below-surface");
         assert!(g.n_dot_l > 0.0 && g.r_dot_v < 0.0 && g.v.y < 0.0, "{g:?}");
         assert_eq!(geometry("spot-on-hard-edge").theta, 1.0);
+        assert_eq!(geometry("spot-180-degree-cone-behind").theta, -1.0);
+        let g = geometry("light-behind-surface-highlight-through");
+        assert!(g.n_dot_l < 0.0 && g.r_dot_v > 0.0, "{g:?}");
         assert!(geometry("spot-just-inside-hard-edge").theta > 0.9999);
         assert!(geometry("spot-just-outside-hard-edge").theta < 0.99999);
         assert!(geometry("shininess-1000").r_dot_v > 0.999);
@@ -744,6 +849,26 @@ mod tests {
                     }
                 }
                 Expect::Oracle => {}
+            }
+        }
+    }
+
+    /// An independent check of the f64 oracle (which shares its macro body with the f32
+    /// reference, so a bug in the body is in both): the hand-computed expectations of the
+    /// attenuated and smooth-spot cases, written without the evaluator's code, agree
+    /// with it. A mutated attenuation formula or cone sign fails here.
+    #[test]
+    fn hand_computed_expectations_check_the_oracle() {
+        for c in catalogue() {
+            if let ("point-attenuated" | "spot-smooth-edge", Expect::Close(hand)) =
+                (c.name, c.expect)
+            {
+                let o = oracle::shade(&c.case.lights, &c.case.fragment);
+                assert!(
+                    (o - hand).abs().max_element() < 1e-6,
+                    "{}: oracle {o} against {hand} by hand",
+                    c.name
+                );
             }
         }
     }

@@ -82,7 +82,9 @@ macro_rules! blinn_phong_primitives {
 /// Mirrors of `wgsl/variants/pow_int.wgsl`.
 macro_rules! pow_int_primitives {
     ($s:ty) => {
-        /// Mirrors `phong_pow_int_squaring`: x^n by repeated squaring.
+        /// Mirrors `phong_pow_int_squaring`: x^n by repeated squaring. The WGSL runs a
+        /// fixed 16 rounds of `select`s; the rounds past n's top bit multiply nothing
+        /// in, so stopping when no bit is left gives the same value.
         pub fn pow_int_squaring(x: $s, n: u32) -> $s {
             let (mut result, mut base, mut e) = (1.0, x, n);
             while e != 0 {

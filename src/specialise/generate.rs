@@ -20,11 +20,12 @@
 //! | 10 | storage, read | `array<RenderObject>` (spheres and planes with materials) | render stage |
 //!
 //! `N` is the exact count, or the maximum of an "up to" count. The uniform always holds
-//! the runtime counts; with an exact count it must equal `N` (precondition). Nothing a
-//! compute scene shader branches or loops on is a uniform value: with exact counts only,
-//! the loop bounds are constants; with an "up to" count, binding 0 is a read-only storage
-//! buffer in the compute stage; material and light switches are `select`s
-//! (docs/specialisation.md explains the driver trap this avoids). Light arrays are uniform buffers so that GLSL 330 and ES 300, which
+//! the runtime counts; with an exact count it must equal `N` (precondition: the shader
+//! loops to it without a cap when `N > 1`). Nothing a compute scene shader branches or
+//! loops on is a uniform value: the counts come from binding 0, a read-only storage
+//! buffer in the compute stage, and material and light switches are `select`s
+//! (docs/specialisation.md explains the driver trap this avoids; in the fragment and
+//! render stages, which keep a uniform, the counts of several lights are uniform values). Light arrays are uniform buffers so that GLSL 330 and ES 300, which
 //! have no storage buffers, take the same shader. The ranges are storage buffers: as a
 //! fourth uniform array they crash lavapipe 22.3 (SIGSEGV in its shader threads), so range
 //! culling needs a target with storage buffers (not GLSL 330 or ES 300). The fragment stage reads `@location(0)` world position and `@location(1)` normal and
@@ -75,29 +76,18 @@ const RENDER_WGSL: &str = include_str!("../../wgsl/render.wgsl");
 /// Workgroup size of the compute entry point.
 pub const WORKGROUP_SIZE: u32 = 64;
 
-/// Whether the shader loops on runtime light counts: it has an "up to" count.
-fn runtime_counts(f: &SceneFeatures) -> bool {
-    [f.directional, f.point, f.spot]
-        .iter()
-        .any(|c| matches!(c, LightCount::UpTo(n) if *n > 0))
-}
-
 /// The scene uniform's struct and the bindings 0 and 1.
 ///
 /// Mesa's lavapipe inlines uniform values that decide a branch or a loop bound and
-/// recompiles the shader with LLVM every time the pipeline is bound (50-90 ms a dispatch;
-/// docs/specialisation.md). So a compute shader that loops on runtime counts reads
-/// binding 0 as a read-only storage buffer (same bytes, same layout), whose values are not
-/// inlined. A shader with exact counts only keeps the uniform: it reads no count (its loop
-/// bounds are constants), and lavapipe 22.3 crashes (SIGSEGV in its shader threads) on
-/// constant-bound loops over three uniform light arrays when binding 0 is a storage
-/// buffer. The fragment and render stages keep a uniform: GLSL 330 and ES 300 have no
-/// storage buffers.
-fn uniforms(f: &SceneFeatures, stage: Stage) -> String {
-    let space = if stage == Stage::Compute && runtime_counts(f) {
-        "storage, read"
-    } else {
-        "uniform"
+/// recompiles the shader with LLVM every time the pipeline is bound (50-180 ms a dispatch;
+/// docs/specialisation.md). The light loops are bounded by the runtime counts, so the
+/// compute stage reads binding 0 as a read-only storage buffer (same bytes, same layout),
+/// whose values are not inlined. The fragment and render stages keep a uniform: GLSL 330
+/// and ES 300 have no storage buffers.
+fn uniforms(stage: Stage) -> String {
+    let space = match stage {
+        Stage::Compute => "storage, read",
+        Stage::Fragment | Stage::Render => "uniform",
     };
     format!(
         "
@@ -115,14 +105,18 @@ struct PhongSceneUniform {{
     )
 }
 
-/// The loop bound of a light type. In a shader with exact counts only: the constant `N`
-/// (the driver sees a fixed trip count when it compiles the pipeline). In a shader with
-/// runtime counts (binding 0 a storage buffer in the compute stage): `1u` for a single
-/// light, the runtime count for several exact lights (the uniform holds exactly `N`),
-/// or the runtime count capped at the maximum ("up to" counts).
-fn bound(f: &SceneFeatures, count: LightCount, runtime: &str) -> String {
+/// The loop bound of a light type: the constant 1 for a single light (the driver folds
+/// the loop away), the runtime count for several (exact counts: the uniform holds exactly
+/// `N`), or the runtime count capped at the maximum ("up to" counts).
+///
+/// Several exact lights are not given a constant bound: lavapipe 22.3 then unrolls the
+/// loops, and some unrolled scene shaders (the 8-mixed scene with the stable variant, or
+/// with binding 0 a storage buffer) crash it (SIGSEGV in its shader threads). With the
+/// runtime bound read from storage the specialised kernels match a hand-written one with
+/// constant bounds (`phongkit bench specialisation`).
+fn bound(count: LightCount, runtime: &str) -> String {
     match count {
-        LightCount::Exactly(n) if n == 1 || !runtime_counts(f) => format!("{n}u"),
+        LightCount::Exactly(1) => "1u".into(),
         LightCount::Exactly(_) => format!("phong_scene.{runtime}"),
         LightCount::UpTo(n) => format!("min(phong_scene.{runtime}, {n}u)"),
     }
@@ -197,7 +191,7 @@ fn shade_function(f: &SceneFeatures, stage: Stage) -> String {
         let _ = writeln!(
             s,
             "    for (var i = 0u; i < {}; i++) {{",
-            bound(f, f.directional, "directional_count")
+            bound(f.directional, "directional_count")
         );
         s.push_str("        let light = phong_directional_lights[i];\n");
         s.push_str("        let l = phong_safe_normalize(-light.direction);\n");
@@ -208,7 +202,7 @@ fn shade_function(f: &SceneFeatures, stage: Stage) -> String {
         let _ = writeln!(
             s,
             "    for (var i = 0u; i < {}; i++) {{",
-            bound(f, f.point, "point_count")
+            bound(f.point, "point_count")
         );
         s.push_str("        let light = phong_point_lights[i];\n");
         s.push_str("        let to_light = light.position - position;\n");
@@ -229,7 +223,7 @@ fn shade_function(f: &SceneFeatures, stage: Stage) -> String {
         let _ = writeln!(
             s,
             "    for (var i = 0u; i < {}; i++) {{",
-            bound(f, f.spot, "spot_count")
+            bound(f.spot, "spot_count")
         );
         s.push_str("        let light = phong_spot_lights[i];\n");
         s.push_str("        let to_light = light.position - position;\n");
@@ -346,7 +340,7 @@ pub fn scene_wgsl(features: &SceneFeatures, stage: Stage) -> String {
     format!(
         "{}\n// ---- scene shader generated by phongkit for {features:?} ----\n{}{}\n{}{}",
         features.variant.wgsl(),
-        uniforms(features, stage),
+        uniforms(stage),
         light_bindings(features),
         shade_function(features, stage),
         entry_point(stage)

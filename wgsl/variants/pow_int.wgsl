@@ -8,27 +8,22 @@
 // "A Customizable Reflectance Model for Everyday Rendering"):
 // x^e ~ x / (e - e x + x), exact at x = 0 and x = 1, with a wider highlight tail.
 
-// x^n by repeated squaring.
+// x^n by repeated squaring, n < 2^16: a fixed 16 rounds, each multiplying in the base
+// where n has a bit (the rounds past n's top bit change nothing). Fixed, and `select`s
+// rather than branches, because n comes from the material, a uniform: a loop or branch
+// on a uniform makes drivers that inline uniforms (Mesa's lavapipe) recompile the
+// shader whenever it is bound.
 fn phong_pow_int_squaring(x: f32, n: u32) -> f32 {
     var result = 1.0;
     var base = x;
-    var e = n;
-    loop {
-        if (e == 0u) {
-            break;
-        }
-        if ((e & 1u) == 1u) {
-            result = result * base;
-        }
+    for (var k = 0u; k < 16u; k++) {
+        result = select(result, result * base, ((n >> k) & 1u) == 1u);
         base = base * base;
-        e = e >> 1u;
     }
     return result;
 }
 
 fn phong_pow(x: f32, e: f32) -> f32 {
-    if (e >= 1.0 && e <= 65535.0 && e == floor(e)) {
-        return phong_pow_int_squaring(x, u32(e));
-    }
-    return x / (e - e * x + x);
+    let integer = e >= 1.0 && e <= 65535.0 && e == floor(e);
+    return select(x / (e - e * x + x), phong_pow_int_squaring(x, u32(e)), integer);
 }

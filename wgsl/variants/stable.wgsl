@@ -14,23 +14,18 @@ fn phong_stable_max_abs(v: vec3f) -> f32 {
 
 // |v| as m |v / m| with m the largest component: v / m has components in [-1, 1], so
 // neither dot(v, v) overflowing (|v| > 1.8e19) nor underflowing (|v| < 1.1e-19) loses it.
+// (`select`s, not branches, here and below: see `phong_safe_normalize` in phong.wgsl.)
 fn phong_length(v: vec3f) -> f32 {
     let m = phong_stable_max_abs(v);
-    if (m >= 1.17549435e-38) {
-        return m * length(v / m);
-    }
-    return 0.0;
+    return select(0.0, m * length(v / m), m >= 1.17549435e-38);
 }
 
 // v / |v| computed on v / m, or zero when every component is below the smallest normal
 // f32 (subnormal inputs are flushed by some GPUs and give no direction).
 fn phong_safe_normalize(v: vec3f) -> vec3f {
     let m = phong_stable_max_abs(v);
-    if (m >= 1.17549435e-38) {
-        let s = v / m;
-        return s / length(s);
-    }
-    return vec3f(0.0);
+    let s = v / m;
+    return select(vec3f(0.0), s / length(s), m >= 1.17549435e-38);
 }
 
 // 1 / (c + l d + q d^2) without forming d^2: past d = 1 it is (1/d) / (c/d + l + q d),
