@@ -10,7 +10,8 @@
 
 CARGO ?= cargo
 PHONGKIT := target/release/phongkit
-# Quiet, cache-free lavapipe runs (see shared/toolchain-notes.md).
+# Quiet, cache-free lavapipe runs: no device-select layer (it prints a warning per
+# instance without XDG_RUNTIME_DIR) and no Mesa shader cache (timings stay honest).
 export NODEVICE_SELECT := 1
 export MESA_SHADER_CACHE_DISABLE := true
 

@@ -8,7 +8,7 @@
 //! - [`reference`]: the f32 reference evaluator (mirrors the WGSL) and the f64 oracle;
 //! - [`layout`]: byte-exact mirrors of the WGSL structs for GPU buffers.
 //!
-//! The model is specified in `shared/phong-model.md`; a short version is in the README.
+//! The model is specified in `docs/model.md`.
 
 pub mod atomic;
 pub mod bench;

@@ -1,4 +1,4 @@
-//! The lecture's worked examples (shared/phong-model.md), its erratum and the grazing
+//! The lecture's worked examples (docs/model.md), its erratum and the grazing
 //! case: the f32 reference within 1e-6 of the lecture's f64 values; the oracle within
 //! 5e-8 (the lecture prints 8 decimals, and the inputs are rounded to f32 first).
 

@@ -1,4 +1,4 @@
-//! proptest properties of the reference evaluators (shared/phong-model.md).
+//! proptest properties of the reference evaluators (docs/model.md).
 
 use glam::{Quat, Vec3};
 use phongkit::reference::{f32 as r32, f64 as r64};

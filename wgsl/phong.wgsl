@@ -1,6 +1,6 @@
 // phongkit: Phong lighting, the single source of the lighting maths.
 //
-// The model is specified in shared/phong-model.md. This file holds structs and pure
+// The model is specified in docs/model.md. This file holds structs and pure
 // functions only (no bindings, no entry point), so a renderer can prepend it to its own
 // shader. The Rust reference evaluator (src/reference/) mirrors every function here,
 // operation by operation; change both together.

@@ -22,6 +22,7 @@ enum BenchWhat {
     /// Specialised and generic scene shaders against a hand-written baseline kernel (GPU,
     /// timestamp queries, at several fragment counts: fixed cost, per-fragment-light cost,
     /// ratios), and the CPU plan against the generic reference, for six scenes.
+    #[command(allow_negative_numbers = true)]
     Specialisation {
         /// Fragment counts per GPU dispatch, ascending, at least two (1 to 4,194,240
         /// each): the first gives the fixed cost, the last two the slope.
@@ -42,6 +43,7 @@ enum BenchWhat {
     },
     /// Every library variant: GPU and CPU time per million fragment-light evaluations
     /// against its error (max, 99.9th percentile, 8-bit mismatches) to the f64 oracle.
+    #[command(allow_negative_numbers = true)]
     Variants {
         /// Fragments per GPU dispatch (the 8-mixed scene).
         #[arg(long, default_value_t = 1 << 19, value_parser = clap::value_parser!(u64).range(1..=4_194_240))]

@@ -1,7 +1,7 @@
 //! The interval evaluator: `wgsl/phong.wgsl` operation by operation, where each operation
 //! maps input intervals to the interval of f32 results the WGSL specification allows.
 //!
-//! The rules (shared/phong-model.md, "Accuracy rules"; shared/conformance-notes.md):
+//! The rules (docs/model.md, "Accuracy"; docs/conformance.md):
 //! correctly rounded `+ - *`; division 2.5 ULP; inverseSqrt 2 ULP; exp2 3 + 2|x| ULP;
 //! log2 2^-21 absolute on [0.5, 2], 3 ULP elsewhere; sqrt = 1 / inverseSqrt(x);
 //! length = sqrt(dot(x, x)); normalisation by `v / length(v)`; pow = exp2(y log2 x); dot in
