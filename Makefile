@@ -47,7 +47,7 @@ images: setup
 	$(PHONGKIT) render --scene docs/scenes/low-shininess.json --size 320x320 --variant blinn-phong --out docs/render-low-shininess-blinn-phong.png
 
 FUZZ_SECONDS ?= 600
-FUZZ_TARGETS := scene_file reference_eval differential export
+FUZZ_TARGETS := scene_file reference_eval differential export cli_args interval_ops
 
 fuzz:
 	cd fuzz && for t in $(FUZZ_TARGETS); do \

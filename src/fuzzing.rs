@@ -9,6 +9,8 @@
 //! | [`reference_eval`] | raw f32 bit patterns (NaN, inf, subnormals, huge values) as a scene | rejected by [`Scene::validate`] with a named field, or shaded by every variant to [0, 1] with no NaN |
 //! | [`export`] | bytes as [`SceneFeatures`], a target and a stage | a scene shader that naga re-parses and validates (WGSL), with its header (GLSL, MSL, HLSL) or the SPIR-V magic, or a typed error that is not a broken generated source |
 //! | [`differential`] | bytes mapped into the model's domain | the f32 reference and the f64 oracle inside the interval bounds of [`crate::reference::interval`] |
+//! | [`cli_args`] | bytes as a command line (arguments split at NUL bytes) | parsing never panics; a refused command line is one line naming what is wrong |
+//! | [`interval_ops`] | raw f32 bit patterns as operands, and points inside them | every interval operation holds the f32 result of the same operation on any points of its operand intervals (correctly rounded `+ - * / sqrt`, libm's `log2`, `exp2` and `pow` where the rules bound them) |
 
 use glam::Vec3;
 
@@ -340,5 +342,95 @@ pub fn differential(data: &[u8]) {
             b.lo,
             b.hi
         );
+    }
+}
+
+/// `cli_args`: arbitrary argv. `phongkit`'s parser accepts it or refuses it with one line;
+/// nothing runs (a fuzzed command line could ask for hours of work).
+pub fn cli_args(data: &[u8]) {
+    let args = std::iter::once("phongkit".to_string()).chain(
+        data.split(|&b| b == 0)
+            .filter(|a| !a.is_empty() || data.is_empty())
+            .map(|a| String::from_utf8_lossy(a).into_owned()),
+    );
+    match crate::cli::parse(args) {
+        Ok(_) => {}
+        Err(e) => {
+            let message = e.to_string();
+            assert!(!message.is_empty(), "an empty error");
+            assert!(!message.contains('\n'), "a two-line error: {message:?}");
+            assert_eq!(e.exit_code(), 2, "{message}");
+        }
+    }
+}
+
+/// `interval_ops`: the interval primitives are sound on any operands. Two f32 operands
+/// `a`, `b` and points `x` in [min(a, a'), max(a, a')], `y` likewise: the interval of each
+/// operation on the operand intervals holds the f32 result of the operation on the points
+/// (where the result is finite and the operation inside its domain).
+pub fn interval_ops(data: &[u8]) {
+    use interval::Interval;
+    let mut b = Bytes(data);
+    let mut float = || {
+        let x = f32::from_bits(b.u32());
+        if x.is_finite() { x } else { 1.0 }
+    };
+    let (a0, a1, b0, b1) = (float(), float(), float(), float());
+    let range = |p: f32, q: f32| Interval {
+        lo: f64::from(p.min(q)),
+        hi: f64::from(p.max(q)),
+    };
+    let (ia, ib) = (range(a0, a1), range(b0, b1));
+    // Points inside: the ends and a midpoint rounded to f32.
+    let inside = |i: Interval| {
+        let mid = (0.5 * (i.lo + i.hi)) as f32;
+        [
+            i.lo as f32,
+            i.hi as f32,
+            mid.clamp(i.lo as f32, i.hi as f32),
+        ]
+    };
+    let holds = |name: &str, i: Interval, r: f32, x: f32, y: f32| {
+        if r.is_finite() && !i.is_any() {
+            assert!(
+                i.contains(f64::from(r)),
+                "{name}({x:e}, {y:e}) = {r:e} outside [{:e}, {:e}]",
+                i.lo,
+                i.hi
+            );
+        }
+    };
+    let (sum, diff, prod, quot) = (
+        interval::add(ia, ib),
+        interval::sub(ia, ib),
+        interval::mul(ia, ib),
+        interval::div(ia, ib),
+    );
+    let (root, log, exp, power) = (
+        interval::sqrt(ia),
+        interval::log2(ia),
+        interval::exp2(ia),
+        interval::pow(ia, ib),
+    );
+    for x in inside(ia) {
+        for y in inside(ib) {
+            holds("add", sum, x + y, x, y);
+            holds("sub", diff, x - y, x, y);
+            holds("mul", prod, x * y, x, y);
+            holds("div", quot, x / y, x, y);
+            holds("max", interval::max(ia, ib), x.max(y), x, y);
+            holds("min", interval::min(ia, ib), x.min(y), x, y);
+            // libm's pow is within an ULP; the rules allow far more away from 0 and 1.
+            if x > 0.0 && (1e-30..1e30).contains(&x) && y.abs() < 1e3 {
+                holds("pow", power, x.powf(y), x, y);
+            }
+        }
+        holds("sqrt", root, x.sqrt(), x, 0.0);
+        if x > 0.0 {
+            holds("log2", log, x.log2(), x, 0.0);
+        }
+        if x.abs() < 100.0 {
+            holds("exp2", exp, x.exp2(), x, 0.0);
+        }
     }
 }

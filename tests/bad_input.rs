@@ -218,3 +218,46 @@ fn every_class_of_bad_command_line_input_exits_2_naming_it() {
         "nothing was written by a refused command"
     );
 }
+
+/// Runs phongkit with standard output `out`.
+fn with_stdout(args: &[&str], out: std::process::Stdio) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_phongkit"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(out)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn a_failing_standard_output_never_panics_and_results_files_come_first() {
+    let dir = scratch("stdout-fails");
+    let report = dir.join("report.json");
+    let report = report.to_str().unwrap();
+    for args in [
+        &["--help"][..],
+        &["export", "--target", "wgsl"],
+        &["conform", "--cases", "10", "--report", report],
+    ] {
+        // A pipe whose reader is gone: quiet, status 141 (a shell's SIGPIPE status).
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let run = with_stdout(args, writer.into());
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(141), "{args:?}: {stderr}");
+        assert!(stderr.is_empty(), "{args:?}: {stderr}");
+        // A full device: exit 1, one line.
+        let full = std::fs::File::options()
+            .write(true)
+            .open("/dev/full")
+            .unwrap();
+        let run = with_stdout(args, full.into());
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(1), "{args:?}: {stderr}");
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
+        assert!(stderr.contains("standard output"), "{stderr}");
+    }
+    // The report was written before the table failed to print.
+    let json = std::fs::read_to_string(report).unwrap();
+    assert!(json.contains("\"passed\": true"), "{json}");
+}

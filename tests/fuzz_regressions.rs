@@ -10,11 +10,13 @@ use phongkit::fuzzing;
 /// A fuzz target's body.
 type Target = fn(&[u8]);
 
-const TARGETS: [(&str, Target); 4] = [
+const TARGETS: [(&str, Target); 6] = [
     ("scene_file", fuzzing::scene_file),
     ("reference_eval", fuzzing::reference_eval),
     ("export", fuzzing::export),
     ("differential", fuzzing::differential),
+    ("cli_args", fuzzing::cli_args),
+    ("interval_ops", fuzzing::interval_ops),
 ];
 
 /// Every file under `dir/<target>`, sorted.

@@ -136,19 +136,26 @@ enum Command {
     Stress(stress::StressArgs),
 }
 
-/// Parses the arguments and runs the command. Usage errors become [`CliError::Input`]
-/// with clap's first line; `--help` and `--version` print and succeed.
-pub fn run<I, T>(args: I) -> Result<(), CliError>
+/// What a command line asks for.
+#[derive(Debug)]
+pub enum Parsed {
+    /// A command to run.
+    Run(Cli),
+    /// `--help` or `--version`: this text for standard output.
+    Print(String),
+}
+
+/// Parses a command line (the program name first). Usage errors become
+/// [`CliError::Input`] with clap's message folded onto one line.
+pub fn parse<I, T>(args: I) -> Result<Parsed, CliError>
 where
     I: IntoIterator<Item = T>,
     T: Into<std::ffi::OsString> + Clone,
 {
-    let cli = match Cli::try_parse_from(args) {
-        Ok(cli) => cli,
-        Err(e) if !e.use_stderr() => {
-            // --help, --version: clap's text on stdout.
-            return stdout(e.to_string().as_bytes());
-        }
+    match Cli::try_parse_from(args) {
+        Ok(cli) => Ok(Parsed::Run(cli)),
+        // --help, --version: clap's text on stdout.
+        Err(e) if !e.use_stderr() => Ok(Parsed::Print(e.to_string())),
         Err(e) => {
             // clap's message up to its usage block, folded onto one line.
             let text = e.to_string();
@@ -157,10 +164,23 @@ where
                 .map(str::trim)
                 .take_while(|l| !l.is_empty() && !l.starts_with("Usage:"))
                 .collect();
-            let message = message.join(" ");
+            let message = one_line(&message.join(" "));
             let message = message.strip_prefix("error: ").unwrap_or(&message);
-            return Err(CliError::Input(format!("{message} (see --help)")));
+            Err(CliError::Input(format!("{message} (see --help)")))
         }
+    }
+}
+
+/// Parses the arguments and runs the command; `--help` and `--version` print and
+/// succeed.
+pub fn run<I, T>(args: I) -> Result<(), CliError>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = match parse(args)? {
+        Parsed::Run(cli) => cli,
+        Parsed::Print(text) => return stdout(text.as_bytes()),
     };
     match cli.command {
         Command::Eval(args) => eval::run(&args),

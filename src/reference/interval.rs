@@ -55,6 +55,18 @@ fn f32_floor(x: f64) -> f64 {
     if d > x { f64::from(f32_below(f)) } else { d }
 }
 
+/// The largest f32 strictly below x, as f64 (`f32_floor(x.next_down())`); not finite
+/// for x not finite or beyond the f32 range.
+#[inline]
+fn f32_floor_below(x: f64) -> f64 {
+    let f = x as f32;
+    if f64::from(f) >= x {
+        f64::from(f32_below(f))
+    } else {
+        f64::from(f)
+    }
+}
+
 /// The smallest f32 >= x (as f64); +inf above the f32 range.
 #[inline]
 fn f32_ceil(x: f64) -> f64 {
@@ -147,6 +159,23 @@ impl Interval {
         r.flushed()
     }
 
+    /// `rounded(lo.next_down(), hi.next_up())` for `lo` and `hi` the round-to-nearest f64
+    /// results of one operation, without the two f64 steps: the largest f32 below
+    /// `lo.next_down()` is the f32 nearest `lo` when that lies below `lo`, else the one
+    /// below it (f32 spacing is far coarser than f64's, so the step never crosses two).
+    #[inline]
+    fn rounded_outward(lo: f64, hi: f64) -> Interval {
+        let r = Interval {
+            lo: f32_floor_below(lo),
+            hi: -f32_floor_below(-hi),
+        };
+        // NaN and infinite bounds fail here.
+        if !r.is_bounded() {
+            return Interval::ANY;
+        }
+        r.flushed()
+    }
+
     /// Holds 0 as well when any value lies in the subnormal range.
     #[inline]
     fn flushed(self) -> Interval {
@@ -212,7 +241,7 @@ pub fn le(a: Interval, b: Interval) -> Truth {
 /// Correctly rounded `a + b`.
 #[inline]
 pub fn add(a: Interval, b: Interval) -> Interval {
-    Interval::rounded((a.lo + b.lo).next_down(), (a.hi + b.hi).next_up())
+    Interval::rounded_outward(a.lo + b.lo, a.hi + b.hi)
 }
 
 /// Exact `-a`.
@@ -238,12 +267,12 @@ pub fn mul(a: Interval, b: Interval) -> Interval {
     }
     // Both non-negative (most products here): the bounds' products are the extremes.
     if a.lo >= 0.0 && b.lo >= 0.0 {
-        return Interval::rounded((a.lo * b.lo).next_down(), (a.hi * b.hi).next_up());
+        return Interval::rounded_outward(a.lo * b.lo, a.hi * b.hi);
     }
     let p = [a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi];
     let lo = p.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = p.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    Interval::rounded(lo.next_down(), hi.next_up())
+    Interval::rounded_outward(lo, hi)
 }
 
 /// `a / b` within 2.5 ULP; any value when |b| may lie outside [2^-126, 2^126].
@@ -256,7 +285,7 @@ pub fn div(a: Interval, b: Interval) -> Interval {
     let q = [a.lo / b.lo, a.lo / b.hi, a.hi / b.lo, a.hi / b.hi];
     let lo = q.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = q.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    Interval::rounded(lo.next_down(), hi.next_up()).widen_ulp(2.5)
+    Interval::rounded_outward(lo, hi).widen_ulp(2.5)
 }
 
 /// `1 / sqrt(a)` within 2 ULP; any value unless a > 0.
