@@ -21,26 +21,28 @@ setup:
 	bash scripts/setup-system.sh
 
 run: setup
-	$(CARGO) build --release --quiet
+	$(CARGO) build --release --quiet --features cli
 	$(PHONGKIT) eval --scene docs/scenes/lecture.json
 	$(PHONGKIT) export --all --out-dir glsl
 	$(PHONGKIT) conform --cases 1000000
 
 test: setup
 	$(CARGO) fmt --all --check
-	$(CARGO) clippy --workspace --all-targets --quiet -- -D warnings
-	$(CARGO) test --workspace
+	$(CARGO) clippy --workspace --all-targets --all-features --quiet -- -D warnings
+	$(CARGO) clippy --lib --no-default-features --quiet -- -D warnings
+	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --no-deps --all-features --quiet
+	$(CARGO) test --workspace --all-features
 
 bench: setup
-	$(CARGO) build --release --quiet
+	$(CARGO) build --release --quiet --features cli
 	$(PHONGKIT) conform --cases 10000000 --report docs/conform-10m.json
 	$(PHONGKIT) bench specialisation --report docs/bench-specialisation.md
 	$(PHONGKIT) bench variants --report docs/bench-variants.md --plot docs/variants.svg
 	$(PHONGKIT) stress --report docs/stress.md
-	$(CARGO) bench --bench reference
+	$(CARGO) bench --bench reference --all-features
 
 images: setup
-	$(CARGO) build --release --quiet
+	$(CARGO) build --release --quiet --features cli
 	$(PHONGKIT) render --scene docs/scenes/exponents.json --size 1080x160 --out docs/render-exponents.png
 	$(PHONGKIT) render --scene docs/scenes/four-lights.json --size 640x480 --out docs/render-four-lights.png --diff docs/render-four-lights-diff.png
 	$(PHONGKIT) render --scene docs/scenes/low-shininess.json --size 320x320 --out docs/render-low-shininess-phong.png

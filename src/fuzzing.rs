@@ -7,7 +7,7 @@
 //! |---|---|---|
 //! | [`scene_file`] | bytes as a JSON and as a TOML scene file | parse + validate never panics; every error names a field path or a line and column |
 //! | [`reference_eval`] | raw f32 bit patterns (NaN, inf, subnormals, huge values) as a scene | rejected by [`Scene::validate`] with a named field, or shaded by every variant to [0, 1] with no NaN |
-//! | [`export`] | bytes as [`SceneFeatures`], a target and a stage | a scene shader that naga re-parses and validates (WGSL), with its header (GLSL, MSL, HLSL) or the SPIR-V magic, or a typed error that is not a broken generated source |
+//! | [`fn@export`] | bytes as [`SceneFeatures`], a target and a stage | a scene shader that naga re-parses and validates (WGSL), with its header (GLSL, MSL, HLSL) or the SPIR-V magic, or a typed error that is not a broken generated source |
 //! | [`differential`] | bytes mapped into the model's domain | the f32 reference and the f64 oracle inside the interval bounds of [`crate::reference::interval`] |
 //! | [`cli_args`] | bytes as a command line (arguments split at NUL bytes) | parsing never panics; a refused command line is one line naming what is wrong |
 //! | [`interval_ops`] | raw f32 bit patterns as operands, and points inside them | every interval operation holds the f32 result of the same operation on any points of its operand intervals (correctly rounded `+ - * / sqrt`, libm's `log2`, `exp2` and `pow` where the rules bound them) |

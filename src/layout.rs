@@ -2,6 +2,24 @@
 //! buffers. WGSL aligns `vec3f` to 16 bytes, so each `[f32; 3]` that is not followed by a
 //! scalar carries an explicit padding float. `tests/layout.rs` checks every offset and
 //! size against naga's layouter.
+//!
+//! ```
+//! use glam::vec3;
+//! use phongkit::layout::{GpuMaterial, GpuPointLight};
+//! use phongkit::scene::{Material, PointLight};
+//!
+//! let m = GpuMaterial::from(&Material::diffuse(vec3(0.1, 0.8, 0.3)));
+//! assert_eq!(std::mem::size_of::<GpuMaterial>(), 48); // WGSL's PhongMaterial
+//! let bytes: &[u8] = bytemuck::bytes_of(&m); // ready for a uniform buffer
+//! assert_eq!(bytes.len(), 48);
+//! let light = PointLight {
+//!     position: vec3(4.0, 5.0, 0.0),
+//!     color: vec3(0.8, 0.8, 0.5),
+//!     specular: vec3(0.8, 0.8, 0.5),
+//!     attenuation: vec3(1.0, 0.0, 0.0),
+//! };
+//! assert_eq!(std::mem::size_of_val(&GpuPointLight::from(&light)), 64);
+//! ```
 
 use bytemuck::{Pod, Zeroable};
 

@@ -2,23 +2,59 @@
 //! phongkit: Phong lighting written once in WGSL (`wgsl/phong.wgsl`), translated by naga
 //! to GLSL, SPIR-V, MSL and HLSL, and checked against a Rust reference evaluator.
 //!
-//! The flow of the crate follows the folders:
-//! - [`WGSL`]: the single source of the lighting functions;
-//! - [`scene`]: host-side scene types, scene files and the model's input domain;
-//! - [`reference`]: the f32 reference evaluator (mirrors the WGSL) and the f64 oracle;
-//! - [`layout`]: byte-exact mirrors of the WGSL structs for GPU buffers.
+//! The modules follow the flow, from the WGSL source to its checks:
 //!
-//! The model is specified in `docs/model.md`.
+//! | module | what | feature |
+//! |---|---|---|
+//! | [`WGSL`], [`variant`] | the library's WGSL source and its variants | default |
+//! | [`scene`] | scene types, scene files (JSON, TOML), the model's input domain | default |
+//! | [`export`] | naga translation to every target; scene shaders | default |
+//! | [`specialise`] | what a scene has, the scene shader for it, the CPU plan and batch evaluator | default |
+//! | [`mod@reference`] | the f32 reference (mirrors the WGSL), the f64 oracle, the interval evaluator | default |
+//! | [`layout`] | byte-exact `#[repr(C)]` mirrors of the WGSL structs | default |
+//! | [`conformance`] | cases, verdicts, reports and their merge; the run on a device | default; the run: `gpu` |
+//! | [`atomic`] | output files written atomically | default |
+//! | `gpu` | the wgpu device, the conformance runner, scene kernels | `gpu` |
+//! | `render` | `phongkit render`: the ray-cast render pipeline and its CPU mirror | `gpu` |
+//! | [`mod@bench`] | benchmark workloads; the harnesses behind `phongkit bench` | default; harnesses: `gpu` |
+//! | `cli`, `fuzzing` | the `phongkit` command; the fuzz targets' bodies | `cli`, `fuzzing` |
+//!
+//! The default features are none: a dependent that takes the shader text or the export
+//! compiles no wgpu and no command-line crates. The model is specified in
+//! `docs/model.md`.
+//!
+//! Prepend [`WGSL`] to a shader of your own; every library name starts with `phong_` or
+//! `Phong`:
+//!
+//! ```
+//! let user = r#"
+//! @fragment
+//! fn fs_main(@location(0) world: vec3f, @location(1) normal: vec3f) -> @location(0) vec4f {
+//!     let m = PhongMaterial(vec3f(0.1), vec3f(0.2, 0.35, 0.9), vec3f(0.9), 48.0);
+//!     let sun = PhongDirectionalLight(vec3f(-1.0, -1.0, -1.5), vec3f(0.9), vec3f(1.0));
+//!     let c = phong_ambient(vec3f(0.15), m) + phong_directional(sun, m, normal, vec3f(0.0, 0.0, 5.0) - world);
+//!     return vec4f(phong_saturate(c), 1.0);
+//! }"#;
+//! let source = format!("{}\n{user}", phongkit::WGSL);
+//! let module = naga::front::wgsl::parse_str(&source).unwrap();
+//! naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
+//!     .validate(&module)
+//!     .unwrap();
+//! ```
 
 pub mod atomic;
 pub mod bench;
+#[cfg(feature = "cli")]
 pub mod cli;
 pub mod conformance;
 pub mod export;
+#[cfg(feature = "fuzzing")]
 pub mod fuzzing;
+#[cfg(feature = "gpu")]
 pub mod gpu;
 pub mod layout;
 pub mod reference;
+#[cfg(feature = "gpu")]
 pub mod render;
 pub mod scene;
 pub mod specialise;

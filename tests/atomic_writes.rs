@@ -2,13 +2,11 @@
 //! new one, never a torn one. The tests kill `phongkit` (SIGKILL) at the moment its
 //! temporary file exists, i.e. in the middle of the write, and at random moments.
 
-mod common;
-
 use std::path::Path;
 use std::process::{Child, Command};
 use std::time::{Duration, Instant};
 
-use common::tools::scratch;
+use crate::common::tools::scratch;
 
 fn spawn(args: &[&str]) -> Child {
     Command::new(env!("CARGO_BIN_EXE_phongkit"))

@@ -1,9 +1,7 @@
 //! The README's table of bad input, row by row: every command line below exits 2 with one
 //! line on stderr that names the argument or field, and writes nothing.
 
-mod common;
-
-use common::tools::{phongkit, scratch};
+use crate::common::tools::{phongkit, scratch};
 
 #[test]
 fn every_class_of_bad_command_line_input_exits_2_naming_it() {

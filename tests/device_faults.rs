@@ -2,8 +2,6 @@
 //! panic: no Vulkan adapter, a shader that fails to compile (an edited include, a broken
 //! library), and a device lost mid-run.
 
-mod common;
-
 use std::process::Command;
 
 use phongkit::gpu::{Backend, Batch, Gpu, GpuError, Runner, spirv_from_glsl_include};
@@ -99,7 +97,24 @@ fn a_broken_wgsl_library_is_a_shader_error_on_each_backend() {
 
 #[test]
 fn a_device_lost_mid_run_is_an_error_not_a_panic() {
-    // This test binary's one device is destroyed here; no other test in it needs it after.
+    // Every test of this binary shares one device: destroy it in a process of its own,
+    // this test alone run again by the test binary.
+    const NAME: &str = "device_faults::a_device_lost_mid_run_is_an_error_not_a_panic";
+    if std::env::var_os("PHONGKIT_DESTROY_THE_DEVICE").is_none() {
+        let out = std::process::Command::new(std::env::current_exe().unwrap())
+            .args(["--exact", NAME, "--test-threads=1"])
+            .env("PHONGKIT_DESTROY_THE_DEVICE", "1")
+            .output()
+            .unwrap();
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success(),
+            "{stdout}{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(stdout.contains("1 passed"), "{stdout}");
+        return;
+    }
     let mut runner = Runner::new(&[Backend::Wgsl]).unwrap();
     runner.run(&one_case()).unwrap();
     Gpu::shared().unwrap().device.destroy();

@@ -2,11 +2,9 @@
 //! every include compiles with glslang inside a host shader, SPIR-V validates, every
 //! target keeps the public names.
 
-mod common;
-
 use std::path::{Path, PathBuf};
 
-use common::tools::{phongkit, run_ok, scratch, spirv_val};
+use crate::common::tools::{phongkit, run_ok, scratch, spirv_val};
 use phongkit::export::{self, GlslVersion, Target};
 use phongkit::variant::Variant;
 
@@ -181,10 +179,20 @@ fn text_targets_keep_every_public_name() {
 }
 
 #[test]
-fn header_names_the_pinned_naga() {
-    let manifest = std::fs::read_to_string(repo("Cargo.toml")).unwrap();
-    let pin = format!("naga = {{ version = \"={}\"", export::NAGA_VERSION);
-    assert!(manifest.contains(&pin), "Cargo.toml does not pin {pin}");
+fn header_names_the_naga_in_use() {
+    // The headers name `NAGA_VERSION`; the lock file must resolve naga (the one wgpu uses
+    // as well: there is one naga in the lock) to exactly that version.
+    let lock = std::fs::read_to_string(repo("Cargo.lock")).unwrap();
+    let nagas: Vec<&str> = lock
+        .split("[[package]]")
+        .filter(|p| p.contains("\nname = \"naga\"\n"))
+        .collect();
+    assert_eq!(nagas.len(), 1, "one naga in Cargo.lock");
+    let version = format!("version = \"{}\"", export::NAGA_VERSION);
+    assert!(
+        nagas[0].contains(&version),
+        "Cargo.lock's naga is not {version}"
+    );
 }
 
 #[test]

@@ -1,13 +1,12 @@
 //! The conformance suite on lavapipe: every catalogue case and 100,000 random cases on
 //! the wgsl, spirv and glsl backends. A missing driver fails these tests; nothing skips.
 
-mod common;
-
-use common::tools::phongkit;
+use crate::common::tools::phongkit;
 use glam::Vec3;
+use phongkit::conformance::Options;
 use phongkit::conformance::cases::{self, Expect};
 use phongkit::conformance::report::Report;
-use phongkit::conformance::run::{self, Options, pack};
+use phongkit::conformance::run::{self, pack};
 use phongkit::conformance::shard::Shard;
 use phongkit::conformance::verdict::{self, Kind, Output, Rule};
 use phongkit::gpu::{Backend, Runner};
@@ -73,7 +72,10 @@ fn a_gpu_result_moved_beyond_its_bound_fails() {
     let cat = cases::catalogue();
     let all: Vec<_> = cat.iter().map(|c| c.case.clone()).collect();
     let mut runner = Runner::new(&Backend::ALL).unwrap();
-    for (backend, results, _) in runner.run(&pack(&all)).unwrap() {
+    for phongkit::gpu::BackendResults {
+        backend, results, ..
+    } in runner.run(&pack(&all)).unwrap()
+    {
         for (c, r) in cat.iter().zip(&results) {
             let oracle = reference::f64::shade_unclamped(&c.case.lights, &c.case.fragment);
             let got = Output {
@@ -215,22 +217,28 @@ fn interval_failures(library: &str) -> Vec<(Backend, usize)> {
         .run(&pack(&cases))
         .unwrap()
         .into_iter()
-        .map(|(b, results, _)| {
-            let failures = cases
-                .iter()
-                .zip(&results)
-                .filter(|(c, r)| {
-                    let got = Output {
-                        unclamped: Vec3::from_slice(&r.unclamped[..3]),
-                        clamped: Vec3::from_slice(&r.clamped[..3]),
-                    };
-                    let bounds = interval::shade_unclamped(&c.lights, &c.fragment).to_array();
-                    let oracle = reference::f64::shade_unclamped(&c.lights, &c.fragment);
-                    !verdict::judge_intervals(got, bounds, oracle, Expect::Oracle, tol).passed()
-                })
-                .count();
-            (b, failures)
-        })
+        .map(
+            |phongkit::gpu::BackendResults {
+                 backend: b,
+                 results,
+                 ..
+             }| {
+                let failures = cases
+                    .iter()
+                    .zip(&results)
+                    .filter(|(c, r)| {
+                        let got = Output {
+                            unclamped: Vec3::from_slice(&r.unclamped[..3]),
+                            clamped: Vec3::from_slice(&r.clamped[..3]),
+                        };
+                        let bounds = interval::shade_unclamped(&c.lights, &c.fragment).to_array();
+                        let oracle = reference::f64::shade_unclamped(&c.lights, &c.fragment);
+                        !verdict::judge_intervals(got, bounds, oracle, Expect::Oracle, tol).passed()
+                    })
+                    .count();
+                (b, failures)
+            },
+        )
         .collect()
 }
 

@@ -2,9 +2,7 @@
 //! overflowing colour, the lecture's exponent figure, the committed pictures in `docs/`,
 //! and the command's bad-input contract.
 
-mod common;
-
-use common::tools::{phongkit, scratch};
+use crate::common::tools::{phongkit, scratch};
 use glam::{Vec2, Vec3};
 use phongkit::render::{Camera, Image, image::decode_png, raycast};
 use phongkit::scene::{Scene, file};
@@ -20,7 +18,7 @@ fn scene(name: &str) -> Scene {
 
 fn both(scene: &Scene, w: u32, h: u32, variant: Variant) -> (Camera, Image, Image) {
     let camera = Camera::new(scene, w, h).unwrap();
-    let gpu = phongkit::gpu::render::render(scene, &camera, variant).unwrap();
+    let gpu = phongkit::render::gpu::render(scene, &camera, variant).unwrap();
     let cpu = raycast::render(scene, &camera, variant);
     (camera, gpu, cpu)
 }
@@ -254,7 +252,7 @@ fn bad_render_input_exits_2_with_one_line_naming_it() {
 #[test]
 fn the_render_shader_is_the_scene_shader_and_pays_only_for_what_the_scene_has() {
     use phongkit::export::{Exported, Target, scene_shader};
-    use phongkit::gpu::render::render_features;
+    use phongkit::render::gpu::render_features;
     use phongkit::specialise::Stage;
     let shader = |name: &str| {
         let features = render_features(&scene(name), Variant::Precise);

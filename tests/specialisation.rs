@@ -2,9 +2,7 @@
 //! target compiles, the CPU plan equals the reference bit for bit, and on lavapipe the
 //! specialised and generic shaders both lie inside the interval verdict.
 
-mod common;
-
-use common::tools::{phongkit, run_ok, scratch, spirv_val};
+use crate::common::tools::{phongkit, run_ok, scratch, spirv_val};
 use glam::Vec3;
 use phongkit::bench::scenes as bench;
 use phongkit::conformance::cases::random_case;
@@ -240,7 +238,7 @@ fn the_cpu_plan_equals_the_reference_bit_for_bit() {
     let four_points = &bench::scenes()[2].lights;
     assert_eq!(four_points.point.len(), 4);
     let err = ScenePlan::new(four_points, MATTE_SUN, &bench::scenes()[2].material).unwrap_err();
-    assert!(err.contains("0 directional lights"), "{err}");
+    assert!(err.to_string().contains("0 directional lights"), "{err}");
 }
 
 #[test]
@@ -263,9 +261,10 @@ fn specialised_and_generic_shaders_pass_the_interval_verdict_on_lavapipe() {
             ("specialised HDR", &special_hdr, false),
             ("generic", &generic, true),
         ] {
-            let (colors, _) = kernel
+            let colors = kernel
                 .run(&scene.lights, &scene.material, &fragments, 1)
-                .unwrap();
+                .unwrap()
+                .colors;
             for (f, c) in fragments.iter().zip(&colors) {
                 let bounds = interval::shade_unclamped(&scene.lights, f).to_array();
                 for ch in 0..3 {
@@ -320,10 +319,11 @@ fn range_culling_changes_no_colour_by_half_an_8_bit_step() {
     assert!(cpu_error > 0.0, "nothing was culled");
     // GPU: the range-culled kernel against the exact one, on lavapipe.
     let run = |f: &SceneFeatures| -> Vec<Vec3> {
-        let (colors, _) = SceneKernel::new(f)
+        let colors = SceneKernel::new(f)
             .unwrap()
             .run(&scene.lights, &scene.material, &fragments, 1)
-            .unwrap();
+            .unwrap()
+            .colors;
         colors.iter().map(|c| Vec3::new(c[0], c[1], c[2])).collect()
     };
     let gpu_error = max_diff(&run(&features), &run(&ranged));

@@ -1,9 +1,7 @@
 //! Library variants: composed from the one library, exported to every target, equal to
 //! their Rust mirrors on lavapipe, and (stress) `stable` accurate at every scale.
 
-mod common;
-
-use common::tools::{phongkit, run_ok, scratch, spirv_val};
+use crate::common::tools::{phongkit, run_ok, scratch, spirv_val};
 use glam::Vec3;
 use phongkit::bench::stress;
 use phongkit::conformance::cases::random_case;
@@ -116,7 +114,7 @@ fn every_variant_on_lavapipe_equals_its_rust_mirror() {
     let batch = pack(&cases);
     for v in Variant::ALL {
         let mut runner = Runner::with_library(&[Backend::Wgsl], &v.wgsl()).unwrap();
-        let results = runner.run(&batch).unwrap().remove(0).1;
+        let results = runner.run(&batch).unwrap().remove(0).results;
         let mut worst = 0.0f64;
         for (c, r) in cases.iter().zip(&results) {
             let mirror = v.shade_unclamped(&c.lights, &c.fragment).to_array();
@@ -342,7 +340,7 @@ fn f16_saturates_overflowing_terms_and_stays_near_the_oracle() {
     };
     let cases = [case(-Vec3::Y), case(Vec3::X)];
     let mut runner = Runner::with_library(&[Backend::Wgsl], &Variant::F16.wgsl()).unwrap();
-    let gpu = runner.run(&pack(&cases)).unwrap().remove(0).1;
+    let gpu = runner.run(&pack(&cases)).unwrap().remove(0).results;
     for (c, r) in cases.iter().zip(&gpu) {
         let mirror = Variant::F16.shade_unclamped(&c.lights, &c.fragment);
         assert!(mirror.is_finite(), "mirror {mirror}");

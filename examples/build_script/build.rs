@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use phongkit::export::{Exported, GlslVersion, Target, scene_shader};
+use phongkit::export::{GlslVersion, scene_glsl};
 use phongkit::specialise::{SceneFeatures, Stage};
 
 fn main() {
@@ -18,13 +18,8 @@ fn main() {
         }
     };
     let features = SceneFeatures::of_scene(&scene);
-    let shader = match scene_shader(
-        &features,
-        Target::Glsl(GlslVersion::Core450),
-        Stage::Fragment,
-    ) {
-        Ok(Exported::Text(text)) => text,
-        Ok(Exported::Spirv(_)) => unreachable!("GLSL is text"),
+    let shader = match scene_glsl(&features, GlslVersion::Core450, Stage::Fragment) {
+        Ok(text) => text,
         Err(e) => {
             println!("cargo::error=exporting the scene shader: {e}");
             return;

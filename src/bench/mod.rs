@@ -3,7 +3,10 @@
 //! ([`stress`]), their workloads ([`scenes`]) and shared statistics ([`stats`]).
 
 pub mod scenes;
+#[cfg(feature = "gpu")]
 pub mod specialisation;
 pub mod stats;
+#[cfg(feature = "gpu")]
 pub mod stress;
+#[cfg(feature = "gpu")]
 pub mod variants;

@@ -86,7 +86,7 @@ fn cpu_times(
     repetitions: usize,
 ) -> Result<(Duration, Duration), GpuError> {
     let features = SceneFeatures::of_lights(&scene.lights, scene.material.specular != Vec3::ZERO);
-    let plan = ScenePlan::new(&scene.lights, features, &scene.material).map_err(GpuError::Limit)?;
+    let plan = ScenePlan::new(&scene.lights, features, &scene.material)?;
     let frags = fragments(n, patch_size(scene), scene.material);
     let (mut cs, mut cg) = (Vec::new(), Vec::new());
     for _ in 0..repetitions {
@@ -145,9 +145,9 @@ pub fn run(
             let mut round_medians = vec![Vec::new(); kernels.len()];
             for _ in 0..rounds {
                 for (k, kernel) in kernels.iter().enumerate() {
-                    let (c, t) = kernel.run(&scene.lights, &scene.material, &frags, repetitions)?;
-                    round_medians[k].push(median(t));
-                    colors[k] = c;
+                    let run = kernel.run(&scene.lights, &scene.material, &frags, repetitions)?;
+                    round_medians[k].push(median(run.times));
+                    colors[k] = run.colors;
                 }
             }
             for (k, m) in round_medians.into_iter().enumerate() {

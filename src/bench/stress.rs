@@ -261,7 +261,7 @@ pub fn run(n: usize, gpu: bool) -> Result<Vec<Row>, GpuError> {
         for (i, v) in Variant::ALL.into_iter().enumerate() {
             let (mut cpu, mut gpu_cell) = (Cell::default(), Cell::default());
             let gpu_results = match runners.get_mut(i) {
-                Some(r) => Some(r.run(&batch)?.remove(0).1),
+                Some(r) => Some(r.run(&batch)?.remove(0).results),
                 None => None,
             };
             for (k, (c, o)) in b.cases.iter().enumerate() {

@@ -142,7 +142,7 @@ pub fn run(
     let mut times = Vec::new();
     for k in 0..=repetitions {
         let t = Instant::now();
-        crate::specialise::shade_batch(&scene.lights, &frags, &mut out).map_err(GpuError::Limit)?;
+        crate::specialise::shade_batch(&scene.lights, &frags, &mut out)?;
         if k > 0 {
             times.push(t.elapsed());
         }
@@ -158,7 +158,9 @@ pub fn run(
         let frags = bench::fragments(fragments, 8.0, material(&c));
         // One more dispatch than timed: llvmpipe compiles a pipeline's shader at its
         // first dispatch, a one-time cost that is not the kernel's.
-        let (_, mut times) = kernel.run(&scene.lights, &material(&c), &frags, repetitions + 1)?;
+        let mut times = kernel
+            .run(&scene.lights, &material(&c), &frags, repetitions + 1)?
+            .times;
         times.drain(..times.len().min(1));
         let gpu_per_million = per_million(median(times), fragments);
         let (max_error, p999_error, byte_mismatch, max_error_own) = errors(&c, cases)?;
@@ -188,7 +190,7 @@ fn errors(c: &Config, n: usize) -> Result<(f64, f64, f64, f64), GpuError> {
     let mut max_own = 0.0f64;
     for chunk in cases.chunks(32_768) {
         let results = runner.run(&pack(chunk))?;
-        for (case, r) in chunk.iter().zip(&results[0].1) {
+        for (case, r) in chunk.iter().zip(&results[0].results) {
             let oracle = reference::f64::shade(&case.lights, &case.fragment).to_array();
             let own = c
                 .variant
@@ -261,89 +263,10 @@ pub fn table(report: &Report, adapter: &str, fragments: usize, cases: usize) -> 
 
 /// Whether row `a` is dominated by another row (no slower on the GPU and no less
 /// accurate at the 99.9th percentile, one of them strictly).
-fn dominated(rows: &[Row], a: &Row) -> bool {
+pub fn dominated(rows: &[Row], a: &Row) -> bool {
     rows.iter().any(|b| {
         b.gpu_per_million <= a.gpu_per_million
             && b.p999_error <= a.p999_error
             && (b.gpu_per_million < a.gpu_per_million || b.p999_error < a.p999_error)
     })
-}
-
-/// An SVG plot of GPU time against the 99.9th-percentile error (both log scale), the
-/// Pareto front joined by a line.
-pub fn plot(rows: &[Row], path: &std::path::Path) -> Result<(), String> {
-    use plotters::prelude::*;
-    let floor = 1e-9;
-    let points: Vec<(f64, f64, String, bool)> = rows
-        .iter()
-        .map(|r| {
-            (
-                r.p999_error.max(floor),
-                r.gpu_per_million.as_secs_f64() * 1e3,
-                r.config.label(),
-                !dominated(rows, r),
-            )
-        })
-        .collect();
-    let (xmin, xmax) = points
-        .iter()
-        .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.0), b.max(p.0)));
-    let (ymin, ymax) = points
-        .iter()
-        .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
-    let tmp = path.with_extension("svg.tmp");
-    {
-        let root = SVGBackend::new(&tmp, (800, 500)).into_drawing_area();
-        let e = |e: &dyn std::fmt::Display| e.to_string();
-        root.fill(&WHITE).map_err(|x| e(&x))?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(
-                "phongkit variants: GPU time against error (lavapipe)",
-                ("sans-serif", 20),
-            )
-            .margin(20)
-            .x_label_area_size(45)
-            .y_label_area_size(60)
-            .build_cartesian_2d(
-                (xmin / 3.0..xmax * 3.0).log_scale(),
-                (ymin / 1.5..ymax * 1.5).log_scale(),
-            )
-            .map_err(|x| e(&x))?;
-        chart
-            .configure_mesh()
-            .x_desc("99.9th percentile |GPU - f64 oracle|")
-            .y_desc("GPU ms per million fragment-light evaluations")
-            .x_label_formatter(&|x| format!("{x:.0e}"))
-            .draw()
-            .map_err(|x| e(&x))?;
-        let mut front: Vec<(f64, f64)> =
-            points.iter().filter(|p| p.3).map(|p| (p.0, p.1)).collect();
-        front.sort_by(|a, b| a.0.total_cmp(&b.0));
-        chart
-            .draw_series(LineSeries::new(front, &RED))
-            .map_err(|x| e(&x))?
-            .label("Pareto front (red: no variant is both faster and more accurate)")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
-        for (x, y, label, on_front) in &points {
-            let color = if *on_front { RED } else { BLUE };
-            chart
-                .draw_series(std::iter::once(Circle::new((*x, *y), 5, color.filled())))
-                .map_err(|x| e(&x))?;
-            chart
-                .draw_series(std::iter::once(Text::new(
-                    label.clone(),
-                    (*x, *y),
-                    ("sans-serif", 14),
-                )))
-                .map_err(|x| e(&x))?;
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE)
-            .border_style(BLACK)
-            .draw()
-            .map_err(|x| e(&x))?;
-        root.present().map_err(|x| e(&x))?;
-    }
-    std::fs::rename(&tmp, path).map_err(|e| format!("cannot write {}: {e}", path.display()))
 }

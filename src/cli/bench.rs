@@ -118,7 +118,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
                 super::write_output("--report", path, table.as_bytes())?;
             }
             if let Some(path) = plot {
-                variants::plot(&measured.rows, path)
+                super::plot::plot(&measured.rows, path)
                     .map_err(|e| super::output_error("--plot", path, e))?;
             }
             super::stdout(table.as_bytes())

@@ -9,7 +9,7 @@ use super::CliError;
 use crate::conformance::report::Report;
 use crate::conformance::shard::Shard;
 use crate::conformance::verdict::{Kind, Rule};
-use crate::conformance::{self, run::Options};
+use crate::conformance::{self, Options};
 use crate::gpu::Backend;
 
 /// A comma-separated list of GPU backends.

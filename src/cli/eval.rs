@@ -71,7 +71,7 @@ fn gpu_colors(scene: &Scene, backend: Backend, unclamped: bool) -> Result<Vec<[f
     let mut out = Vec::with_capacity(scene.fragments.len());
     for chunk in scene.fragments.chunks(runner.max_cases().max(1)) {
         let batch = Batch::from_fragments(&scene.lights, chunk);
-        for (_, results, _) in runner.run(&batch)? {
+        for crate::gpu::BackendResults { results, .. } in runner.run(&batch)? {
             out.extend(results.iter().map(|r| {
                 let c = if unclamped { r.unclamped } else { r.clamped };
                 [c[0], c[1], c[2]].map(f64::from)

@@ -5,6 +5,7 @@ mod bench;
 mod conform;
 mod eval;
 mod export;
+mod plot;
 mod render;
 mod stress;
 

@@ -233,7 +233,7 @@ fn last_light_is_near_a_branch(lights: &Lights, fragment: &Fragment) -> bool {
 /// Random case `index` of `seed`: a fragment (position in [-10, 10]^3, a non-unit normal,
 /// material coefficients in [0, 1], shininess log-uniform in [0.5, 1000]), a camera, and
 /// 0 to 8 lights of mixed types with colours up to 4, so the sum often overflows. Lights
-/// within [`BRANCH_MARGIN`] of a discontinuity are drawn again.
+/// within `BRANCH_MARGIN` (1e-3) of a discontinuity are drawn again.
 pub fn random_case(seed: u64, index: u64) -> Case {
     let mut rng = Rng::for_case(seed, index);
     let diffuse = rng.color(1.0);
@@ -469,6 +469,15 @@ fn point_at(position: Vec3, color: Vec3) -> PointLight {
 }
 
 /// The named edge cases, each with its expected behaviour.
+///
+/// ```
+/// use phongkit::conformance::cases::{Expect, catalogue};
+///
+/// let cases = catalogue();
+/// let erratum = cases.iter().find(|c| c.name == "lecture-erratum-overflow").unwrap();
+/// // The lecture's overflow must clamp to exactly 1 in every channel.
+/// assert_eq!(erratum.expect, Expect::Exact(glam::Vec3::ONE));
+/// ```
 pub fn catalogue() -> Vec<CatalogueCase> {
     let mut out = Vec::new();
     let mut add = |name, about, case: Case, expect: fn(&Case) -> Expect| {

@@ -131,7 +131,12 @@ pub fn explain(
     let mut outputs = vec![("reference".to_string(), reference)];
     if !backends.is_empty() {
         let mut runner = Runner::new(backends)?;
-        for (b, results, _) in runner.run(&pack(std::slice::from_ref(case)))? {
+        for crate::gpu::BackendResults {
+            backend: b,
+            results,
+            ..
+        } in runner.run(&pack(std::slice::from_ref(case)))?
+        {
             let r = &results[0];
             outputs.push((
                 b.name().to_string(),

@@ -6,7 +6,8 @@ use std::time::Duration;
 
 use serde::{Deserialize, Serialize};
 
-use super::run::Options;
+#[cfg(feature = "gpu")]
+use super::options::Options;
 use super::shard::Shard;
 use super::verdict::{Kind, Verdict};
 
@@ -232,6 +233,7 @@ pub struct Report {
 }
 
 impl Report {
+    #[cfg(feature = "gpu")]
     pub(super) fn new(
         options: &Options,
         adapter: String,
@@ -436,6 +438,7 @@ pub enum MergeError {
     Missing(Shard),
 }
 
+#[cfg(feature = "gpu")]
 /// The process's peak resident set size from `/proc/self/status`, in MiB.
 fn peak_memory_mib() -> Option<f64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;

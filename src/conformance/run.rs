@@ -8,38 +8,14 @@ use std::time::{Duration, Instant};
 use glam::{DVec3, Vec3};
 
 use super::cases::{self, Case, Expect};
+use super::options::Options;
 use super::report::{BackendStats, CaseId, Report};
 use super::shard::Shard;
 use super::verdict::{self, Kind, Output, Rule, Tolerance, Verdict};
-use crate::gpu::{Backend, Batch, GpuError, Runner};
+use crate::gpu::{Batch, GpuError, Runner};
 use crate::layout::GpuCase;
 use crate::reference;
 use crate::reference::interval::{self, Interval};
-
-/// What to run.
-#[derive(Clone, Debug)]
-pub struct Options {
-    /// Number of random cases (the catalogue always runs too).
-    pub cases: u64,
-    /// Seed of the random cases.
-    pub seed: u64,
-    /// GPU backends to check.
-    pub backends: Vec<Backend>,
-    /// Which verdict judges the results.
-    pub verdict: Kind,
-    /// The tolerance rule (the verdict when `verdict` is `Tolerance`; for the catalogue's
-    /// lecture values either way).
-    pub rule: Rule,
-    /// Cases per GPU batch.
-    pub batch_size: usize,
-    /// Which share of the cases to run (`None`: all of them).
-    pub shard: Option<Shard>,
-}
-
-impl Options {
-    /// The default batch size: 32768 cases (4 MiB of cases, 1 MiB of results).
-    pub const DEFAULT_BATCH: usize = 32768;
-}
 
 /// Packs cases for the GPU: each case's lights go to the three arrays in case order.
 pub fn pack(cases: &[Case]) -> Batch {
@@ -256,7 +232,7 @@ fn judge_batch(p: &Prepared, gpu: &[crate::gpu::BackendResults], stats: &mut [Ba
     for (i, (&id, &reference)) in p.ids.iter().zip(&p.reference).enumerate() {
         reference_stats.record(id, &p.judge(i, reference), 0.0);
     }
-    for ((_, results, time), s) in gpu.iter().zip(gpu_stats) {
+    for (crate::gpu::BackendResults { results, time, .. }, s) in gpu.iter().zip(gpu_stats) {
         s.add_time(*time);
         for (i, ((&id, reference), result)) in
             p.ids.iter().zip(&p.reference).zip(results).enumerate()

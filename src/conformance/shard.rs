@@ -45,6 +45,14 @@ impl std::fmt::Display for Shard {
     }
 }
 
+/// ```
+/// use phongkit::conformance::shard::Shard;
+///
+/// let shard: Shard = "2/3".parse().unwrap();
+/// assert_eq!(shard.range(10), 3..6);
+/// assert!(!shard.has_catalogue());
+/// assert!("4/3".parse::<Shard>().is_err());
+/// ```
 impl Shard {
     /// The whole run as one shard.
     pub const WHOLE: Shard = Shard { index: 1, count: 1 };

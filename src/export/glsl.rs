@@ -136,6 +136,16 @@ pub const INCLUDE_GUARD: &str = "PHONGKIT_PHONG_GLSL";
 ///
 /// The include has no `#version`, `#extension` or `precision` line: the host shader
 /// supplies them (ES shaders need `precision highp float;` before the include).
+///
+/// ```
+/// use phongkit::export::{GlslVersion, to_glsl};
+/// use phongkit::variant::Variant;
+///
+/// let include = to_glsl(Variant::Precise, GlslVersion::Core330).unwrap();
+/// assert!(include.contains("vec3 phong_point(PhongPointLight"));
+/// // The committed include is this text (a test fails when it is stale).
+/// assert_eq!(include, std::fs::read_to_string("glsl/phong-330.glsl").unwrap());
+/// ```
 pub fn to_glsl(variant: Variant, version: GlslVersion) -> Result<String, ExportError> {
     super::check_supported(variant, super::Target::Glsl(version))?;
     let body = strip_shader_parts(&naga_glsl(variant, version)?);

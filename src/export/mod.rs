@@ -1,6 +1,6 @@
 //! Translation of the WGSL library into every target, with naga.
 //!
-//! The flow is naga's: [`front`] parses and validates `wgsl/phong.wgsl` (plus, for the
+//! The flow is naga's: `front` parses and validates `wgsl/phong.wgsl` (plus, for the
 //! backends that need one, a throw-away entry point); each backend module writes one
 //! target; [`check_names`] fails the export when naga renamed a public name.
 
@@ -15,7 +15,7 @@ use std::fmt;
 use crate::variant::Variant;
 
 pub use glsl::{GlslVersion, INCLUDE_GUARD, NAGA_VERSION, to_glsl};
-pub use scene::{scene_module, scene_shader};
+pub use scene::{scene_glsl, scene_module, scene_shader};
 pub use spirv::{disassemble, to_bytes as spirv_bytes, to_spirv};
 pub use text::{to_hlsl, to_msl, to_wgsl};
 
@@ -127,6 +127,20 @@ pub fn check_supported(variant: Variant, target: Target) -> Result<(), ExportErr
 }
 
 /// Translates the library (`variant`) into `target`.
+///
+/// ```
+/// use phongkit::export::{Exported, Target, export};
+/// use phongkit::variant::Variant;
+///
+/// let Exported::Spirv(words) = export(Variant::Precise, Target::Spirv).unwrap() else {
+///     panic!("SPIR-V is binary");
+/// };
+/// assert_eq!(words[0], 0x0723_0203); // the SPIR-V magic number
+/// let Exported::Text(msl) = export(Variant::Stable, Target::Msl).unwrap() else {
+///     panic!("MSL is text");
+/// };
+/// assert!(msl.contains("phong_safe_normalize"));
+/// ```
 pub fn export(variant: Variant, target: Target) -> Result<Exported, ExportError> {
     Ok(match target {
         Target::Wgsl => Exported::Text(to_wgsl(variant)?),

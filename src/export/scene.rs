@@ -46,7 +46,7 @@ fn check_array_sizes(features: &SceneFeatures) -> Result<(), ExportError> {
 }
 
 /// The compacted, validated module of a scene shader. Fails with
-/// [`ExportError::Unsupported`] when a light array exceeds [`MAX_UNIFORM_ARRAY_BYTES`].
+/// [`ExportError::Unsupported`] when a light array exceeds `MAX_UNIFORM_ARRAY_BYTES` (64 KiB).
 pub fn scene_module(
     features: &SceneFeatures,
     stage: Stage,
@@ -70,6 +70,36 @@ fn header(features: &SceneFeatures, stage: Stage, comment: &str) -> String {
         env!("CARGO_PKG_VERSION"),
         super::NAGA_VERSION
     )
+}
+
+/// The scene shader for `features` with the entry point of `stage` as GLSL `version`
+/// text: [`scene_shader`] for a target that is always text.
+///
+/// ```
+/// use phongkit::export::{GlslVersion, scene_glsl};
+/// use phongkit::specialise::{LightCount, SceneFeatures, Stage};
+///
+/// let one_sun = SceneFeatures {
+///     directional: LightCount::Exactly(1),
+///     point: LightCount::Exactly(0),
+///     spot: LightCount::Exactly(0),
+///     ..SceneFeatures::GENERIC
+/// };
+/// let glsl = scene_glsl(&one_sun, GlslVersion::Core330, Stage::Fragment).unwrap();
+/// assert!(glsl.contains("phong_shade_scene") && !glsl.contains("phong_spot"));
+/// ```
+pub fn scene_glsl(
+    features: &SceneFeatures,
+    version: GlslVersion,
+    stage: Stage,
+) -> Result<String, ExportError> {
+    match scene_shader(features, Target::Glsl(version), stage)? {
+        Exported::Text(text) => Ok(text),
+        Exported::Spirv(_) => Err(ExportError::Backend {
+            target: Target::Glsl(version).name(),
+            message: "the GLSL backend returned SPIR-V".into(),
+        }),
+    }
 }
 
 /// The scene shader for `features` with the entry point of `stage`, in `target`.

@@ -121,7 +121,7 @@ impl Gpu {
     }
 
     /// Fails with the first error wgpu reported outside an error scope, if any.
-    pub(super) fn take_uncaptured(&self) -> Result<(), GpuError> {
+    pub(crate) fn take_uncaptured(&self) -> Result<(), GpuError> {
         let mut v = self
             .uncaptured
             .lock()

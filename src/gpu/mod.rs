@@ -1,15 +1,14 @@
 //! The GPU runner: one wgpu device on lavapipe (Mesa's CPU Vulkan driver) per process, and
 //! the conformance kernel built along three independent paths to the driver.
 //!
-//! The glue is thin: [`Gpu::shared`] picks the adapter, [`kernel`] builds pipelines, and
+//! The glue is thin: [`Gpu::shared`] picks the adapter, `kernel` builds pipelines, and
 //! [`Runner`] uploads a batch once and dispatches it on each backend.
 
 mod device;
 mod kernel;
 mod readback;
-pub mod render;
 mod runner;
-mod scene;
+pub(crate) mod scene;
 
 use std::fmt;
 
@@ -39,6 +38,8 @@ pub enum GpuError {
     Run(String),
     /// The batch does not fit the device's limits.
     Limit(String),
+    /// The lights (or the buffers) do not fit the scene shader's features.
+    Scene(crate::specialise::SpecialiseError),
 }
 
 impl fmt::Display for GpuError {
@@ -52,8 +53,22 @@ impl fmt::Display for GpuError {
             GpuError::Tool(m) => f.write_str(m),
             GpuError::Run(m) => write!(f, "running on the GPU: {m}"),
             GpuError::Limit(m) => write!(f, "device limit: {m}"),
+            GpuError::Scene(e) => write!(f, "the scene does not fit the shader: {e}"),
         }
     }
 }
 
-impl std::error::Error for GpuError {}
+impl std::error::Error for GpuError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            GpuError::Scene(e) => Some(e),
+            _ => None,
+        }
+    }
+}
+
+impl From<crate::specialise::SpecialiseError> for GpuError {
+    fn from(e: crate::specialise::SpecialiseError) -> GpuError {
+        GpuError::Scene(e)
+    }
+}

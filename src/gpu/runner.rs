@@ -100,10 +100,35 @@ pub struct Runner {
 }
 
 /// One backend's results for a batch and the time the dispatch and read-back took.
-pub type BackendResults = (Backend, Vec<GpuResult>, Duration);
+#[derive(Clone, Debug)]
+pub struct BackendResults {
+    /// The backend.
+    pub backend: Backend,
+    /// One result per case, in batch order.
+    pub results: Vec<GpuResult>,
+    /// Dispatch and read-back.
+    pub time: Duration,
+}
 
 impl Runner {
     /// Builds the kernel for each of `backends` on the shared device.
+    ///
+    /// ```
+    /// use phongkit::conformance::{cases::random_case, run::pack};
+    /// use phongkit::gpu::{Backend, Runner};
+    /// use phongkit::reference::interval;
+    ///
+    /// let cases: Vec<_> = (0..64).map(|i| random_case(7, i)).collect();
+    /// let mut runner = Runner::new(&[Backend::Wgsl, Backend::Spirv]).unwrap(); // lavapipe
+    /// for backend in runner.run(&pack(&cases)).unwrap() {
+    ///     for (case, r) in cases.iter().zip(&backend.results) {
+    ///         let bounds = interval::shade_unclamped(&case.lights, &case.fragment).to_array();
+    ///         for ch in 0..3 {
+    ///             assert!(bounds[ch].contains(f64::from(r.unclamped[ch])), "{:?}", backend.backend);
+    ///         }
+    ///     }
+    /// }
+    /// ```
     pub fn new(backends: &[Backend]) -> Result<Runner, GpuError> {
         Runner::with_library(backends, crate::WGSL)
     }
@@ -163,7 +188,11 @@ impl Runner {
             return Ok(self
                 .pipelines
                 .iter()
-                .map(|(b, _)| (*b, Vec::new(), Duration::ZERO))
+                .map(|(b, _)| BackendResults {
+                    backend: *b,
+                    results: Vec::new(),
+                    time: Duration::ZERO,
+                })
                 .collect());
         }
         let gpu = self.gpu;
@@ -220,7 +249,11 @@ impl Runner {
             gpu.queue.submit([encoder.finish()]);
             let values = read_buffer(&gpu.device, &readback, result_bytes)?;
             gpu.take_uncaptured()?;
-            out.push((*backend, values, start.elapsed()));
+            out.push(BackendResults {
+                backend: *backend,
+                results: values,
+                time: start.elapsed(),
+            });
         }
         Ok(out)
     }

@@ -19,9 +19,14 @@ pub struct SceneKernel {
     pipeline: wgpu::ComputePipeline,
 }
 
-/// What a timed dispatch series returns: the colours (rgb, alpha 1) and the GPU time of
-/// each dispatch.
-pub type TimedColors = (Vec<[f32; 4]>, Vec<Duration>);
+/// What a timed dispatch series returns.
+#[derive(Clone, Debug)]
+pub struct TimedColors {
+    /// The colours of the last dispatch (rgb, alpha 1), one per fragment.
+    pub colors: Vec<[f32; 4]>,
+    /// The GPU time of each dispatch (empty without timestamp queries).
+    pub times: Vec<Duration>,
+}
 
 /// A light array padded to the shader's uniform array length.
 fn light_array<T: bytemuck::Pod + Default>(count: LightCount, lights: Vec<T>) -> Vec<T> {
@@ -32,7 +37,7 @@ fn light_array<T: bytemuck::Pod + Default>(count: LightCount, lights: Vec<T>) ->
 
 /// The uniform buffers every scene shader stage reads, with their bindings: the scene
 /// uniform (0) and, for each light type the shader has, its padded light array (2, 3, 4).
-pub(super) fn light_buffers(
+pub(crate) fn light_buffers(
     gpu: &Gpu,
     features: &SceneFeatures,
     lights: &Lights,
@@ -87,6 +92,26 @@ pub(super) fn light_buffers(
 impl SceneKernel {
     /// Builds the compute scene shader for `features` (naga's compacted WGSL, compiled by
     /// wgpu).
+    ///
+    /// ```
+    /// use glam::Vec3;
+    /// use phongkit::bench::scenes;
+    /// use phongkit::gpu::SceneKernel;
+    /// use phongkit::specialise::{SceneFeatures, ScenePlan};
+    ///
+    /// let scene = &scenes::scenes()[2]; // 4 point lights
+    /// let features = SceneFeatures::of_lights(&scene.lights, true);
+    /// let fragments = scenes::fragments(256, 8.0, scene.material);
+    /// let run = SceneKernel::new(&features)
+    ///     .unwrap()
+    ///     .run(&scene.lights, &scene.material, &fragments, 1)
+    ///     .unwrap();
+    /// let plan = ScenePlan::new(&scene.lights, features, &scene.material).unwrap();
+    /// for (f, c) in fragments.iter().zip(&run.colors) {
+    ///     let gpu = Vec3::new(c[0], c[1], c[2]);
+    ///     assert!((gpu - plan.shade(f)).abs().max_element() < 1e-4);
+    /// }
+    /// ```
     pub fn new(features: &SceneFeatures) -> Result<SceneKernel, GpuError> {
         let Exported::Text(wgsl) = export::scene_shader(features, Target::Wgsl, Stage::Compute)
             .map_err(|e| GpuError::Shader {
@@ -152,7 +177,7 @@ impl SceneKernel {
         fragments: &[Fragment],
         repetitions: usize,
     ) -> Result<TimedColors, GpuError> {
-        self.features.admits(lights).map_err(GpuError::Limit)?;
+        self.features.admits(lights)?;
         let gpu = self.gpu;
         let max =
             gpu.limits.max_compute_workgroups_per_dimension as usize * WORKGROUP_SIZE as usize;
@@ -280,6 +305,6 @@ impl SceneKernel {
         gpu.queue.submit([encoder.finish()]);
         let colors = super::read_buffer(&gpu.device, &readback, color_bytes)?;
         gpu.take_uncaptured()?;
-        Ok((colors, times))
+        Ok(TimedColors { colors, times })
     }
 }

@@ -707,6 +707,19 @@ pub fn saturate(color: IVec3) -> IVec3 {
 /// of `wgsl/conformance.wgsl` (and `reference::f32::shade_unclamped`). Every light
 /// function normalises the same normal and view vector; their intervals are computed
 /// once, which gives the same intervals faster.
+///
+/// ```
+/// use phongkit::conformance::cases::random_case;
+/// use phongkit::reference::{self, interval};
+///
+/// let case = random_case(1, 42);
+/// let bounds = interval::shade_unclamped(&case.lights, &case.fragment).to_array();
+/// let f32_result = reference::f32::shade_unclamped(&case.lights, &case.fragment);
+/// // The f32 reference is one legal evaluation: it lies inside every channel's interval.
+/// for ch in 0..3 {
+///     assert!(bounds[ch].contains(f64::from(f32_result[ch])));
+/// }
+/// ```
 pub fn shade_unclamped(lights: &Lights, fragment: &Fragment) -> IVec3 {
     let position = IVec3::input(fragment.position);
     let n = safe_normalize(IVec3::input(fragment.normal));

@@ -1,8 +1,8 @@
 //! CPU evaluators of `wgsl/phong.wgsl`.
 //!
-//! [`f32`] mirrors the WGSL operation by operation (same formulas, same order), in the
+//! [`mod@f32`] mirrors the WGSL operation by operation (same formulas, same order), in the
 //! precision the GPU shades in: it is the reference the GPU paths are compared with.
-//! [`f64`] runs the same operation sequence in double precision on the same f32 inputs
+//! [`mod@f64`] runs the same operation sequence in double precision on the same f32 inputs
 //! (widened exactly): it is the oracle that errors are measured against.
 //!
 //! Both are generated from one body by `phong_evaluator!`, so they cannot drift apart.
@@ -250,6 +250,41 @@ pub mod lanes;
 pub mod variants;
 
 /// The f32 reference evaluator, mirroring `wgsl/phong.wgsl` operation by operation.
+///
+/// The lecture's worked example 2 (docs/model.md): a point light at (4, 5, 0), the
+/// camera at (-4, 3, 0), exponent 20.
+///
+/// ```
+/// use glam::vec3;
+/// use phongkit::reference;
+/// use phongkit::scene::{Fragment, Lights, Material, PointLight};
+///
+/// let lights = Lights {
+///     ambient_light: vec3(0.1, 0.1, 0.1),
+///     camera: vec3(-4.0, 3.0, 0.0),
+///     point: vec![PointLight {
+///         position: vec3(4.0, 5.0, 0.0),
+///         color: vec3(0.8, 0.8, 0.5),
+///         specular: vec3(0.8, 0.8, 0.5),
+///         attenuation: vec3(1.0, 0.0, 0.0),
+///     }],
+///     ..Lights::default()
+/// };
+/// let fragment = Fragment {
+///     position: vec3(1.0, 2.0, 0.0),
+///     normal: vec3(0.0, 1.0, 0.0),
+///     material: Material {
+///         specular: vec3(1.0, 1.0, 1.0),
+///         shininess: 20.0,
+///         ..Material::diffuse(vec3(0.1, 0.8, 0.3))
+///     },
+/// };
+/// let c = reference::f32::shade(&lights, &fragment);
+/// assert!((c - vec3(0.08680253, 0.55278233, 0.14871226)).abs().max_element() < 1e-6);
+/// // The f64 oracle agrees to the lecture's 8 decimals.
+/// let o = reference::f64::shade(&lights, &fragment);
+/// assert!((o.x - 0.08680253).abs() < 5e-8);
+/// ```
 pub mod f32 {
     phong_evaluator!(f32, glam::Vec3, |v: glam::Vec3| v);
     precise_primitives!(f32, glam::Vec3);

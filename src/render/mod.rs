@@ -1,12 +1,13 @@
 //! `phongkit render`: scenes of spheres and planes ray-cast per pixel, shaded by the
 //! library on the GPU (`wgsl/render.wgsl` through a wgpu render pipeline, see
-//! [`crate::gpu::render`]) and by the reference on the CPU ([`raycast`], its mirror), and
+//! [`gpu`]) and by the reference on the CPU ([`raycast`], its mirror), and
 //! the difference between the two ([`image::Diff`]).
 //!
 //! Both sides start from the same [`Camera`] basis, computed once on the host, so they
 //! cast the same rays; they may still disagree where the GPU rounds differently (at a
 //! sphere's silhouette a hit can become a miss), which is what the difference map shows.
 
+pub mod gpu;
 pub mod image;
 pub mod raycast;
 
@@ -55,7 +56,15 @@ impl fmt::Display for RenderError {
     }
 }
 
-impl std::error::Error for RenderError {}
+impl std::error::Error for RenderError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            RenderError::Scene(e) => Some(e),
+            RenderError::Gpu(e) => Some(e),
+            RenderError::Size(_) | RenderError::Png(_) | RenderError::Write(_) => None,
+        }
+    }
+}
 
 impl From<GpuError> for RenderError {
     fn from(e: GpuError) -> Self {

@@ -233,6 +233,22 @@ fn read_limited(reader: impl std::io::Read) -> std::io::Result<String> {
 }
 
 /// Parses and validates a scene from text.
+///
+/// ```
+/// use phongkit::scene::file::{Format, parse};
+///
+/// let scene = parse(
+///     r#"{"point_lights": [{"position": [4, 5, 0], "color": [0.8, 0.8, 0.5]}],
+///         "fragments": [{"position": [1, 2, 0], "normal": [0, 1, 0],
+///                        "material": {"diffuse": [0.1, 0.8, 0.3]}}]}"#,
+///     Format::Json,
+/// )
+/// .unwrap();
+/// assert_eq!(scene.fragments[0].material.ambient, scene.fragments[0].material.diffuse);
+/// // Every error names its field, on one line.
+/// let e = parse("[[point_lights]]\nposition = [0, 1, 0]\ncolor = [-1, 0, 0]", Format::Toml);
+/// assert!(e.unwrap_err().to_string().starts_with("point_lights[0].color"));
+/// ```
 pub fn parse(text: &str, format: Format) -> Result<Scene, SceneError> {
     // A UTF-8 byte-order mark, which some editors write, is accepted in either format.
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);

@@ -7,6 +7,7 @@
 
 use glam::Vec3;
 
+use super::error::SpecialiseError;
 use crate::reference::lanes;
 use crate::scene::{Fragment, Lights};
 
@@ -15,11 +16,27 @@ const MIN_PER_THREAD: usize = 4096;
 
 /// Shades `fragments` lit by `lights` into `out` (the clamped colour of each, in order)
 /// on every available core. `out` must be as long as `fragments`.
+///
+/// ```
+/// use glam::{Vec3, vec3};
+/// use phongkit::bench::scenes;
+/// use phongkit::reference;
+///
+/// let scene = &scenes::scenes()[3]; // 8 mixed lights
+/// let fragments = scenes::fragments(100, 8.0, scene.material);
+/// let mut out = vec![Vec3::ZERO; fragments.len()];
+/// phongkit::specialise::shade_batch(&scene.lights, &fragments, &mut out).unwrap();
+/// for (f, c) in fragments.iter().zip(&out) {
+///     assert_eq!(*c, reference::f32::shade(&scene.lights, f)); // bit-identical
+/// }
+/// assert!(phongkit::specialise::shade_batch(&scene.lights, &fragments, &mut []).is_err());
+/// # let _ = vec3(0.0, 0.0, 0.0);
+/// ```
 pub fn shade_batch(
     lights: &Lights,
     fragments: &[Fragment],
     out: &mut [Vec3],
-) -> Result<(), String> {
+) -> Result<(), SpecialiseError> {
     shade_batch_on(lights, fragments, out, threads())
 }
 
@@ -34,13 +51,12 @@ pub fn shade_batch_on(
     fragments: &[Fragment],
     out: &mut [Vec3],
     threads: usize,
-) -> Result<(), String> {
+) -> Result<(), SpecialiseError> {
     if out.len() != fragments.len() {
-        return Err(format!(
-            "out: {} colours for {} fragments",
-            out.len(),
-            fragments.len()
-        ));
+        return Err(SpecialiseError::OutputLength {
+            colours: out.len(),
+            fragments: fragments.len(),
+        });
     }
     let threads = threads.clamp(1, fragments.len().div_ceil(MIN_PER_THREAD).max(1));
     let chunk = fragments
@@ -89,6 +105,13 @@ mod tests {
         let scene = &bench::scenes()[0];
         let frags = bench::fragments(10, 8.0, scene.material);
         let err = shade_batch(&scene.lights, &frags, &mut [Vec3::ZERO; 3]).unwrap_err();
-        assert_eq!(err, "out: 3 colours for 10 fragments");
+        assert_eq!(
+            err,
+            SpecialiseError::OutputLength {
+                colours: 3,
+                fragments: 10
+            }
+        );
+        assert_eq!(err.to_string(), "out: 3 colours for 10 fragments");
     }
 }

@@ -1,5 +1,6 @@
 //! What a scene has, and so what its shader must contain.
 
+use super::error::SpecialiseError;
 use crate::scene::{Lights, Scene};
 use crate::variant::Variant;
 
@@ -112,6 +113,27 @@ impl SceneFeatures {
     }
 
     /// The features of a scene: specular when any fragment's or object's material is.
+    ///
+    /// ```
+    /// use phongkit::export::{Exported, Target, scene_shader};
+    /// use phongkit::scene::file::{Format, parse};
+    /// use phongkit::specialise::{LightCount, SceneFeatures, Stage};
+    ///
+    /// let scene = parse(
+    ///     r#"{"directional_lights": [{"direction": [0, -1, 0], "color": [1, 1, 1]}],
+    ///         "material": {"diffuse": [0.5, 0.5, 0.5]}, "fragments": [{"position": [0, 0, 0], "normal": [0, 1, 0]}]}"#,
+    ///     Format::Json,
+    /// )
+    /// .unwrap();
+    /// let features = SceneFeatures::of_scene(&scene);
+    /// assert_eq!(features.directional, LightCount::Exactly(1));
+    /// assert!(!features.specular);
+    /// // A matte directional scene's shader has no pow, no point or spot code.
+    /// let Ok(Exported::Text(wgsl)) = scene_shader(&features, Target::Wgsl, Stage::Fragment) else {
+    ///     panic!("WGSL is text");
+    /// };
+    /// assert!(!wgsl.contains("pow(") && !wgsl.contains("phong_point"));
+    /// ```
     pub fn of_scene(scene: &Scene) -> SceneFeatures {
         let materials = (scene.fragments.iter().map(|f| &f.material))
             .chain(scene.objects.iter().map(|o| &o.material));
@@ -122,7 +144,7 @@ impl SceneFeatures {
     }
 
     /// Whether `lights` fit this shader (counts within its limits, edges it handles).
-    pub fn admits(&self, lights: &Lights) -> Result<(), String> {
+    pub fn admits(&self, lights: &Lights) -> Result<(), SpecialiseError> {
         for (name, count, n) in [
             ("directional", self.directional, lights.directional.len()),
             ("point", self.point, lights.point.len()),
@@ -133,7 +155,11 @@ impl SceneFeatures {
                 LightCount::UpTo(k) => n <= k as usize,
             };
             if !ok {
-                return Err(format!("{n} {name} lights, the shader takes {count:?}"));
+                return Err(SpecialiseError::LightCount {
+                    kind: name,
+                    lights: n,
+                    takes: count,
+                });
             }
         }
         let edge_ok = |hard: bool| match self.spot_edge {
@@ -146,10 +172,10 @@ impl SceneFeatures {
             .iter()
             .position(|l| !edge_ok(l.cos_inner <= l.cos_outer))
         {
-            return Err(format!(
-                "spot light {i} has an edge the shader ({:?}) does not handle",
-                self.spot_edge
-            ));
+            return Err(SpecialiseError::SpotEdge {
+                index: i,
+                handles: self.spot_edge,
+            });
         }
         Ok(())
     }

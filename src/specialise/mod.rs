@@ -2,12 +2,14 @@
 //! them ([`scene_wgsl`]), and the CPU plan that does the same work ([`ScenePlan`]).
 
 pub mod batch;
+mod error;
 mod features;
 mod generate;
 mod plan;
 pub mod range;
 
 pub use batch::shade_batch;
+pub use error::SpecialiseError;
 pub use features::{LightCount, SceneFeatures, SpotEdge, generic_limits};
 pub use generate::{Stage, WORKGROUP_SIZE, array_len, scene_wgsl};
 pub use plan::ScenePlan;

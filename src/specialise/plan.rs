@@ -4,6 +4,7 @@
 
 use glam::Vec3;
 
+use super::error::SpecialiseError;
 use super::features::{SceneFeatures, SpotEdge};
 use super::range;
 use crate::reference::f32 as r;
@@ -22,11 +23,35 @@ impl<'a> ScenePlan<'a> {
     /// Plans `lights` for `features`; fails when the lights do not fit them. With range
     /// culling the ranges are computed for `material`, which must bound (channel by
     /// channel) the materials later shaded.
+    ///
+    /// ```
+    /// use glam::vec3;
+    /// use phongkit::reference;
+    /// use phongkit::scene::{DirectionalLight, Fragment, Lights, Material};
+    /// use phongkit::specialise::{SceneFeatures, ScenePlan};
+    ///
+    /// let lights = Lights {
+    ///     directional: vec![DirectionalLight {
+    ///         direction: vec3(0.0, -1.0, -1.0),
+    ///         color: vec3(1.0, 1.0, 1.0),
+    ///         specular: vec3(1.0, 1.0, 1.0),
+    ///     }],
+    ///     ..Lights::default()
+    /// };
+    /// let matte = Material::diffuse(vec3(0.5, 0.5, 0.5));
+    /// let plan = ScenePlan::new(&lights, SceneFeatures::of_lights(&lights, false), &matte).unwrap();
+    /// let f = Fragment { position: vec3(0.0, 0.0, 0.0), normal: vec3(0.0, 1.0, 0.0), material: matte };
+    /// // The same colour as the generic reference, bit for bit, with no specular work.
+    /// assert_eq!(plan.shade(&f), reference::f32::shade(&lights, &f));
+    /// // Lights the features do not cover are refused.
+    /// let two = Lights { directional: vec![lights.directional[0]; 2], ..Lights::default() };
+    /// assert!(ScenePlan::new(&two, SceneFeatures::of_lights(&lights, false), &matte).is_err());
+    /// ```
     pub fn new(
         lights: &'a Lights,
         features: SceneFeatures,
         material: &Material,
-    ) -> Result<ScenePlan<'a>, String> {
+    ) -> Result<ScenePlan<'a>, SpecialiseError> {
         features.admits(lights)?;
         let ranges = if features.light_range {
             range::light_ranges(lights, material)

@@ -55,6 +55,17 @@ impl Variant {
     }
 
     /// Looks a variant up by its command-line name.
+    ///
+    /// ```
+    /// use phongkit::variant::Variant;
+    ///
+    /// let stable = Variant::from_name("stable").unwrap();
+    /// // The library with the stable variant's functions in place of the precise ones.
+    /// let wgsl = stable.wgsl();
+    /// assert!(wgsl.contains("fn phong_stable_max_abs"));
+    /// assert_eq!(wgsl.matches("fn phong_safe_normalize(").count(), 1);
+    /// assert!(Variant::from_name("f64").is_none());
+    /// ```
     pub fn from_name(name: &str) -> Option<Variant> {
         Variant::ALL.into_iter().find(|v| v.name() == name)
     }

@@ -5,10 +5,9 @@
 
 use std::borrow::Cow;
 
-use super::read_texture;
-use super::scene::light_buffers;
-use super::{Gpu, GpuError};
 use crate::export::{self, Exported, Target};
+use crate::gpu::scene::light_buffers;
+use crate::gpu::{Gpu, GpuError, read_texture};
 use crate::layout::GpuRenderObject;
 use crate::render::{Camera, Image};
 use crate::scene::Scene;

@@ -1,0 +1,31 @@
+//! What a conformance run is asked to do: shared by the run ([`super::run`]) and its
+//! report ([`super::report`]).
+
+use super::shard::Shard;
+use super::verdict::{Kind, Rule};
+use crate::gpu::Backend;
+
+/// What to run.
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// Number of random cases (the catalogue always runs too).
+    pub cases: u64,
+    /// Seed of the random cases.
+    pub seed: u64,
+    /// GPU backends to check.
+    pub backends: Vec<Backend>,
+    /// Which verdict judges the results.
+    pub verdict: Kind,
+    /// The tolerance rule (the verdict when `verdict` is `Tolerance`; for the catalogue's
+    /// lecture values either way).
+    pub rule: Rule,
+    /// Cases per GPU batch.
+    pub batch_size: usize,
+    /// Which share of the cases to run (`None`: all of them).
+    pub shard: Option<Shard>,
+}
+
+impl Options {
+    /// The default batch size: 32768 cases (4 MiB of cases, 1 MiB of results).
+    pub const DEFAULT_BATCH: usize = 32768;
+}

@@ -1,0 +1,21 @@
+//! phongkit's integration tests, one binary with a module per subject (as naga and wgpu
+//! do), so wgpu, naga and the library are linked once. Each module's header says what it
+//! checks; `docs/testing.md` has the table.
+
+mod common;
+
+mod atomic_writes;
+mod bad_input;
+mod cli_eval;
+mod device_faults;
+mod examples;
+mod export;
+mod fuzz_regressions;
+mod golden;
+mod gpu_conformance;
+mod layout;
+mod properties;
+mod render;
+mod specialisation;
+mod variants;
+mod wgsl_library;
