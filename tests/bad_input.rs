@@ -44,6 +44,10 @@ fn every_class_of_bad_command_line_input_exits_2_naming_it() {
     let newline_out = dir.join("no\nsuch/out.txt");
     let newline_out = newline_out.to_str().unwrap();
     let not_a_report = scene("not-a-report.json", "{}");
+    let duplicate_key = scene(
+        "duplicate-key.toml",
+        "[[point_lights]]\nposition = [0, 1, 0]\ncolor = [1, 1, 1]\ncolor = [1, 1, 1]\n",
+    );
     let rows: &[(&[&str], &str)] = &[
         // Unknown names.
         (
@@ -179,6 +183,10 @@ fn every_class_of_bad_command_line_input_exits_2_naming_it() {
         (&["eval", "--scene", &negative_fov], "camera.fov_deg"),
         (&["eval", "--scene", &far_look_at], "camera.look_at"),
         (&["eval", "--scene", &camera_typo], "camera.fov"),
+        (
+            &["eval", "--scene", &duplicate_key],
+            "duplicate key `color`",
+        ),
         // Shards and their reports.
         (&["conform", "--shard", "0/3"], "--shard"),
         (&["conform", "--shard", "4/3"], "--shard"),

@@ -93,7 +93,12 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
             )
             .map_err(internal)?;
             let adapter = Gpu::shared().map_err(internal)?.describe();
-            let table = bench::table(&measured, &adapter);
+            let sizes: Vec<String> = sizes.iter().map(usize::to_string).collect();
+            let table = format!(
+                "Written by `phongkit bench specialisation --sizes {} --cpu-fragments {cpu_fragments} --rounds {rounds} --repetitions {repetitions}`.\n\n{}",
+                sizes.join(","),
+                bench::table(&measured, &adapter)
+            );
             if let Some(path) = report {
                 super::write_output("--report", path, table.as_bytes())?;
             }
@@ -113,7 +118,10 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
             let measured = variants::run(n, *cpu_fragments as usize, *repetitions as usize, cases)
                 .map_err(internal)?;
             let adapter = Gpu::shared().map_err(internal)?.describe();
-            let table = variants::table(&measured, &adapter, n, cases);
+            let table = format!(
+                "Written by `phongkit bench variants --fragments {n} --cpu-fragments {cpu_fragments} --repetitions {repetitions} --cases {cases}`.\n\n{}",
+                variants::table(&measured, &adapter, n, cases)
+            );
             if let Some(path) = report {
                 super::write_output("--report", path, table.as_bytes())?;
             }

@@ -28,7 +28,10 @@ pub fn run(args: &StressArgs) -> Result<(), CliError> {
     super::check_outputs(&[("--report", args.report.as_deref())])?;
     let n = args.cases as usize;
     let rows = stress::run(n, true).map_err(|e| CliError::Internal(e.to_string()))?;
-    let mut text = stress::table(&rows, n, true);
+    let mut text = format!(
+        "Written by `phongkit stress --cases {n}`.\n\n{}",
+        stress::table(&rows, n, true)
+    );
     text.push('\n');
     for v in Variant::ALL {
         let range = match stress::safe_scale_range(&rows, v, STABLE_LIMIT) {

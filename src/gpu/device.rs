@@ -48,9 +48,25 @@ impl Gpu {
             let i = a.get_info();
             (i.name, i.driver_info)
         });
-        let adapter = adapters.into_iter().next().ok_or_else(|| {
-            GpuError::NoAdapter(format!("no Vulkan CPU adapter (lavapipe) found; {INSTALL}"))
-        })?;
+        let adapter = match adapters.into_iter().next() {
+            Some(a) => a,
+            // No Vulkan device at all: the loader itself may be missing or broken.
+            None if instance
+                .enumerate_adapters(wgpu::Backends::VULKAN)
+                .await
+                .is_empty() =>
+            {
+                return Err(GpuError::NoAdapter(format!(
+                    "no Vulkan device found (a missing or broken Vulkan loader, or no driver); \
+                     install the loader with `apt-get install libvulkan1` and {INSTALL}"
+                )));
+            }
+            None => {
+                return Err(GpuError::NoAdapter(format!(
+                    "no Vulkan CPU adapter (lavapipe) found; {INSTALL}"
+                )));
+            }
+        };
         let info = adapter.get_info();
         let needed = wgpu::Features::PASSTHROUGH_SHADERS;
         if !adapter.features().contains(needed) {

@@ -299,7 +299,18 @@ fn parse_toml(text: &str) -> Result<SceneFile, SceneError> {
         let at = e
             .span()
             .map_or_else(|| "toml".to_string(), |s| line_column(text, s.start));
-        (at, e.message().replace('\n', " "))
+        let mut message = e.message().replace('\n', " ");
+        // toml says "duplicate key" and points at it: name it.
+        if let (true, Some(span)) = (message.starts_with("duplicate key"), e.span()) {
+            if let Some(key) = text
+                .get(span.clone())
+                .map(str::trim)
+                .filter(|k| !k.is_empty())
+            {
+                message = format!("{message} `{key}`");
+            }
+        }
+        (at, message)
     };
     let de = toml::Deserializer::parse(text).map_err(|e| {
         let (at, message) = toml_error(&e);
