@@ -17,6 +17,7 @@
 //! | `gpu` | the wgpu device, the conformance runner, scene kernels | `gpu` |
 //! | `render` | `phongkit render`: the ray-cast render pipeline and its CPU mirror | `gpu` |
 //! | [`mod@bench`] | benchmark workloads; the harnesses behind `phongkit bench` | default; harnesses: `gpu` |
+//! | `compose` | the library as a naga_oil composable module (`#import phongkit::phong::...`) | `naga_oil` |
 //! | `cli`, `fuzzing` | the `phongkit` command; the fuzz targets' bodies | `cli`, `fuzzing` |
 //!
 //! The default features are none: a dependent that takes the shader text or the export
@@ -46,6 +47,8 @@ pub mod atomic;
 pub mod bench;
 #[cfg(feature = "cli")]
 pub mod cli;
+#[cfg(feature = "naga_oil")]
+pub mod compose;
 pub mod conformance;
 pub mod export;
 #[cfg(feature = "fuzzing")]

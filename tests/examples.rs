@@ -15,6 +15,28 @@ mod wgsl_include;
 #[path = "../examples/glsl_include.rs"]
 mod glsl_include;
 
+#[cfg(feature = "naga_oil")]
+#[allow(dead_code)]
+#[path = "../examples/naga_oil_import.rs"]
+mod naga_oil_import;
+
+#[cfg(feature = "naga_oil")]
+#[test]
+fn naga_oil_import_composes_the_library_into_a_valid_shader() {
+    let wgsl = naga_oil_import::compose().unwrap();
+    // The imported functions are in it (under naga_oil's mangled names), and it is
+    // valid WGSL again.
+    assert!(wgsl.contains("fn fs_main"), "{wgsl}");
+    assert!(wgsl.matches("phong_point").count() >= 1, "{wgsl}");
+    let module = naga::front::wgsl::parse_str(&wgsl).unwrap();
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::empty(),
+    )
+    .validate(&module)
+    .unwrap();
+}
+
 #[test]
 fn wgsl_include_matches_its_reference_image() {
     let rgba = wgsl_include::render().unwrap();

@@ -7,6 +7,7 @@ mod common;
 mod atomic_writes;
 mod bad_input;
 mod cli_eval;
+mod compose;
 mod device_faults;
 mod examples;
 mod export;

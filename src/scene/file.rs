@@ -301,14 +301,10 @@ fn parse_toml(text: &str) -> Result<SceneFile, SceneError> {
             .map_or_else(|| "toml".to_string(), |s| line_column(text, s.start));
         let mut message = e.message().replace('\n', " ");
         // toml says "duplicate key" and points at it: name it.
-        if let (true, Some(span)) = (message.starts_with("duplicate key"), e.span()) {
-            if let Some(key) = text
-                .get(span.clone())
-                .map(str::trim)
-                .filter(|k| !k.is_empty())
-            {
-                message = format!("{message} `{key}`");
-            }
+        if let (true, Some(span)) = (message.starts_with("duplicate key"), e.span())
+            && let Some(key) = text.get(span).map(str::trim).filter(|k| !k.is_empty())
+        {
+            message = format!("{message} `{key}`");
         }
         (at, message)
     };
