@@ -55,7 +55,7 @@ enum BenchWhat {
         #[arg(long, default_value_t = 7, value_parser = clap::value_parser!(u64).range(1..=1000))]
         repetitions: u64,
         /// Random cases for the error columns (at most 2,000,000: they are held in memory,
-        /// about 1 KiB each with their results).
+        /// a few hundred bytes each with their lights and results).
         #[arg(long, default_value_t = 200_000, value_parser = clap::value_parser!(u64).range(1..=2_000_000))]
         cases: u64,
         /// Also write the Markdown table to this file.

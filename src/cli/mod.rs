@@ -62,18 +62,7 @@ pub(crate) fn stdout(bytes: &[u8]) -> Result<(), CliError> {
         })
 }
 
-/// `text` with control characters escaped, so a message stays on one line.
-pub(crate) fn one_line(text: &str) -> String {
-    text.chars()
-        .map(|c| {
-            if c.is_control() {
-                c.escape_default().to_string()
-            } else {
-                c.to_string()
-            }
-        })
-        .collect()
-}
+pub(crate) use crate::scene::validate::one_line;
 
 /// A bad output path: `FLAG PATH: problem`, on one line.
 pub(crate) fn output_error(flag: &str, path: &std::path::Path, e: impl fmt::Display) -> CliError {

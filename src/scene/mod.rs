@@ -6,7 +6,7 @@
 //! results only for the validated domain ([`limits`]).
 
 pub mod file;
-mod validate;
+pub(crate) mod validate;
 
 use glam::Vec3;
 
