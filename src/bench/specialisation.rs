@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 use glam::Vec3;
 
 use super::scenes::{BenchScene, fragments, patch_size, scenes};
-use super::stats::median;
+use super::stats::{markdown_table, median};
 use crate::gpu::{GpuError, SceneKernel};
 use crate::reference;
 use crate::specialise::{SceneFeatures, ScenePlan};
@@ -198,58 +198,56 @@ pub fn table(m: &Measured, adapter: &str) -> String {
         m.rounds, m.repetitions
     );
     let sizes: Vec<String> = m.sizes.iter().map(|n| n.to_string()).collect();
-    let _ = writeln!(
-        t,
-        "| scene | kernel | {} | ns per fragment-light | ratio to baseline ({}) | max abs difference to specialised |",
-        sizes
-            .iter()
-            .map(|s| format!("ms at {s}"))
-            .collect::<Vec<_>>()
-            .join(" | "),
-        sizes.join(" / ")
-    );
-    let _ = writeln!(t, "|---|---|{}---|---|---|", "---|".repeat(m.sizes.len()));
+    let mut header = vec!["scene".to_string(), "kernel".to_string()];
+    header.extend(sizes.iter().map(|s| format!("ms at {s}")));
+    header.push("ns per fragment-light".into());
+    header.push(format!("ratio to baseline ({})", sizes.join(" / ")));
+    header.push("max abs difference to specialised".into());
+    let mut rows = Vec::new();
     for s in &m.scenes {
         let base = &s.kernels[0].times;
         for k in &s.kernels {
-            let cells: Vec<String> = k.times.iter().map(|&d| format!("{:.3}", ms(d))).collect();
             let ratios: Vec<String> = k
                 .times
                 .iter()
                 .zip(base)
                 .map(|(a, b)| format!("{:.2}", a.as_secs_f64() / b.as_secs_f64().max(1e-12)))
                 .collect();
-            let _ = writeln!(
-                t,
-                "| {} ({} lights) | {} | {} | {:.2} | {} | {:.1e} |",
-                s.name,
-                s.lights,
-                k.kernel,
-                cells.join(" | "),
-                per_fragment_light_ns(&m.sizes, &k.times, s.lights),
-                ratios.join(" / "),
-                k.difference
-            );
+            let mut row = vec![
+                format!("{} ({} lights)", s.name, s.lights),
+                k.kernel.to_string(),
+            ];
+            row.extend(k.times.iter().map(|&d| format!("{:.3}", ms(d))));
+            row.push(format!(
+                "{:.2}",
+                per_fragment_light_ns(&m.sizes, &k.times, s.lights)
+            ));
+            row.push(ratios.join(" / "));
+            row.push(format!("{:.1e}", k.difference));
+            rows.push(row);
         }
     }
+    t.push_str(&markdown_table(&header, &rows));
     let _ = writeln!(
         t,
         "\nCPU: one thread, {} fragments, median of {} alternating runs.\n",
         m.cpu_fragments,
         m.rounds * m.repetitions
     );
-    let _ = writeln!(t, "| scene | CPU plan ms | CPU generic ms | CPU speed-up |");
-    let _ = writeln!(t, "|---|---|---|---|");
-    for s in &m.scenes {
-        let (a, b) = s.cpu;
-        let _ = writeln!(
-            t,
-            "| {} | {:.3} | {:.3} | {:.2}x |",
-            s.name,
-            ms(a),
-            ms(b),
-            b.as_secs_f64() / a.as_secs_f64().max(1e-12)
-        );
-    }
+    let header = ["scene", "CPU plan ms", "CPU generic ms", "CPU speed-up"].map(String::from);
+    let rows: Vec<Vec<String>> = m
+        .scenes
+        .iter()
+        .map(|s| {
+            let (a, b) = s.cpu;
+            vec![
+                s.name.to_string(),
+                format!("{:.3}", ms(a)),
+                format!("{:.3}", ms(b)),
+                format!("{:.2}x", b.as_secs_f64() / a.as_secs_f64().max(1e-12)),
+            ]
+        })
+        .collect();
+    t.push_str(&markdown_table(&header, &rows));
     t
 }

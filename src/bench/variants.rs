@@ -230,24 +230,31 @@ pub fn table(report: &Report, adapter: &str, fragments: usize, cases: usize) -> 
         t,
         "GPU: {adapter}, the 8-mixed scene (8 lights) on {fragments} fragments, timestamp queries, median; CPU: the f32 mirror on one thread. Errors: the GPU's clamped output on {cases} random cases against the library's f64 oracle.\n"
     );
-    let _ = writeln!(
-        t,
-        "| variant | GPU ms per M evaluations | CPU ms per M evaluations | max abs error | 99.9th percentile | 8-bit outputs differing | max abs error vs its own formulas in f64 |"
-    );
-    let _ = writeln!(t, "|---|---|---|---|---|---|---|");
-    for r in rows {
-        let _ = writeln!(
-            t,
-            "| {} | {:.2} | {:.2} | {:.2e} | {:.2e} | {:.4}% | {:.2e} |",
-            r.config.label(),
-            ns(r.gpu_per_million),
-            ns(r.cpu_per_million),
-            r.max_error,
-            r.p999_error,
-            100.0 * r.byte_mismatch,
-            r.max_error_own
-        );
-    }
+    let header = [
+        "variant",
+        "GPU ms per M evaluations",
+        "CPU ms per M evaluations",
+        "max abs error",
+        "99.9th percentile",
+        "8-bit outputs differing",
+        "max abs error vs its own formulas in f64",
+    ]
+    .map(String::from);
+    let cells: Vec<Vec<String>> = rows
+        .iter()
+        .map(|r| {
+            vec![
+                r.config.label(),
+                format!("{:.2}", ns(r.gpu_per_million)),
+                format!("{:.2}", ns(r.cpu_per_million)),
+                format!("{:.2e}", r.max_error),
+                format!("{:.2e}", r.p999_error),
+                format!("{:.4}%", 100.0 * r.byte_mismatch),
+                format!("{:.2e}", r.max_error_own),
+            ]
+        })
+        .collect();
+    t.push_str(&super::stats::markdown_table(&header, &cells));
     if let Some(precise) = rows.first() {
         let _ = writeln!(
             t,
