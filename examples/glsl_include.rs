@@ -3,7 +3,7 @@
 //! llvmpipe through EGL, headless). The fragment shader ray-casts a sphere analytically
 //! from `gl_FragCoord` and lights it with `phong_directional` and `phong_point`.
 //!
-//! `cargo run --example glsl_include -- out.png` writes the image; `tests/examples.rs`
+//! `cargo run --example glsl_include --features gpu -- out.png` writes the image; `tests/examples.rs`
 //! checks it against the same sphere shaded by the Rust reference.
 
 use std::borrow::Cow;

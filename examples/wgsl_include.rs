@@ -3,7 +3,7 @@
 //! light in its own fragment shader, which calls `phong_directional`, `phong_point` and
 //! the rest from [`phongkit::WGSL`] (prepended to the shader).
 //!
-//! `cargo run --example wgsl_include -- out.png` writes the image; `tests/examples.rs`
+//! `cargo run --example wgsl_include --features gpu -- out.png` writes the image; `tests/examples.rs`
 //! renders it too and compares it with `tests/reference/wgsl_include.png`.
 
 use std::borrow::Cow;

@@ -20,7 +20,7 @@ fn committed_glsl_includes_are_fresh() {
         let fresh = export::to_glsl(Variant::Precise, v).unwrap();
         assert!(
             committed == fresh,
-            "{} is stale or missing: refresh it with `cargo run -- export --all --out-dir glsl`",
+            "{} is stale or missing: refresh it with `cargo run --features cli -- export --all --out-dir glsl`",
             path.display()
         );
     }

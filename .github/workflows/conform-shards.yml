@@ -29,7 +29,7 @@ jobs:
     steps:
       - uses: actions/checkout@v4
       - run: sudo bash scripts/setup-system.sh
-      - run: cargo build --release --quiet
+      - run: cargo build --release --quiet --features cli
       - name: conform shard ${{ matrix.index }}/100
         env:
           NODEVICE_SELECT: "1"
@@ -49,7 +49,7 @@ jobs:
     runs-on: ubuntu-24.04
     steps:
       - uses: actions/checkout@v4
-      - run: cargo build --release --quiet
+      - run: cargo build --release --quiet --features cli
       - uses: actions/download-artifact@v4
         with:
           pattern: shard-*
