@@ -195,6 +195,7 @@ fn every_class_of_bad_command_line_input_exits_2_naming_it() {
             &["conform", "merge", &not_a_report],
             "not a phongkit conform report",
         ),
+        (&["conform", "merge", "/dev/zero"], "limit"),
         (
             &["conform", "--cases", "10", "--report", missing],
             "--report",

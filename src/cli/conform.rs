@@ -92,14 +92,12 @@ enum ConformCommand {
 
 /// Reads a JSON report.
 fn read_report(path: &std::path::Path) -> Result<Report, CliError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
-    serde_json::from_str(&text).map_err(|e| {
-        CliError::Input(format!(
-            "{}: not a phongkit conform report: {e}",
-            path.display()
-        ))
-    })
+    let shown = super::one_line(&path.display().to_string());
+    let text = std::fs::File::open(path)
+        .and_then(crate::scene::file::read_limited)
+        .map_err(|e| CliError::Input(format!("{shown}: {e}")))?;
+    serde_json::from_str(&text)
+        .map_err(|e| CliError::Input(format!("{shown}: not a phongkit conform report: {e}")))
 }
 
 /// Writes `report` as JSON to `path`.
