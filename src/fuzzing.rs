@@ -412,14 +412,15 @@ pub fn interval_ops(data: &[u8]) {
         interval::exp2(ia),
         interval::pow(ia, ib),
     );
+    let (larger, smaller) = (interval::max(ia, ib), interval::min(ia, ib));
     for x in inside(ia) {
         for y in inside(ib) {
             holds("add", sum, x + y, x, y);
             holds("sub", diff, x - y, x, y);
             holds("mul", prod, x * y, x, y);
             holds("div", quot, x / y, x, y);
-            holds("max", interval::max(ia, ib), x.max(y), x, y);
-            holds("min", interval::min(ia, ib), x.min(y), x, y);
+            holds("max", larger, x.max(y), x, y);
+            holds("min", smaller, x.min(y), x, y);
             // libm's pow is within an ULP; the rules allow far more away from 0 and 1.
             if x > 0.0 && (1e-30..1e30).contains(&x) && y.abs() < 1e3 {
                 holds("pow", power, x.powf(y), x, y);

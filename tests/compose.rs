@@ -1,5 +1,6 @@
-//! Ways a renderer takes the library: composed by naga_oil (`#import phongkit::phong`),
-//! and prepended as text, where only the `phong_`/`Phong` prefix keeps names apart.
+//! A renderer composing the library with naga_oil (`#import phongkit::phong`). Plain
+//! prepending, where only the `phong_`/`Phong` prefix keeps names apart, is checked in
+//! `wgsl_library`.
 
 use glam::Vec3;
 use phongkit::bench::scenes;
@@ -45,7 +46,6 @@ fn user_main(@builtin(global_invocation_id) id: vec3u) {
 }
 "#;
 
-#[cfg(feature = "naga_oil")]
 #[test]
 fn a_naga_oil_composed_shader_runs_on_lavapipe_like_the_reference() {
     use naga_oil::compose::{Composer, NagaModuleDescriptor};
@@ -92,7 +92,6 @@ fn a_naga_oil_composed_shader_runs_on_lavapipe_like_the_reference() {
     }
 }
 
-#[cfg(feature = "naga_oil")]
 #[test]
 fn every_variant_composes_under_the_import_path() {
     use naga_oil::compose::Composer;
@@ -106,74 +105,4 @@ fn every_variant_composes_under_the_import_path() {
             .unwrap_or_else(|e| panic!("{variant:?}: {}", e.emit_to_string(&composer)));
         assert!(composer.contains_module(phongkit::compose::IMPORT_PATH));
     }
-}
-
-/// Every name the library declares, from naga's module of it.
-fn library_names() -> Vec<String> {
-    let module = naga::front::wgsl::parse_str(phongkit::WGSL).unwrap();
-    let mut names: Vec<String> = module
-        .types
-        .iter()
-        .filter_map(|(_, t)| t.name.clone())
-        .chain(module.functions.iter().filter_map(|(_, f)| f.name.clone()))
-        .chain(module.constants.iter().filter_map(|(_, c)| c.name.clone()))
-        .chain(
-            module
-                .global_variables
-                .iter()
-                .filter_map(|(_, g)| g.name.clone()),
-        )
-        .collect();
-    names.sort();
-    names.dedup();
-    names
-}
-
-#[test]
-fn every_library_name_starts_with_phong_and_a_user_shader_without_it_never_collides() {
-    let names = library_names();
-    assert!(names.len() >= 19, "{names:?}");
-    for n in &names {
-        assert!(n.starts_with("phong_") || n.starts_with("Phong"), "{n}");
-    }
-    // A user shader that declares the names a lighting shader usually has, none with the
-    // prefix: prepended, the whole validates.
-    let user = r#"
-struct Material { ambient: vec3f, diffuse: vec3f, specular: vec3f, shininess: f32 }
-struct Light { position: vec3f, color: vec3f }
-struct DirectionalLight { direction: vec3f }
-struct PointLight { position: vec3f }
-struct SpotLight { position: vec3f }
-const shininess: f32 = 32.0;
-fn safe_normalize(v: vec3f) -> vec3f { return normalize(v); }
-fn saturate(c: vec3f) -> vec3f { return clamp(c, vec3f(0.0), vec3f(1.0)); }
-fn ambient(a: vec3f) -> vec3f { return a; }
-fn diffuse(n: vec3f, l: vec3f) -> f32 { return max(dot(n, l), 0.0); }
-fn specular(r: vec3f, v: vec3f, s: f32) -> f32 { return pow(max(dot(r, v), 0.0), s); }
-fn attenuation(d: f32) -> f32 { return 1.0 / (1.0 + d * d); }
-fn spot_factor(t: f32) -> f32 { return t; }
-fn length2(v: vec3f) -> f32 { return dot(v, v); }
-fn pow_safe(x: f32, y: f32) -> f32 { return pow(x, y); }
-@fragment
-fn fs_main(@location(0) n: vec3f) -> @location(0) vec4f {
-    let m = PhongMaterial(vec3f(0.1), vec3f(0.5), vec3f(0.9), shininess);
-    let sun = PhongDirectionalLight(vec3f(0.0, -1.0, 0.0), vec3f(1.0), vec3f(1.0));
-    let c = phong_directional(sun, m, n, vec3f(0.0, 1.0, 0.0)) + vec3f(diffuse(n, n) * attenuation(1.0));
-    return vec4f(saturate(c), 1.0);
-}
-"#;
-    let source = format!("{}\n{user}", phongkit::WGSL);
-    let module = naga::front::wgsl::parse_str(&source).unwrap_or_else(|e| panic!("{e}"));
-    naga::valid::Validator::new(
-        naga::valid::ValidationFlags::all(),
-        naga::valid::Capabilities::empty(),
-    )
-    .validate(&module)
-    .unwrap();
-    // And a user name with the prefix does collide, which is why the rule is stated.
-    let clash = format!(
-        "{}\nfn phong_length(v: vec3f) -> f32 {{ return 0.0; }}",
-        phongkit::WGSL
-    );
-    assert!(naga::front::wgsl::parse_str(&clash).is_err());
 }

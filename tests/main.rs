@@ -7,10 +7,12 @@ mod common;
 mod atomic_writes;
 mod bad_input;
 mod cli_eval;
+#[cfg(feature = "naga_oil")]
 mod compose;
 mod device_faults;
 mod examples;
 mod export;
+#[cfg(feature = "fuzzing")]
 mod fuzz_regressions;
 mod golden;
 mod gpu_conformance;

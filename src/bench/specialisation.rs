@@ -65,7 +65,7 @@ pub struct Measured {
     pub sizes: Vec<usize>,
     /// Fragments shaded on the CPU per run.
     pub cpu_fragments: usize,
-    /// Alternating rounds, and dispatches per kernel in each round.
+    /// Alternating rounds.
     pub rounds: usize,
     /// Dispatches per kernel in each round.
     pub repetitions: usize,
@@ -154,11 +154,9 @@ pub fn run(
                 times[k].push(median(m));
             }
         }
-        let lights =
-            scene.lights.directional.len() + scene.lights.point.len() + scene.lights.spot.len();
         rows.push(SceneRow {
             name: scene.name,
-            lights,
+            lights: scene.lights.count(),
             kernels: KERNELS
                 .iter()
                 .zip(times)

@@ -108,9 +108,7 @@ pub fn run(
     cases: usize,
 ) -> Result<Report, GpuError> {
     let scene = &bench::scenes()[3];
-    let lights_per_fragment = (scene.lights.directional.len()
-        + scene.lights.point.len()
-        + scene.lights.spot.len()) as f64;
+    let lights_per_fragment = scene.lights.count() as f64;
     let per_million = |t: Duration, n: usize| t.div_f64(n as f64 * lights_per_fragment / 1e6);
     let configs = Config::all();
     let material = |c: &Config| crate::scene::Material {

@@ -347,10 +347,8 @@ impl Report {
             Kind::Intervals => "result inside the WGSL accuracy interval".to_string(),
         };
         let shard = self.shard.map_or(String::new(), |s| {
-            format!(" (shard {s}: {} of them)", {
-                let r = s.range(self.cases);
-                r.end - r.start
-            })
+            let r = s.range(self.cases);
+            format!(" (shard {s}: {} of them)", r.end - r.start)
         });
         let _ = writeln!(
             t,

@@ -45,8 +45,10 @@ struct Prepared {
 
 /// `f` over `items` split into one contiguous chunk per core, the results in order.
 fn on_every_core<T: Sync, R: Send>(items: &[T], f: impl Fn(&[T]) -> R + Sync) -> Vec<R> {
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let chunk = items.len().div_ceil(threads).max(1);
+    let chunk = items
+        .len()
+        .div_ceil(crate::specialise::batch::threads())
+        .max(1);
     let f = &f;
     std::thread::scope(|scope| {
         let parts: Vec<_> = items

@@ -28,6 +28,14 @@ pub struct TimedColors {
     pub times: Vec<Duration>,
 }
 
+/// A scene kernel's shader that did not translate or compile.
+fn shader_error(message: String) -> GpuError {
+    GpuError::Shader {
+        backend: "scene",
+        message,
+    }
+}
+
 /// A light array padded to the shader's uniform array length.
 fn light_array<T: bytemuck::Pod + Default>(count: LightCount, lights: Vec<T>) -> Vec<T> {
     let mut v = lights;
@@ -114,15 +122,9 @@ impl SceneKernel {
     /// ```
     pub fn new(features: &SceneFeatures) -> Result<SceneKernel, GpuError> {
         let Exported::Text(wgsl) = export::scene_shader(features, Target::Wgsl, Stage::Compute)
-            .map_err(|e| GpuError::Shader {
-                backend: "scene",
-                message: e.to_string(),
-            })?
+            .map_err(|e| shader_error(e.to_string()))?
         else {
-            return Err(GpuError::Shader {
-                backend: "scene",
-                message: "the WGSL target returned binary".into(),
-            });
+            return Err(shader_error("the WGSL target returned binary".into()));
         };
         SceneKernel::from_wgsl(features, wgsl, Stage::Compute.entry_point())
     }
@@ -137,10 +139,6 @@ impl SceneKernel {
         entry_point: &str,
     ) -> Result<SceneKernel, GpuError> {
         let gpu = Gpu::shared()?;
-        let shader_error = |message: String| GpuError::Shader {
-            backend: "scene",
-            message,
-        };
         let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let module = gpu
             .device

@@ -111,9 +111,9 @@ struct PhongSceneUniform {{
 ///
 /// Several exact lights are not given a constant bound: lavapipe 22.3 then unrolls the
 /// loops, and some unrolled scene shaders (the 8-mixed scene with the stable variant, or
-/// with binding 0 a storage buffer) crash it (SIGSEGV in its shader threads). With the
-/// runtime bound read from storage the specialised kernels match a hand-written one with
-/// constant bounds (`phongkit bench specialisation`).
+/// with binding 0 a storage buffer) crash it (SIGSEGV in its queue thread). The runtime
+/// bound costs speed: the specialised 4-light kernel measures 1.07-1.38x a hand-written
+/// one with constant bounds (`phongkit bench specialisation`, docs/specialisation.md).
 fn bound(count: LightCount, runtime: &str) -> String {
     match count {
         LightCount::Exactly(1) => "1u".into(),
