@@ -1,7 +1,9 @@
 //! Benchmark harnesses, above the domain code: `phongkit bench specialisation`
-//! ([`specialisation`]), `phongkit bench variants` ([`variants`]) and `phongkit stress`
+//! ([`specialisation`]), `phongkit bench variants` ([`variants`]), `phongkit bench cpu`
+//! ([`cpu`]) and `phongkit stress`
 //! ([`stress`]), their workloads ([`scenes`]) and shared statistics ([`stats`]).
 
+pub mod cpu;
 pub mod scenes;
 #[cfg(feature = "gpu")]
 pub mod specialisation;

@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 use glam::Vec3;
 
 use super::scenes::{BenchScene, fragments, patch_size, scenes};
-use super::stats::{markdown_table, median};
+use super::stats::{markdown_table, median, per_fragment_light_ns};
 use crate::gpu::{GpuError, SceneKernel};
 use crate::reference;
 use crate::specialise::{SceneFeatures, ScenePlan};
@@ -177,13 +177,6 @@ pub fn run(
         repetitions,
         scenes: rows,
     })
-}
-
-/// The cost of one more fragment-light: the slope between the two largest sizes, in ns.
-pub fn per_fragment_light_ns(sizes: &[usize], times: &[Duration], lights: usize) -> f64 {
-    let [.., a, b] = sizes else { return f64::NAN };
-    let [.., ta, tb] = times else { return f64::NAN };
-    (tb.as_secs_f64() - ta.as_secs_f64()) * 1e9 / ((b - a) as f64 * lights.max(1) as f64)
 }
 
 /// The Markdown tables of `m`: the GPU kernels, then the CPU plan.

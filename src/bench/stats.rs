@@ -20,6 +20,13 @@ pub fn markdown_table(header: &[String], rows: &[Vec<String>]) -> String {
     t
 }
 
+/// The cost of one more fragment-light: the slope between the two largest sizes, in ns.
+pub fn per_fragment_light_ns(sizes: &[usize], times: &[Duration], lights: usize) -> f64 {
+    let [.., a, b] = sizes else { return f64::NAN };
+    let [.., ta, tb] = times else { return f64::NAN };
+    (tb.as_secs_f64() - ta.as_secs_f64()) * 1e9 / ((b - a) as f64 * lights.max(1) as f64)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

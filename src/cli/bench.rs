@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use clap::{Args, Subcommand};
 
 use super::CliError;
+use crate::bench::cpu;
 use crate::bench::specialisation as bench;
 use crate::bench::variants;
 use crate::gpu::Gpu;
@@ -38,6 +39,24 @@ enum BenchWhat {
         #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u64).range(1..=1000))]
         repetitions: u64,
         /// Also write the Markdown tables to this file.
+        #[arg(long)]
+        report: Option<PathBuf>,
+    },
+    /// The CPU batch evaluator (lanes, pow in the lanes, AVX2 where the CPU has it)
+    /// against the scalar reference on the same threads and against the lanes with libm
+    /// pow on the baseline instructions, at several fragment counts, with the fraction of
+    /// peak.
+    Cpu {
+        /// Fragment counts, ascending, at least two (1 to 16,777,216 each).
+        #[arg(long, value_delimiter = ',', default_values_t = cpu::DEFAULT_SIZES.map(|n| n as u64), value_parser = clap::value_parser!(u64).range(1..=16_777_216))]
+        sizes: Vec<u64>,
+        /// Alternating rounds; each kernel's time is the median of its round medians.
+        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..=100))]
+        rounds: u64,
+        /// Runs of each kernel per round.
+        #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u64).range(1..=1000))]
+        repetitions: u64,
+        /// Also write the Markdown table to this file.
         #[arg(long)]
         report: Option<PathBuf>,
     },
@@ -78,12 +97,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
             report,
         } => {
             super::check_outputs(&[("--report", report.as_deref())])?;
-            let sizes: Vec<usize> = sizes.iter().map(|&n| n as usize).collect();
-            if sizes.len() < 2 || sizes.windows(2).any(|w| w[0] >= w[1]) {
-                return Err(CliError::Input(
-                    "--sizes: give at least two fragment counts, ascending".into(),
-                ));
-            }
+            let sizes = ascending(sizes)?;
             let internal = |e: crate::gpu::GpuError| CliError::Internal(e.to_string());
             let measured = bench::run(
                 &sizes,
@@ -98,6 +112,26 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
                 "Written by `phongkit bench specialisation --sizes {} --cpu-fragments {cpu_fragments} --rounds {rounds} --repetitions {repetitions}`.\n\n{}",
                 sizes.join(","),
                 bench::table(&measured, &adapter)
+            );
+            if let Some(path) = report {
+                super::write_output("--report", path, table.as_bytes())?;
+            }
+            super::stdout(table.as_bytes())
+        }
+        BenchWhat::Cpu {
+            sizes,
+            rounds,
+            repetitions,
+            report,
+        } => {
+            super::check_outputs(&[("--report", report.as_deref())])?;
+            let sizes = ascending(sizes)?;
+            let measured = cpu::run(&sizes, *rounds as usize, *repetitions as usize);
+            let sizes: Vec<String> = sizes.iter().map(usize::to_string).collect();
+            let table = format!(
+                "Written by `phongkit bench cpu --sizes {} --rounds {rounds} --repetitions {repetitions}`.\n\n{}",
+                sizes.join(","),
+                cpu::table(&measured)
             );
             if let Some(path) = report {
                 super::write_output("--report", path, table.as_bytes())?;
@@ -132,4 +166,15 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
             super::stdout(table.as_bytes())
         }
     }
+}
+
+/// `--sizes` as fragment counts: at least two, ascending.
+fn ascending(sizes: &[u64]) -> Result<Vec<usize>, CliError> {
+    let sizes: Vec<usize> = sizes.iter().map(|&n| n as usize).collect();
+    if sizes.len() < 2 || sizes.windows(2).any(|w| w[0] >= w[1]) {
+        return Err(CliError::Input(
+            "--sizes: give at least two fragment counts, ascending".into(),
+        ));
+    }
+    Ok(sizes)
 }

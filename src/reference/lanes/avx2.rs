@@ -1,0 +1,121 @@
+//! The lanes as one AVX2 register ([`Avx2`]), for CPUs that have it (detected at run
+//! time). Each operation is the instruction that gives [`super::lane::Portable`]'s bits.
+//!
+//! Safety: an `Avx2` value is made only inside `shade_all_avx2`, which runs only after
+//! `is_x86_feature_detected!("avx2")`; so every intrinsic here runs on a CPU with AVX2.
+
+use std::arch::x86_64::*;
+use std::ops::{Add, Div, Mul, Sub};
+
+use super::LANES;
+use super::lane::Lane;
+
+/// Eight lanes in one 256-bit register.
+#[derive(Clone, Copy)]
+pub(super) struct Avx2(__m256);
+
+/// Runs AVX or AVX2 intrinsics (see the module's safety note).
+macro_rules! avx {
+    ($e:expr) => {
+        // SAFETY: Avx2 values exist only on CPUs with AVX2 (module docs).
+        unsafe { $e }
+    };
+}
+
+macro_rules! avx_op {
+    ($trait:ident, $f:ident, $intrinsic:ident) => {
+        impl $trait for Avx2 {
+            type Output = Avx2;
+            #[inline(always)]
+            fn $f(self, o: Avx2) -> Avx2 {
+                Avx2(avx!($intrinsic(self.0, o.0)))
+            }
+        }
+    };
+}
+avx_op!(Add, add, _mm256_add_ps);
+avx_op!(Sub, sub, _mm256_sub_ps);
+avx_op!(Mul, mul, _mm256_mul_ps);
+avx_op!(Div, div, _mm256_div_ps);
+
+impl Lane for Avx2 {
+    type Mask = __m256;
+
+    #[inline(always)]
+    fn splat(x: f32) -> Self {
+        Avx2(avx!(_mm256_set1_ps(x)))
+    }
+    #[inline(always)]
+    fn from_array(a: [f32; LANES]) -> Self {
+        Avx2(avx!(_mm256_loadu_ps(a.as_ptr())))
+    }
+    #[inline(always)]
+    fn to_array(self) -> [f32; LANES] {
+        let mut a = [0.0; LANES];
+        avx!(_mm256_storeu_ps(a.as_mut_ptr(), self.0));
+        a
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        Avx2(avx!(_mm256_sqrt_ps(self.0)))
+    }
+    #[inline(always)]
+    fn max(self, o: Self) -> Self {
+        Avx2(avx!(_mm256_max_ps(self.0, o.0)))
+    }
+    #[inline(always)]
+    fn min(self, o: Self) -> Self {
+        Avx2(avx!(_mm256_min_ps(self.0, o.0)))
+    }
+    #[inline(always)]
+    fn gt(self, o: Self) -> Self::Mask {
+        avx!(_mm256_cmp_ps::<_CMP_GT_OQ>(self.0, o.0))
+    }
+    #[inline(always)]
+    fn ge(self, o: Self) -> Self::Mask {
+        avx!(_mm256_cmp_ps::<_CMP_GE_OQ>(self.0, o.0))
+    }
+    #[inline(always)]
+    fn le(self, o: Self) -> Self::Mask {
+        avx!(_mm256_cmp_ps::<_CMP_LE_OQ>(self.0, o.0))
+    }
+    #[inline(always)]
+    fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask {
+        avx!(_mm256_and_ps(a, b))
+    }
+    #[inline(always)]
+    fn and_not(a: Self::Mask, b: Self::Mask) -> Self::Mask {
+        avx!(_mm256_andnot_ps(b, a))
+    }
+    #[inline(always)]
+    fn bits(m: Self::Mask) -> u8 {
+        avx!(_mm256_movemask_ps(m)) as u8
+    }
+    #[inline(always)]
+    fn select(m: Self::Mask, a: Self, b: Self) -> Self {
+        Avx2(avx!(_mm256_blendv_ps(b.0, a.0, m)))
+    }
+    #[inline(always)]
+    fn exponent_mantissa(self) -> (Self, Self) {
+        avx!({
+            let bits = _mm256_castps_si256(self.0);
+            let biased = _mm256_and_si256(_mm256_srli_epi32::<23>(bits), _mm256_set1_epi32(0xff));
+            let e = _mm256_cvtepi32_ps(_mm256_sub_epi32(biased, _mm256_set1_epi32(127)));
+            let m = _mm256_or_si256(
+                _mm256_and_si256(bits, _mm256_set1_epi32(0x007f_ffff)),
+                _mm256_set1_epi32(0x3f80_0000),
+            );
+            (Avx2(e), Avx2(_mm256_castsi256_ps(m)))
+        })
+    }
+    #[inline(always)]
+    fn times_pow2(self, k: Self) -> Self {
+        avx!({
+            let k = _mm256_add_epi32(_mm256_cvttps_epi32(k.0), _mm256_set1_epi32(127));
+            Avx2(_mm256_mul_ps(
+                self.0,
+                _mm256_castsi256_ps(_mm256_slli_epi32::<23>(k)),
+            ))
+        })
+    }
+}

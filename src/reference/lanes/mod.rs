@@ -1,0 +1,439 @@
+//! The f32 reference eight fragments at a time, for the CPU batch evaluator
+//! ([`crate::specialise::shade_batch`]): structure of arrays in eight lanes, mirroring
+//! `wgsl/phong.wgsl` through [`super::f32`] operation by operation.
+//!
+//! Every lane runs the scalar reference's operations in its order: IEEE add, sub, mul,
+//! div and sqrt round the same in a lane as in a scalar, and branches become masks. The
+//! lanes come in two implementations of one trait (`lane.rs`): an array that LLVM
+//! vectorises for the build's target ([`Isa::Baseline`], SSE2 on x86-64), and one AVX2
+//! register (`avx2.rs`, [`Isa::Avx2`], chosen at run time where the CPU has it). Nothing
+//! is fused (FMA would change the bits between them), so both give the same bits.
+//!
+//! The one operation that is not the scalar reference's is `pow`. [`Pow::Lanes`] computes
+//! `exp2(y * log2(x))` in the lanes (`pow.rs`), within WGSL's accuracy rule for pow;
+//! [`Pow::Libm`] calls libm's `powf` per lane as the scalar reference does, and then the
+//! result equals [`super::f32::shade`] bit for bit (`tests`).
+
+#[cfg(target_arch = "x86_64")]
+mod avx2;
+mod lane;
+mod pow;
+
+use glam::Vec3;
+
+use crate::scene::{DirectionalLight, Fragment, Lights, PointLight, SpotLight};
+use lane::{Lane, Portable};
+
+/// How many fragments one call shades.
+pub const LANES: usize = 8;
+
+/// How the lanes compute `pow`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pow {
+    /// `exp2(y * log2(x))` in the lanes: the batch evaluator's choice.
+    Lanes,
+    /// libm's `powf` per lane, as the scalar reference: bit-identical to it, slower.
+    Libm,
+}
+
+/// Which instructions the lanes run on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Isa {
+    /// What the build targets (on x86-64 without `-C target-cpu`: SSE2, two 128-bit
+    /// halves per lane operation).
+    Baseline,
+    /// AVX2 (x86-64), detected at run time: one 256-bit instruction per lane operation.
+    Avx2,
+}
+
+impl Isa {
+    /// The fastest this CPU runs: [`Isa::Avx2`] where it has AVX2, else the baseline.
+    pub fn detected() -> Isa {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            return Isa::Avx2;
+        }
+        Isa::Baseline
+    }
+
+    /// Its name in tables: `baseline` or `avx2`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Isa::Baseline => "baseline",
+            Isa::Avx2 => "avx2",
+        }
+    }
+}
+
+/// Eight 3-vectors, one per lane.
+#[derive(Clone, Copy)]
+struct V3<L> {
+    x: L,
+    y: L,
+    z: L,
+}
+
+impl<L: Lane> V3<L> {
+    #[inline(always)]
+    fn zero() -> V3<L> {
+        V3::splat(Vec3::ZERO)
+    }
+
+    #[inline(always)]
+    fn splat(v: Vec3) -> V3<L> {
+        V3 {
+            x: L::splat(v.x),
+            y: L::splat(v.y),
+            z: L::splat(v.z),
+        }
+    }
+
+    #[inline(always)]
+    fn gather(items: &[Fragment; LANES], f: impl Fn(&Fragment) -> Vec3) -> V3<L> {
+        let v: [Vec3; LANES] = std::array::from_fn(|i| f(&items[i]));
+        V3 {
+            x: L::from_array(v.map(|v| v.x)),
+            y: L::from_array(v.map(|v| v.y)),
+            z: L::from_array(v.map(|v| v.z)),
+        }
+    }
+
+    #[inline(always)]
+    fn add(self, o: V3<L>) -> V3<L> {
+        V3 {
+            x: self.x + o.x,
+            y: self.y + o.y,
+            z: self.z + o.z,
+        }
+    }
+
+    #[inline(always)]
+    fn sub(self, o: V3<L>) -> V3<L> {
+        V3 {
+            x: self.x - o.x,
+            y: self.y - o.y,
+            z: self.z - o.z,
+        }
+    }
+
+    #[inline(always)]
+    fn mul(self, o: V3<L>) -> V3<L> {
+        V3 {
+            x: self.x * o.x,
+            y: self.y * o.y,
+            z: self.z * o.z,
+        }
+    }
+
+    /// `s * v` (glam's `f32 * Vec3`).
+    #[inline(always)]
+    fn scale(self, s: L) -> V3<L> {
+        V3 {
+            x: s * self.x,
+            y: s * self.y,
+            z: s * self.z,
+        }
+    }
+
+    /// glam's `Vec3::dot`: (x x') + (y y') + (z z'), left to right.
+    #[inline(always)]
+    fn dot(self, o: V3<L>) -> L {
+        self.x * o.x + self.y * o.y + self.z * o.z
+    }
+
+    /// The lanes of `self` where `mask` holds, zero elsewhere.
+    #[inline(always)]
+    fn keep(self, mask: L::Mask) -> V3<L> {
+        let zero = L::splat(0.0);
+        V3 {
+            x: L::select(mask, self.x, zero),
+            y: L::select(mask, self.y, zero),
+            z: L::select(mask, self.z, zero),
+        }
+    }
+
+    #[inline(always)]
+    fn to_vec3s(self) -> [Vec3; LANES] {
+        let (x, y, z) = (self.x.to_array(), self.y.to_array(), self.z.to_array());
+        std::array::from_fn(|i| Vec3::new(x[i], y[i], z[i]))
+    }
+}
+
+/// The materials of eight fragments, and how `pow` is computed for them.
+struct Materials<L> {
+    ambient: V3<L>,
+    diffuse: V3<L>,
+    specular: V3<L>,
+    shininess: L,
+    pow: Pow,
+}
+
+/// Mirrors `phong_safe_normalize` ([`super::f32::safe_normalize`]).
+#[inline(always)]
+fn safe_normalize<L: Lane>(v: V3<L>) -> V3<L> {
+    let len = v.dot(v).sqrt();
+    let ok = len.ge(L::splat(1.0842022e-19));
+    V3 {
+        x: v.x / len,
+        y: v.y / len,
+        z: v.z / len,
+    }
+    .keep(ok)
+}
+
+/// Mirrors `phong_diffuse`.
+#[inline(always)]
+fn diffuse<L: Lane>(n: V3<L>, l: V3<L>, kd: V3<L>, light_color: V3<L>) -> V3<L> {
+    let n_dot_l = n.dot(l).max(L::splat(0.0));
+    kd.mul(light_color).scale(n_dot_l)
+}
+
+/// Mirrors `phong_specular`; `pow` only where both branches pass and the coefficient is
+/// not zero (there it would multiply a finite power by 0).
+#[inline(always)]
+fn specular<L: Lane>(
+    n: V3<L>,
+    l: V3<L>,
+    v: V3<L>,
+    m: &Materials<L>,
+    light_specular: V3<L>,
+) -> V3<L> {
+    let zero = L::splat(0.0);
+    let n_dot_l = n.dot(l);
+    let r = n.scale(L::splat(2.0) * n_dot_l).sub(l);
+    let r_dot_v = r.dot(v);
+    let coefficient = m.specular.mul(light_specular);
+    let no_coefficient = L::and(
+        L::and(coefficient.x.le(zero), coefficient.y.le(zero)),
+        coefficient.z.le(zero),
+    );
+    let active = L::and_not(L::and(n_dot_l.gt(zero), r_dot_v.gt(zero)), no_coefficient);
+    let lanes = L::bits(active);
+    if lanes == 0 {
+        return V3::zero();
+    }
+    let p = match m.pow {
+        Pow::Lanes => pow::pow(r_dot_v, m.shininess),
+        Pow::Libm => {
+            let (base, exponent) = (r_dot_v.to_array(), m.shininess.to_array());
+            L::from_array(std::array::from_fn(|i| {
+                if lanes & (1 << i) != 0 {
+                    base[i].powf(exponent[i])
+                } else {
+                    0.0
+                }
+            }))
+        }
+    };
+    coefficient.scale(p).keep(active)
+}
+
+/// Mirrors `phong_attenuation`.
+#[inline(always)]
+fn attenuation<L: Lane>(distance: L, c: Vec3) -> L {
+    let (cx, cy, cz) = (L::splat(c.x), L::splat(c.y), L::splat(c.z));
+    let denominator = cx + cy * distance + cz * distance * distance;
+    L::splat(1.0) / denominator.max(L::splat(f32::MIN_POSITIVE))
+}
+
+/// Mirrors `phong_spot_factor` for the unit vectors `l` towards the light.
+#[inline(always)]
+fn spot_factor<L: Lane>(light: &SpotLight, l: V3<L>) -> L {
+    let aim = V3::splat(super::f32::safe_normalize(light.direction));
+    let theta = V3::zero().sub(l).dot(aim);
+    let cos_outer = L::splat(light.cos_outer);
+    if light.cos_inner <= light.cos_outer {
+        return L::select(theta.ge(cos_outer), L::splat(1.0), L::splat(0.0));
+    }
+    ((theta - cos_outer) / (L::splat(light.cos_inner) - cos_outer))
+        .max(L::splat(0.0))
+        .min(L::splat(1.0))
+}
+
+/// Diffuse plus specular of one light from direction `l` (unit or zero).
+#[inline(always)]
+fn terms<L: Lane>(
+    n: V3<L>,
+    l: V3<L>,
+    v: V3<L>,
+    m: &Materials<L>,
+    color: Vec3,
+    specular_color: Vec3,
+) -> V3<L> {
+    diffuse(n, l, m.diffuse, V3::splat(color)).add(specular(n, l, v, m, V3::splat(specular_color)))
+}
+
+#[inline(always)]
+fn directional<L: Lane>(light: &DirectionalLight, m: &Materials<L>, n: V3<L>, v: V3<L>) -> V3<L> {
+    let l = V3::splat(super::f32::safe_normalize(-light.direction));
+    terms(n, l, v, m, light.color, light.specular)
+}
+
+#[inline(always)]
+fn point<L: Lane>(
+    light: &PointLight,
+    m: &Materials<L>,
+    position: V3<L>,
+    n: V3<L>,
+    v: V3<L>,
+) -> V3<L> {
+    let to_light = V3::splat(light.position).sub(position);
+    let l = safe_normalize(to_light);
+    let a = attenuation(to_light.dot(to_light).sqrt(), light.attenuation);
+    terms(n, l, v, m, light.color, light.specular).scale(a)
+}
+
+#[inline(always)]
+fn spot<L: Lane>(
+    light: &SpotLight,
+    m: &Materials<L>,
+    position: V3<L>,
+    n: V3<L>,
+    v: V3<L>,
+) -> V3<L> {
+    let to_light = V3::splat(light.position).sub(position);
+    let l = safe_normalize(to_light);
+    let factor =
+        spot_factor(light, l) * attenuation(to_light.dot(to_light).sqrt(), light.attenuation);
+    terms(n, l, v, m, light.color, light.specular).scale(factor)
+}
+
+/// The unclamped colours of eight fragments (mirrors [`super::f32::shade_unclamped`]).
+#[inline(always)]
+fn shade_unclamped<L: Lane>(lights: &Lights, fragments: &[Fragment; LANES], pow: Pow) -> V3<L> {
+    let position = V3::gather(fragments, |f| f.position);
+    let m = Materials {
+        ambient: V3::gather(fragments, |f| f.material.ambient),
+        diffuse: V3::gather(fragments, |f| f.material.diffuse),
+        specular: V3::gather(fragments, |f| f.material.specular),
+        shininess: L::from_array(std::array::from_fn(|i| fragments[i].material.shininess)),
+        pow,
+    };
+    // The scalar reference normalises these once per light; the result is the same.
+    let n = safe_normalize(V3::gather(fragments, |f| f.normal));
+    let v = safe_normalize(V3::splat(lights.camera).sub(position));
+    let mut color = V3::splat(lights.ambient_light).mul(m.ambient);
+    for light in &lights.directional {
+        color = color.add(directional(light, &m, n, v));
+    }
+    for light in &lights.point {
+        color = color.add(point(light, &m, position, n, v));
+    }
+    for light in &lights.spot {
+        color = color.add(spot(light, &m, position, n, v));
+    }
+    color
+}
+
+/// Shades any number of fragments, eight at a time (the last group padded with copies of
+/// its last fragment), into `out`, with [`Pow::Lanes`] on [`Isa::detected`]: the clamped
+/// colours, each within its WGSL interval. Precondition: `out.len() ==
+/// fragments.len()`.
+pub fn shade_all(lights: &Lights, fragments: &[Fragment], out: &mut [Vec3]) {
+    shade_all_with(lights, fragments, out, Pow::Lanes, Isa::detected());
+}
+
+/// [`shade_all`] with a chosen `pow` and instruction set. [`Isa::Avx2`] runs the baseline
+/// where the CPU lacks AVX2; both give the same bits.
+pub fn shade_all_with(
+    lights: &Lights,
+    fragments: &[Fragment],
+    out: &mut [Vec3],
+    pow: Pow,
+    isa: Isa,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if isa == Isa::Avx2 && std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2, the only feature the function enables.
+        unsafe { shade_all_avx2(lights, fragments, out, pow) };
+        return;
+    }
+    let _ = isa;
+    shade_groups::<Portable>(lights, fragments, out, pow);
+}
+
+/// [`shade_groups`] on AVX2 registers, compiled for AVX2: call it only where the CPU
+/// has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn shade_all_avx2(lights: &Lights, fragments: &[Fragment], out: &mut [Vec3], pow: Pow) {
+    shade_groups::<avx2::Avx2>(lights, fragments, out, pow);
+}
+
+/// The loop over groups of eight, inlined into each instruction set's function.
+#[inline(always)]
+fn shade_groups<L: Lane>(lights: &Lights, fragments: &[Fragment], out: &mut [Vec3], pow: Pow) {
+    for (f, o) in fragments.chunks(LANES).zip(out.chunks_mut(LANES)) {
+        let group: [Fragment; LANES] = std::array::from_fn(|i| f[i.min(f.len() - 1)]);
+        let colors = shade_unclamped::<L>(lights, &group, pow).to_vec3s();
+        for (o, c) in o.iter_mut().zip(colors) {
+            *o = c.clamp(Vec3::ZERO, Vec3::ONE);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::conformance::cases::{catalogue, random_case};
+    use crate::reference::interval;
+
+    /// Every lane's colour for `lights` and `group` with both instruction sets, which
+    /// must agree bit for bit.
+    fn both_isas(lights: &Lights, group: &[Fragment; LANES], pow: Pow) -> Vec<Vec3> {
+        let mut base = vec![Vec3::NAN; LANES];
+        let mut avx2 = vec![Vec3::NAN; LANES];
+        shade_all_with(lights, group, &mut base, pow, Isa::Baseline);
+        shade_all_with(lights, group, &mut avx2, pow, Isa::Avx2);
+        for (a, b) in base.iter().zip(&avx2) {
+            assert_eq!(
+                a.to_array().map(f32::to_bits),
+                b.to_array().map(f32::to_bits)
+            );
+        }
+        base
+    }
+
+    /// Random cases share lights only within a group, so each group takes one case's
+    /// lights and eight cases' fragments; then the catalogue's degenerate cases (zero
+    /// vectors, grazing, edges, overflow), each in all eight lanes.
+    fn groups() -> impl Iterator<Item = (Lights, [Fragment; LANES], String)> {
+        let random = (0..3000u64).map(|g| {
+            let lights = random_case(11, g * LANES as u64).lights;
+            let group =
+                std::array::from_fn(|i| random_case(11, g * LANES as u64 + i as u64).fragment);
+            (lights, group, format!("random group {g}"))
+        });
+        let catalogue = catalogue()
+            .into_iter()
+            .map(|c| (c.case.lights, [c.case.fragment; LANES], c.name.to_string()));
+        random.chain(catalogue)
+    }
+
+    #[test]
+    fn with_libm_pow_the_lanes_equal_the_scalar_reference_bit_for_bit() {
+        for (lights, group, name) in groups() {
+            let got = both_isas(&lights, &group, Pow::Libm);
+            for (f, c) in group.iter().zip(got) {
+                assert_eq!(c, super::super::f32::shade(&lights, f), "{name}: {f:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn with_lane_pow_every_colour_lies_in_its_wgsl_interval() {
+        for (lights, group, name) in groups() {
+            let got = both_isas(&lights, &group, Pow::Lanes);
+            for (f, c) in group.iter().zip(got) {
+                let bounds = interval::shade_unclamped(&lights, f).to_array();
+                for (ch, b) in bounds.into_iter().enumerate() {
+                    let b = interval::clamp(b, 0.0, 1.0);
+                    assert!(
+                        b.contains(f64::from(c[ch])),
+                        "{name}: {c} channel {ch} outside {b:?}, {f:?}"
+                    );
+                }
+            }
+        }
+    }
+}

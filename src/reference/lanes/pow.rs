@@ -1,0 +1,149 @@
+//! `pow` in the lanes: `exp2(y * log2(x))`, a polynomial for each, within WGSL's accuracy
+//! rule for pow (that of `exp2(y * log2(x))`: log2 to 2^-21 absolute on [0.5, 2] and
+//! 3 ULP elsewhere, then exp2 to 3 + 2|t| ULP). Here log2 is within about 2 ULP, the
+//! product rounds once and exp2 is within about 2 ULP; `tests` check every result against
+//! [`crate::reference::interval::pow`].
+
+use super::lane::Lane;
+
+/// `x^y` for x > 0 and finite y; other lanes get unspecified values (callers mask them).
+#[inline(always)]
+pub(super) fn pow<L: Lane>(x: L, y: L) -> L {
+    exp2(y * log2(x))
+}
+
+/// log2 of a positive finite f32, subnormals included: x = 2^e m with m in
+/// [sqrt(1/2), sqrt(2)), and log2(m) = (2 / ln 2) s (1 + s^2/3 + s^4/5 + s^6/7 + s^8/9)
+/// with s = (m - 1) / (m + 1), |s| <= 0.172, the series truncated below 2^-27 relative.
+/// m - 1 is exact, so the result is accurate relative to log2(m) near m = 1.
+#[inline(always)]
+fn log2<L: Lane>(x: L) -> L {
+    let (zero, one) = (L::splat(0.0), L::splat(1.0));
+    // Subnormals times 2^23 are normal.
+    let small = L::splat(f32::MIN_POSITIVE).gt(x);
+    let x = L::select(small, x * L::splat(8_388_608.0), x);
+    let (e, m) = x.exponent_mantissa();
+    let e = e - L::select(small, L::splat(23.0), zero);
+    let big = m.gt(L::splat(std::f32::consts::SQRT_2));
+    let m = L::select(big, m * L::splat(0.5), m);
+    let e = e + L::select(big, one, zero);
+    let f = m - one;
+    let s = f / (L::splat(2.0) + f);
+    let s2 = s * s;
+    let c = |k: f32| L::splat(1.0 / k);
+    let p = one + s2 * (c(3.0) + s2 * (c(5.0) + s2 * (c(7.0) + s2 * c(9.0))));
+    e + L::splat(2.0 * std::f32::consts::LOG2_E) * s * p
+}
+
+/// 2^t: t = k + r with k = round(t) and |r| <= 1/2 (exact), 2^r by its Taylor polynomial
+/// of degree 7 (truncated below 2^-27 relative), times 2^k in two exact power-of-two
+/// steps, so results overflow to infinity and underflow through the subnormals to 0.
+#[inline(always)]
+fn exp2<L: Lane>(t: L) -> L {
+    // ln(2)^n / n!, n = 1..=7.
+    const C: [f32; 7] = [
+        std::f32::consts::LN_2,
+        0.240_226_5,
+        0.055_504_11,
+        0.009_618_129,
+        0.001_333_355_8,
+        0.000_154_035_3,
+        0.000_015_252_734,
+    ];
+    // 1.5 * 2^23: adding and subtracting it rounds |t| < 2^22 to the nearest integer.
+    let round = L::splat(12_582_912.0);
+    let c = |i: usize| L::splat(C[i]);
+    let t = t.max(L::splat(-152.0)).min(L::splat(130.0));
+    let k = (t + round) - round;
+    let r = t - k;
+    let p = L::splat(1.0)
+        + r * (c(0) + r * (c(1) + r * (c(2) + r * (c(3) + r * (c(4) + r * (c(5) + r * c(6)))))));
+    let k1 = k.max(L::splat(-126.0)).min(L::splat(127.0));
+    p.times_pow2(k1).times_pow2(k - k1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::LANES;
+    use super::super::lane::Portable;
+    use super::*;
+    use crate::reference::interval::{self, Interval};
+
+    /// `pow` on the portable lanes, and on AVX2 where the CPU has it (the same bits).
+    fn pow8(x: f32, y: [f32; LANES]) -> [f32; LANES] {
+        let p = pow(Portable::splat(x), Portable::from_array(y)).to_array();
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            #[target_feature(enable = "avx2")]
+            fn on_avx2(x: f32, y: [f32; LANES]) -> [f32; LANES] {
+                use super::super::avx2::Avx2;
+                pow(Avx2::splat(x), Avx2::from_array(y)).to_array()
+            }
+            // SAFETY: the CPU has AVX2.
+            let q = unsafe { on_avx2(x, y) };
+            assert_eq!(p.map(f32::to_bits), q.map(f32::to_bits), "pow({x}, {y:?})");
+        }
+        p
+    }
+
+    #[test]
+    fn lane_pow_lies_in_the_wgsl_interval_and_near_libm() {
+        // Bases over (0, 1.0001]: every 4099th f32, dense near 1 where R.V usually lies;
+        // exponents from 2^-10 to the input domain's 1e6.
+        let bases = (1u32..1.0001f32.to_bits())
+            .step_by(4099)
+            .map(f32::from_bits);
+        let exponents: Vec<f32> = (0..=80)
+            .map(|k| 2f32.powf(k as f32 / 4.0 - 10.0))
+            .chain([1.0e6])
+            .collect();
+        // ULP from libm, against 1 + |y log2 x|: f32's rounding of y log2 x is multiplied
+        // by that in the result.
+        let mut worst = 0f64;
+        for x in bases {
+            for chunk in exponents.chunks(LANES) {
+                let y = std::array::from_fn(|i| chunk[i.min(chunk.len() - 1)]);
+                for (&y, p) in chunk.iter().zip(pow8(x, y)) {
+                    let allowed =
+                        interval::pow(Interval::exact(x.into()), Interval::exact(y.into()));
+                    assert!(
+                        x < f32::MIN_POSITIVE || allowed.contains(p.into()),
+                        "pow({x:e}, {y:e}) = {p:e} outside {allowed:?}"
+                    );
+                    let libm = x.powf(y);
+                    if libm >= f32::MIN_POSITIVE {
+                        let t = (f64::from(y) * f64::from(x).log2()).abs();
+                        let ulp = f64::from(p.to_bits().abs_diff(libm.to_bits()));
+                        worst = worst.max(ulp / (1.0 + t));
+                    }
+                }
+            }
+        }
+        assert!(worst <= 3.0, "{worst} ULP per 1 + |y log2 x| from libm");
+        println!("lane pow: at most {worst:.2} (1 + |y log2 x|) ULP from libm's powf");
+    }
+
+    #[test]
+    fn lane_pow_overflows_underflows_and_keeps_exact_powers() {
+        let got = pow8(0.5, [1.0, 2.0, 10.0, 126.0, 149.0, 151.0, 1000.0, 0.0]);
+        assert_eq!(
+            got,
+            [
+                0.5,
+                0.25,
+                1.0 / 1024.0,
+                2f32.powi(-126),
+                2f32.powi(-149),
+                0.0,
+                0.0,
+                1.0
+            ]
+        );
+        assert_eq!(pow8(2.0, [127.0; LANES])[0], 2f32.powi(127));
+        assert_eq!(pow8(2.0, [128.0; LANES])[0], f32::INFINITY);
+        // A subnormal base: 2^-140 squared underflows, its square root does not.
+        let tiny = 2f32.powi(-140);
+        assert_eq!(pow8(tiny, [0.5; LANES])[0], 2f32.powi(-70));
+        assert_eq!(pow8(tiny, [2.0; LANES])[0], 0.0);
+    }
+}
