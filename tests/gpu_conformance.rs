@@ -29,7 +29,11 @@ fn catalogue_and_100k_random_cases_pass_on_every_backend() {
     let report = run::run(&options(100_000, 2026), |_| {}).expect("lavapipe runs the suite");
     let catalogue = cases::catalogue().len() as u64;
     assert!(report.passed, "{}", report.table());
-    assert_eq!(report.backends.len(), 4, "reference + three GPU backends");
+    assert_eq!(
+        report.backends.len(),
+        5,
+        "reference, cpu-batch and three GPU backends"
+    );
     for (name, s) in &report.backends {
         assert_eq!(s.cases, 100_000 + catalogue, "{name}");
         assert_eq!(s.failures, 0, "{name}");
@@ -157,7 +161,7 @@ fn conform_cli_reports_json_and_reproduces_cases() {
     assert_eq!(json["cases"], 3000);
     assert_eq!(json["seed"], 5);
     assert_eq!(json["passed"], true);
-    for b in ["wgsl", "spirv", "glsl", "reference"] {
+    for b in ["wgsl", "spirv", "glsl", "reference", "cpu-batch"] {
         for key in [
             "max_abs_error_vs_oracle",
             "max_abs_error_vs_reference",

@@ -5,8 +5,8 @@ use std::fmt::Write as _;
 use glam::Vec3;
 
 use super::cases::{self, Case, Expect, Geometry};
-use super::report::CaseId;
-use super::run::pack;
+use super::report::{CPU_BATCH, CaseId, REFERENCE};
+use super::run::{pack, to_output};
 use super::verdict::{self, Kind, Output, Rule};
 use crate::gpu::{Backend, GpuError, Runner};
 use crate::reference::interval;
@@ -113,11 +113,7 @@ pub fn explain(
             b.half_width()
         );
     }
-    let reference_unclamped = r32::shade_unclamped(l, f);
-    let reference = Output {
-        unclamped: reference_unclamped,
-        clamped: r32::saturate(reference_unclamped),
-    };
+    let reference = Output::of_unclamped(r32::shade_unclamped(l, f));
     let _ = writeln!(
         t,
         "expected: {expect:?}; verdict {}; tolerance {tol:?}",
@@ -128,7 +124,10 @@ pub fn explain(
         "oracle    unclamped {oracle} clamped {}",
         r64::saturate(oracle)
     );
-    let mut outputs = vec![("reference".to_string(), reference)];
+    let mut outputs = vec![
+        (REFERENCE.to_string(), reference),
+        (CPU_BATCH.to_string(), Output::of_cpu_batch(l, f)),
+    ];
     if !backends.is_empty() {
         let mut runner = Runner::new(backends)?;
         for crate::gpu::BackendResults {
@@ -137,14 +136,7 @@ pub fn explain(
             ..
         } in runner.run(&pack(std::slice::from_ref(case)))?
         {
-            let r = &results[0];
-            outputs.push((
-                b.name().to_string(),
-                Output {
-                    unclamped: Vec3::from_slice(&r.unclamped[..3]),
-                    clamped: Vec3::from_slice(&r.clamped[..3]),
-                },
-            ));
+            outputs.push((b.name().to_string(), to_output(&results[0])));
         }
     }
     for (name, out) in outputs {

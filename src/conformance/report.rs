@@ -91,6 +91,13 @@ impl Worst {
     }
 }
 
+/// The row of the f32 reference (the scalar CPU evaluator) in a report.
+pub const REFERENCE: &str = "reference";
+
+/// The row of the CPU batch evaluator's lanes (`reference::lanes`, pow in the lanes),
+/// judged one case at a time.
+pub const CPU_BATCH: &str = "cpu-batch";
+
 /// The statistics of one backend (or of the f32 reference).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct BackendStats {

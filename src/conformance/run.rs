@@ -9,7 +9,7 @@ use glam::{DVec3, Vec3};
 
 use super::cases::{self, Case, Expect};
 use super::options::Options;
-use super::report::{BackendStats, CaseId, Report};
+use super::report::{BackendStats, CPU_BATCH, CaseId, REFERENCE, Report};
 use super::shard::Shard;
 use super::verdict::{self, Kind, Output, Rule, Tolerance, Verdict};
 use crate::gpu::{Batch, GpuError, Runner};
@@ -39,8 +39,11 @@ struct Prepared {
     expect: Vec<Expect>,
     oracle: Vec<DVec3>,
     reference: Vec<Output>,
+    /// The CPU batch evaluator's lanes (pow in the lanes), one case at a time.
+    cpu_batch: Vec<Output>,
     batch: Batch,
     reference_time: Duration,
+    cpu_batch_time: Duration,
 }
 
 /// `f` over `items` split into one contiguous chunk per core, the results in order.
@@ -70,6 +73,8 @@ struct Answers {
     oracle: Vec<DVec3>,
     reference: Vec<Output>,
     reference_time: Duration,
+    cpu_batch: Vec<Output>,
+    cpu_batch_time: Duration,
 }
 
 /// The CPU's answers for `cases`. The interval evaluator is the most expensive part of a
@@ -78,15 +83,15 @@ fn answers(cases: &[Case], rule: Rule, kind: Kind) -> Answers {
     let start = Instant::now();
     let reference = cases
         .iter()
-        .map(|c| {
-            let unclamped = reference::f32::shade_unclamped(&c.lights, &c.fragment);
-            Output {
-                unclamped,
-                clamped: reference::f32::saturate(unclamped),
-            }
-        })
+        .map(|c| Output::of_unclamped(reference::f32::shade_unclamped(&c.lights, &c.fragment)))
         .collect();
     let reference_time = start.elapsed();
+    let start = Instant::now();
+    let cpu_batch = cases
+        .iter()
+        .map(|c| Output::of_cpu_batch(&c.lights, &c.fragment))
+        .collect();
+    let cpu_batch_time = start.elapsed();
     let bounds = match kind {
         Kind::Intervals => cases
             .iter()
@@ -106,6 +111,8 @@ fn answers(cases: &[Case], rule: Rule, kind: Kind) -> Answers {
             .collect(),
         reference,
         reference_time,
+        cpu_batch,
+        cpu_batch_time,
     }
 }
 
@@ -125,6 +132,8 @@ fn prepare(
         all.reference.extend(part.reference);
         // CPU time: the reference backend's own work.
         all.reference_time += part.reference_time;
+        all.cpu_batch.extend(part.cpu_batch);
+        all.cpu_batch_time += part.cpu_batch_time;
     }
     Prepared {
         ids,
@@ -133,8 +142,10 @@ fn prepare(
         expect,
         oracle: all.oracle,
         reference: all.reference,
+        cpu_batch: all.cpu_batch,
         batch: pack(&cases),
         reference_time: all.reference_time,
+        cpu_batch_time: all.cpu_batch_time,
     }
 }
 
@@ -165,7 +176,8 @@ fn random_batch(seed: u64, range: std::ops::Range<u64>, rule: Rule, kind: Kind) 
     prepare(ids, cases, expect, rule, kind)
 }
 
-fn to_output(r: &crate::layout::GpuResult) -> Output {
+/// A GPU result as an [`Output`].
+pub(super) fn to_output(r: &crate::layout::GpuResult) -> Output {
     Output {
         unclamped: Vec3::from_slice(&r.unclamped[..3]),
         clamped: Vec3::from_slice(&r.clamped[..3]),
@@ -178,7 +190,9 @@ pub fn run(options: &Options, mut progress: impl FnMut(u64)) -> Result<Report, G
     let start = Instant::now();
     let mut runner = Runner::new(&options.backends)?;
     let batch_size = options.batch_size.clamp(1, runner.max_cases()) as u64;
-    let mut stats: Vec<BackendStats> = std::iter::once("reference".to_string())
+    let mut stats: Vec<BackendStats> = [REFERENCE, CPU_BATCH]
+        .into_iter()
+        .map(str::to_string)
         .chain(options.backends.iter().map(|b| b.name().to_string()))
         .map(BackendStats::new)
         .collect();
@@ -218,6 +232,21 @@ pub fn run(options: &Options, mut progress: impl FnMut(u64)) -> Result<Report, G
 }
 
 impl Prepared {
+    /// Records the verdict on each case's output in `outputs` (in case order) in `s`,
+    /// with its difference to the f32 reference.
+    fn judge_outputs(&self, outputs: impl Iterator<Item = Output>, s: &mut BackendStats) {
+        for (i, ((&id, reference), got)) in self
+            .ids
+            .iter()
+            .zip(&self.reference)
+            .zip(outputs)
+            .enumerate()
+        {
+            let vs_reference = (got.clamped - reference.clamped).abs().max_element() as f64;
+            s.record(id, &self.judge(i, got), vs_reference);
+        }
+    }
+
     /// The verdict on output `got` for case `i`.
     fn judge(&self, i: usize, got: Output) -> Verdict {
         let (oracle, expect, tol) = (self.oracle[i], self.expect[i], self.tolerance[i]);
@@ -229,19 +258,17 @@ impl Prepared {
 }
 
 fn judge_batch(p: &Prepared, gpu: &[crate::gpu::BackendResults], stats: &mut [BackendStats]) {
-    let (reference_stats, gpu_stats) = stats.split_first_mut().expect("reference row");
+    let [reference_stats, cpu_batch_stats, gpu_stats @ ..] = stats else {
+        unreachable!("run() makes the reference and cpu-batch rows first")
+    };
     reference_stats.add_time(p.reference_time);
     for (i, (&id, &reference)) in p.ids.iter().zip(&p.reference).enumerate() {
         reference_stats.record(id, &p.judge(i, reference), 0.0);
     }
+    cpu_batch_stats.add_time(p.cpu_batch_time);
+    p.judge_outputs(p.cpu_batch.iter().copied(), cpu_batch_stats);
     for (crate::gpu::BackendResults { results, time, .. }, s) in gpu.iter().zip(gpu_stats) {
         s.add_time(*time);
-        for (i, ((&id, reference), result)) in
-            p.ids.iter().zip(&p.reference).zip(results).enumerate()
-        {
-            let got = to_output(result);
-            let vs_reference = (got.clamped - reference.clamped).abs().max_element() as f64;
-            s.record(id, &p.judge(i, got), vs_reference);
-        }
+        p.judge_outputs(results.iter().map(to_output), s);
     }
 }

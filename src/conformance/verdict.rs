@@ -91,6 +91,31 @@ pub struct Output {
     pub clamped: Vec3,
 }
 
+impl Output {
+    /// A CPU evaluator's output: `unclamped`, and it clamped to [0, 1] as
+    /// `reference::f32::saturate` clamps.
+    pub fn of_unclamped(unclamped: Vec3) -> Output {
+        Output {
+            unclamped,
+            clamped: crate::reference::f32::saturate(unclamped),
+        }
+    }
+
+    /// The CPU batch evaluator's lanes (`pow` in the lanes) on one case.
+    pub fn of_cpu_batch(
+        lights: &crate::scene::Lights,
+        fragment: &crate::scene::Fragment,
+    ) -> Output {
+        let mut unclamped = [Vec3::ZERO];
+        crate::reference::lanes::shade_all_unclamped(
+            lights,
+            std::slice::from_ref(fragment),
+            &mut unclamped,
+        );
+        Output::of_unclamped(unclamped[0])
+    }
+}
+
 /// The verdict on one output.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Verdict {

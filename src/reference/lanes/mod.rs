@@ -333,6 +333,12 @@ pub fn shade_all(lights: &Lights, fragments: &[Fragment], out: &mut [Vec3]) {
     shade_all_with(lights, fragments, out, Pow::Lanes, Isa::detected());
 }
 
+/// [`shade_all`] without the clamp: the unclamped colours, as
+/// [`super::f32::shade_unclamped`] gives them but for `pow`.
+pub fn shade_all_unclamped(lights: &Lights, fragments: &[Fragment], out: &mut [Vec3]) {
+    dispatch(lights, fragments, out, Pow::Lanes, Isa::detected(), false);
+}
+
 /// [`shade_all`] with a chosen `pow` and instruction set. [`Isa::Avx2`] runs the baseline
 /// where the CPU lacks AVX2; both give the same bits.
 pub fn shade_all_with(
@@ -342,32 +348,60 @@ pub fn shade_all_with(
     pow: Pow,
     isa: Isa,
 ) {
+    dispatch(lights, fragments, out, pow, isa, true);
+}
+
+/// [`shade_groups`] on `isa` where the CPU has it, else on the baseline.
+fn dispatch(
+    lights: &Lights,
+    fragments: &[Fragment],
+    out: &mut [Vec3],
+    pow: Pow,
+    isa: Isa,
+    clamp: bool,
+) {
     #[cfg(target_arch = "x86_64")]
     if isa == Isa::Avx2 && std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2, the only feature the function enables.
-        unsafe { shade_all_avx2(lights, fragments, out, pow) };
+        unsafe { shade_all_avx2(lights, fragments, out, pow, clamp) };
         return;
     }
     let _ = isa;
-    shade_groups::<Portable>(lights, fragments, out, pow);
+    shade_groups::<Portable>(lights, fragments, out, pow, clamp);
 }
 
 /// [`shade_groups`] on AVX2 registers, compiled for AVX2: call it only where the CPU
 /// has AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn shade_all_avx2(lights: &Lights, fragments: &[Fragment], out: &mut [Vec3], pow: Pow) {
-    shade_groups::<avx2::Avx2>(lights, fragments, out, pow);
+fn shade_all_avx2(
+    lights: &Lights,
+    fragments: &[Fragment],
+    out: &mut [Vec3],
+    pow: Pow,
+    clamp: bool,
+) {
+    shade_groups::<avx2::Avx2>(lights, fragments, out, pow, clamp);
 }
 
 /// The loop over groups of eight, inlined into each instruction set's function.
 #[inline(always)]
-fn shade_groups<L: Lane>(lights: &Lights, fragments: &[Fragment], out: &mut [Vec3], pow: Pow) {
+fn shade_groups<L: Lane>(
+    lights: &Lights,
+    fragments: &[Fragment],
+    out: &mut [Vec3],
+    pow: Pow,
+    clamp: bool,
+) {
     for (f, o) in fragments.chunks(LANES).zip(out.chunks_mut(LANES)) {
         let group: [Fragment; LANES] = std::array::from_fn(|i| f[i.min(f.len() - 1)]);
         let colors = shade_unclamped::<L>(lights, &group, pow).to_vec3s();
         for (o, c) in o.iter_mut().zip(colors) {
-            *o = c.clamp(Vec3::ZERO, Vec3::ONE);
+            *o = if clamp {
+                c.clamp(Vec3::ZERO, Vec3::ONE)
+            } else {
+                c
+            };
         }
     }
 }
