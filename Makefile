@@ -38,6 +38,7 @@ bench: setup
 	$(PHONGKIT) conform --cases 10000000 --report docs/conform-10m.json
 	$(PHONGKIT) bench specialisation --report docs/bench-specialisation.md
 	$(PHONGKIT) bench variants --report docs/bench-variants.md --plot docs/variants.svg
+	$(PHONGKIT) bench cpu --report docs/bench-cpu.md
 	$(PHONGKIT) stress --report docs/stress.md
 	$(CARGO) bench --bench reference --all-features
 

@@ -171,7 +171,7 @@ pub fn table(m: &Measured) -> String {
     let mut t = String::new();
     let _ = writeln!(
         t,
-        "CPU: {}, {} threads, lanes on {} where chosen by the CPU; per size, {} alternating rounds of {} runs of each kernel, the median of the round medians. M evaluations/s is fragment-light evaluations at the largest size; ns per fragment-light is the slope between the two largest sizes; ratios are speed-ups over the lanes with libm pow on the baseline instructions (the batch evaluator before pow ran in the lanes).\n",
+        "CPU: {}, {} threads, the batch evaluator's lanes on {}; per size, {} alternating rounds of {} runs of each kernel, the median of the round medians. M evaluations/s is fragment-light evaluations at the largest size; ns per fragment-light is the slope between the two largest sizes; ratios are speed-ups over the lanes with libm pow on the baseline instructions (the batch evaluator before pow ran in the lanes).\n",
         cpuinfo("model name").unwrap_or_else(|| "unknown model".into()),
         m.threads,
         Isa::detected().name(),
