@@ -285,6 +285,41 @@ fn specialised_and_generic_shaders_pass_the_interval_verdict_on_lavapipe() {
     }
 }
 
+/// Constant loop bounds make lavapipe 22.3 unroll the light loops; some unrolled shaders
+/// with four uniform buffers crashed it (SIGSEGV in its queue thread), which is why the
+/// compute stage reads the spot array from storage. Every variant's specialised kernel
+/// of every benchmark scene runs here, against its own CPU mirror (f16 rounds to 2^-11
+/// per operation and pow multiplies that by the exponent, so it gets 0.25).
+#[test]
+fn every_variant_of_every_scene_runs_on_lavapipe_and_matches_its_mirror() {
+    for scene in bench::scenes() {
+        let fragments = bench::fragments(512, bench::patch_size(&scene), scene.material);
+        for variant in Variant::ALL {
+            let features = SceneFeatures {
+                variant,
+                ..SceneFeatures::of_lights(&scene.lights, scene.material.specular != Vec3::ZERO)
+            };
+            let colors = SceneKernel::new(&features)
+                .unwrap()
+                .run(&scene.lights, &scene.material, &fragments, 1)
+                .unwrap()
+                .colors;
+            let tolerance = if variant == Variant::F16 { 0.25 } else { 1e-3 };
+            for (f, c) in fragments.iter().zip(&colors) {
+                let mirror = variant
+                    .shade_unclamped(&scene.lights, f)
+                    .clamp(Vec3::ZERO, Vec3::ONE);
+                let got = Vec3::new(c[0], c[1], c[2]);
+                assert!(
+                    (got - mirror).abs().max_element() <= tolerance,
+                    "{} {variant:?}: {got} against {mirror} at {f:?}",
+                    scene.name
+                );
+            }
+        }
+    }
+}
+
 #[test]
 fn range_culling_changes_no_colour_by_half_an_8_bit_step() {
     let half_step = 0.5 / 255.0;

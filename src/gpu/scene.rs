@@ -91,7 +91,9 @@ pub(crate) fn light_buffers(
     let mut buffers = vec![(0, gpu.buffer_with("scene", &scene, scene_usage))];
     for (present, binding, bytes) in arrays {
         if present {
-            buffers.push((binding, gpu.buffer_with("lights", &bytes, uniform)));
+            // The spot array is a storage buffer in the compute stage (as binding 0).
+            let usage = if binding == 4 { scene_usage } else { uniform };
+            buffers.push((binding, gpu.buffer_with("lights", &bytes, usage)));
         }
     }
     buffers

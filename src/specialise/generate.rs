@@ -7,11 +7,11 @@
 //!
 //! | binding | resource | WGSL type | present |
 //! |---|---|---|---|
-//! | 0 | uniform (storage, read in the compute stage) | `PhongSceneUniform` (ambient light, camera, runtime counts; 48 bytes) | always |
+//! | 0 | uniform (storage, read in the compute and render stages) | `PhongSceneUniform` (ambient light, camera, runtime counts; 48 bytes) | always |
 //! | 1 | uniform | `PhongMaterial` (48 bytes) | always |
 //! | 2 | uniform | `array<PhongDirectionalLight, N>` (48 bytes each) | directional lights |
 //! | 3 | uniform | `array<PhongPointLight, N>` (64 bytes each) | point lights |
-//! | 4 | uniform | `array<PhongSpotLight, N>` (96 bytes each) | spot lights |
+//! | 4 | uniform (storage, read in the compute and render stages) | `array<PhongSpotLight, N>` (96 bytes each) | spot lights |
 //! | 5 | storage, read | `array<PhongFragment>` (position, normal; 32 bytes each) | compute stage |
 //! | 6 | storage, read_write | `array<vec4f>` (colours, alpha 1) | compute stage |
 //! | 7 | storage, read | `array<vec4f, N>` (x: range of each point light) | point lights, range culling |
@@ -21,16 +21,19 @@
 //!
 //! `N` is the exact count, or the maximum of an "up to" count. The uniform always holds
 //! the runtime counts; with an exact count it must equal `N` (precondition: the shader
-//! loops to it without a cap when `N > 1`). Nothing a compute scene shader branches or
-//! loops on is a uniform value: the counts come from binding 0, a read-only storage
-//! buffer in the compute stage, and material and light switches are `select`s
-//! (docs/specialisation.md explains the driver trap this avoids; in the fragment and
-//! render stages, which keep a uniform, the counts of several lights are uniform values). Light arrays are uniform buffers so that GLSL 330 and ES 300, which
-//! have no storage buffers, take the same shader. The ranges are storage buffers: as a
-//! fourth uniform array they crash lavapipe 22.3 (SIGSEGV in its shader threads), so range
-//! culling needs a target with storage buffers (not GLSL 330 or ES 300). The fragment stage reads `@location(0)` world position and `@location(1)` normal and
-//! writes `@location(0)`. Rust mirrors: [`crate::layout::GpuSceneUniform`],
-//! [`crate::layout::GpuFragment`].
+//! loops to the constant `N`). Nothing a compute or render scene shader branches or loops
+//! on is a uniform value: exact counts are constants, "up to" counts come from binding 0,
+//! a read-only storage buffer there, and material and light switches are `select`s
+//! (docs/specialisation.md explains the driver trap this avoids; in the fragment stage,
+//! which keeps a uniform, "up to" counts are uniform values). Directional and point arrays
+//! are uniform buffers, and every binding is a uniform in the fragment stage, so that GLSL
+//! 330 and ES 300, which have no storage buffers, take the same shader; the spot array is
+//! a storage buffer in the compute and render stages because a fourth uniform buffer
+//! there crashes lavapipe 22.3 once the loops are unrolled ([`space`]). The ranges are
+//! storage buffers: as a fourth uniform array they crashed lavapipe too, so range culling
+//! needs a target with storage buffers (not GLSL 330 or ES 300). The fragment stage reads
+//! `@location(0)` world position and `@location(1)` normal and writes `@location(0)`.
+//! Rust mirrors: [`crate::layout::GpuSceneUniform`], [`crate::layout::GpuFragment`].
 
 use std::fmt::Write as _;
 
@@ -76,19 +79,13 @@ const RENDER_WGSL: &str = include_str!("../../wgsl/render.wgsl");
 /// Workgroup size of the compute entry point.
 pub const WORKGROUP_SIZE: u32 = 64;
 
-/// The scene uniform's struct and the bindings 0 and 1.
+/// The scene uniform's struct and the bindings 0 (in [`space`]) and 1 (a uniform).
 ///
-/// Mesa's lavapipe inlines uniform values that decide a branch or a loop bound and
-/// recompiles the shader with LLVM every time the pipeline is bound (50-180 ms a dispatch;
-/// docs/specialisation.md). The light loops are bounded by the runtime counts, so the
-/// compute stage reads binding 0 as a read-only storage buffer (same bytes, same layout),
-/// whose values are not inlined. The fragment and render stages keep a uniform: GLSL 330
-/// and ES 300 have no storage buffers.
+/// The compute and render stages read binding 0 as a read-only storage buffer (same
+/// bytes, same layout), so the runtime counts of "up to" light types are no uniform
+/// values that lavapipe would inline and recompile for.
 fn uniforms(stage: Stage) -> String {
-    let space = match stage {
-        Stage::Compute => "storage, read",
-        Stage::Fragment | Stage::Render => "uniform",
-    };
+    let space = space(stage);
     format!(
         "
 struct PhongSceneUniform {{
@@ -105,19 +102,12 @@ struct PhongSceneUniform {{
     )
 }
 
-/// The loop bound of a light type: the constant 1 for a single light (the driver folds
-/// the loop away), the runtime count for several (exact counts: the uniform holds exactly
-/// `N`), or the runtime count capped at the maximum ("up to" counts).
-///
-/// Several exact lights are not given a constant bound: lavapipe 22.3 then unrolls the
-/// loops, and some unrolled scene shaders (the 8-mixed scene with the stable variant, or
-/// with binding 0 a storage buffer) crash it (SIGSEGV in its queue thread). The runtime
-/// bound costs speed: the specialised 4-light kernel measures 1.07-1.38x a hand-written
-/// one with constant bounds (`phongkit bench specialisation`, docs/specialisation.md).
+/// The loop bound of a light type: the constant count for an exact count (the driver
+/// unrolls or folds the loop; the uniform holds exactly `N`), or the runtime count capped
+/// at the maximum for an "up to" count.
 fn bound(count: LightCount, runtime: &str) -> String {
     match count {
-        LightCount::Exactly(1) => "1u".into(),
-        LightCount::Exactly(_) => format!("phong_scene.{runtime}"),
+        LightCount::Exactly(n) => format!("{n}u"),
         LightCount::UpTo(n) => format!("min(phong_scene.{runtime}, {n}u)"),
     }
 }
@@ -258,7 +248,25 @@ pub fn array_len(count: LightCount) -> u32 {
     }
 }
 
-fn light_bindings(f: &SceneFeatures) -> String {
+/// The address space of binding 0 and of the spot array (binding 4) in `stage`: a
+/// read-only storage buffer in the compute and render stages, a uniform in the fragment
+/// stage (GLSL 330 and ES 300 have no storage buffers).
+///
+/// lavapipe 22.3 inlines uniform values into the shader and recompiles it at each
+/// dispatch (docs/specialisation.md); storage values it does not touch. And with the light
+/// loops unrolled (constant bounds), a compute shader with four uniform buffers (material
+/// and all three light arrays) crashed it at its first dispatch, SIGSEGV in its queue
+/// thread, as a fourth uniform array (the ranges) did before; with the spot array in
+/// storage, at most three remain (material, directional and point lights), and every
+/// scene and variant runs (`tests/specialisation.rs`).
+fn space(stage: Stage) -> &'static str {
+    match stage {
+        Stage::Compute | Stage::Render => "storage, read",
+        Stage::Fragment => "uniform",
+    }
+}
+
+fn light_bindings(f: &SceneFeatures, stage: Stage) -> String {
     let mut s = String::new();
     for (count, binding, name, ty) in [
         (
@@ -272,9 +280,14 @@ fn light_bindings(f: &SceneFeatures) -> String {
     ] {
         if count.present() {
             let n = array_len(count);
+            let space = if binding == 4 {
+                space(stage)
+            } else {
+                "uniform"
+            };
             let _ = writeln!(
                 s,
-                "@group(0) @binding({binding}) var<uniform> {name}: array<{ty}, {n}>;"
+                "@group(0) @binding({binding}) var<{space}> {name}: array<{ty}, {n}>;"
             );
         }
     }
@@ -341,7 +354,7 @@ pub fn scene_wgsl(features: &SceneFeatures, stage: Stage) -> String {
         "{}\n// ---- scene shader generated by phongkit for {features:?} ----\n{}{}\n{}{}",
         features.variant.wgsl(),
         uniforms(stage),
-        light_bindings(features),
+        light_bindings(features, stage),
         shade_function(features, stage),
         entry_point(stage)
     )
