@@ -18,8 +18,9 @@ use crate::specialise::{SceneFeatures, ScenePlan};
 /// The hand-written baseline kernel's WGSL, without its constants.
 const BASELINE_WGSL: &str = include_str!("baseline.wgsl");
 
-/// The default fragment counts: the fixed cost (1,024), and two sizes for the slope.
-pub const DEFAULT_SIZES: [usize; 3] = [1024, 65_536, 1 << 20];
+/// The default fragment counts: the fixed cost (1,024), 65,536, and 1M and 4M (the
+/// largest dispatch) for the slope.
+pub const DEFAULT_SIZES: [usize; 4] = [1024, 65_536, 1 << 20, 4_194_240];
 
 /// The baseline kernel for `scene`: its light counts and specular switch as constants.
 fn baseline(scene: &BenchScene) -> Result<SceneKernel, GpuError> {
