@@ -18,7 +18,7 @@
 //! | `render` | `phongkit render`: the ray-cast render pipeline and its CPU mirror | `gpu` |
 //! | [`mod@bench`] | benchmark workloads; the harnesses behind `phongkit bench` | default; harnesses: `gpu` |
 //! | `compose` | the library as a naga_oil composable module (`#import phongkit::phong::...`) | `naga_oil` |
-//! | `cli`, `fuzzing` | the `phongkit` command; the fuzz targets' bodies | `cli`, `fuzzing` |
+//! | `cli`, `fuzzing` | hidden from the docs: public only for the `phongkit` binary and the fuzz targets | `cli`, `fuzzing` |
 //!
 //! The default features are none: a dependent that takes the shader text or the export
 //! compiles no wgpu and no command-line crates. The model is specified in
@@ -45,13 +45,17 @@
 
 pub mod atomic;
 pub mod bench;
+// Public only for the `phongkit` binary (src/main.rs), not an API.
 #[cfg(feature = "cli")]
+#[doc(hidden)]
 pub mod cli;
 #[cfg(feature = "naga_oil")]
 pub mod compose;
 pub mod conformance;
 pub mod export;
+// Public only for the fuzz targets (fuzz/), not an API.
 #[cfg(feature = "fuzzing")]
+#[doc(hidden)]
 pub mod fuzzing;
 #[cfg(feature = "gpu")]
 pub mod gpu;

@@ -6,7 +6,7 @@
 //!
 //! | module | job |
 //! |---|---|
-//! | `rng` | the seeded generator ([`Rng`]) |
+//! | `rng` | the seeded generator (`Rng`, crate-internal) |
 //! | `geometry` | the f64 geometry of a light at a fragment ([`Geometry`]), and the branch margin |
 //! | `random` | random cases ([`random_case`]) |
 //! | `catalogue` | the named edge cases and what each must give ([`catalogue`]) |
@@ -19,7 +19,7 @@ mod rng;
 pub use catalogue::{CatalogueCase, Expect, catalogue};
 pub use geometry::Geometry;
 pub use random::{MAX_RANDOM_LIGHTS, random_case};
-pub use rng::Rng;
+pub(crate) use rng::Rng;
 
 use crate::scene::{Fragment, Lights};
 
