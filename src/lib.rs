@@ -15,6 +15,7 @@
 //! | [`conformance`] | cases, verdicts, reports and their merge; the run on a device | default; the run: `gpu` |
 //! | [`atomic`] | output files written atomically | default |
 //! | `gpu` | the wgpu device, the conformance runner, scene kernels | `gpu` |
+//! | `gl` | raw OpenGL on Mesa (EGL, no window): the committed GLSL includes compiled by the driver itself; the `gl` conformance backend | `gpu` |
 //! | `render` | `phongkit render`: the ray-cast render pipeline and its CPU mirror | `gpu` |
 //! | [`mod@bench`] | benchmark workloads; the harnesses behind `phongkit bench` | default; harnesses: `gpu` |
 //! | `compose` | the library as a naga_oil composable module (`#import phongkit::phong::...`) | `naga_oil` |
@@ -57,6 +58,8 @@ pub mod export;
 #[cfg(feature = "fuzzing")]
 #[doc(hidden)]
 pub mod fuzzing;
+#[cfg(feature = "gpu")]
+pub mod gl;
 #[cfg(feature = "gpu")]
 pub mod gpu;
 pub mod layout;

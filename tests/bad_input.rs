@@ -51,7 +51,7 @@ fn every_class_of_bad_command_line_input_exits_2_naming_it() {
     let rows: &[(&[&str], &str)] = &[
         // Unknown names.
         (
-            &["eval", "--scene", lecture, "--backend", "gl"],
+            &["eval", "--scene", lecture, "--backend", "metal"],
             "--backend",
         ),
         (&["export", "--target", "glsl-999"], "--target"),

@@ -1,5 +1,6 @@
-//! The conformance suite on lavapipe: every catalogue case and 100,000 random cases on
-//! the wgsl, spirv and glsl backends. A missing driver fails these tests; nothing skips.
+//! The conformance suite on lavapipe and Mesa's OpenGL: every catalogue case and 100,000
+//! random cases on the wgsl, spirv, glsl and gl backends. A missing driver fails these
+//! tests; nothing skips.
 
 use crate::common::tools::phongkit;
 use glam::Vec3;
@@ -31,8 +32,8 @@ fn catalogue_and_100k_random_cases_pass_on_every_backend() {
     assert!(report.passed, "{}", report.table());
     assert_eq!(
         report.backends.len(),
-        5,
-        "reference, cpu-batch and three GPU backends"
+        8,
+        "reference, cpu-batch, three Vulkan and three OpenGL backends"
     );
     for (name, s) in &report.backends {
         assert_eq!(s.cases, 100_000 + catalogue, "{name}");
@@ -118,7 +119,7 @@ fn eval_on_each_gpu_backend_matches_the_reference() {
         serde_json::from_value(v["colors"].clone()).unwrap()
     };
     let want = parse(phongkit(&["eval", "--scene", scene, "--backend", "oracle"]));
-    for backend in ["wgsl", "spirv", "glsl"] {
+    for backend in ["wgsl", "spirv", "glsl", "gl"] {
         let got = parse(phongkit(&["eval", "--scene", scene, "--backend", backend]));
         assert_eq!(got.len(), want.len());
         for (g, w) in got.iter().zip(&want) {
@@ -161,7 +162,16 @@ fn conform_cli_reports_json_and_reproduces_cases() {
     assert_eq!(json["cases"], 3000);
     assert_eq!(json["seed"], 5);
     assert_eq!(json["passed"], true);
-    for b in ["wgsl", "spirv", "glsl", "reference", "cpu-batch"] {
+    for b in [
+        "wgsl",
+        "spirv",
+        "glsl",
+        "gl",
+        "gl-330",
+        "gl-300es",
+        "reference",
+        "cpu-batch",
+    ] {
         for key in [
             "max_abs_error_vs_oracle",
             "max_abs_error_vs_reference",
@@ -272,6 +282,84 @@ fn a_kernel_with_a_missing_normalize_fails_the_interval_verdict() {
             b.name()
         );
     }
+}
+
+/// Failures on 2000 random cases of raw-GL results from `run`.
+fn gl_interval_failures(
+    run: impl Fn(&phongkit::gpu::Batch) -> Vec<phongkit::layout::GpuResult>,
+) -> usize {
+    use phongkit::reference::interval;
+    let cases: Vec<cases::Case> = (0..2000).map(|i| cases::random_case(31, i)).collect();
+    let results = run(&pack(&cases));
+    let tol = Rule::DEFAULT.tolerance(1.0);
+    cases
+        .iter()
+        .zip(&results)
+        .filter(|(c, r)| {
+            let got = Output {
+                unclamped: Vec3::from_slice(&r.unclamped[..3]),
+                clamped: Vec3::from_slice(&r.clamped[..3]),
+            };
+            let bounds = interval::shade_unclamped(&c.lights, &c.fragment).to_array();
+            let oracle = reference::f64::shade_unclamped(&c.lights, &c.fragment);
+            !verdict::judge_intervals(got, bounds, oracle, Expect::Oracle, tol).passed()
+        })
+        .count()
+}
+
+/// `include` with phong_point's normal no longer normalised (naga's names for it).
+fn without_normalize(include: &str) -> String {
+    let line = "    vec3 _e5 = phong_safe_normalize(normal_1);\n";
+    assert_eq!(include.matches(line).count(), 1, "phong_point's normal");
+    include.replace(line, "    vec3 _e5 = normal_1;\n")
+}
+
+#[test]
+fn an_include_with_a_missing_normalize_fails_on_mesas_own_compiler() {
+    use phongkit::gl::compute::ComputeRunner;
+    use phongkit::gl::fragment::{FragmentRunner, Version};
+    let compute = |include: &str| {
+        let runner = ComputeRunner::with_include(include).unwrap();
+        gl_interval_failures(|b| runner.run(b).unwrap())
+    };
+    let include = phongkit::gl::include_text("450").unwrap();
+    assert_eq!(compute(include), 0, "the committed 450 include");
+    let failures = compute(&without_normalize(include));
+    assert!(failures > 500, "450: only {failures} of 2000 cases caught");
+    for (version, name) in [(Version::Core330, "330"), (Version::Es300, "300es")] {
+        let fragment = |include: &str| {
+            let runner = FragmentRunner::with_include(version, include).unwrap();
+            gl_interval_failures(|b| runner.run(b).unwrap())
+        };
+        let include = phongkit::gl::include_text(name).unwrap();
+        assert_eq!(fragment(include), 0, "the committed {name} include");
+        let failures = fragment(&without_normalize(include));
+        assert!(
+            failures > 500,
+            "{name}: only {failures} of 2000 cases caught"
+        );
+    }
+}
+
+/// Without a usable libEGL the gl backend fails, naming the packages, never skips.
+#[test]
+fn the_gl_backend_without_egl_fails_naming_the_packages() {
+    let dir = crate::common::tools::scratch("no-egl");
+    for name in ["libEGL.so.1", "libEGL.so"] {
+        std::fs::write(dir.join(name), "not a library").unwrap();
+    }
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_phongkit"))
+        .args(["conform", "--cases", "10", "--backends", "gl"])
+        .env("LD_LIBRARY_PATH", &dir)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("libEGL.so.1") && stderr.contains("libegl-mesa0 libgl1-mesa-dri"),
+        "{stderr}"
+    );
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
 }
 
 /// The fields of a report that a merge must reproduce exactly (not the timings).

@@ -16,12 +16,14 @@ use crate::gpu::Backend;
 #[derive(Clone, Debug)]
 pub(super) struct BackendList(pub Vec<Backend>);
 
-/// Parses `wgsl,spirv,glsl`.
+/// Parses `wgsl,spirv,glsl,gl`.
 pub(super) fn parse_backends(text: &str) -> Result<BackendList, String> {
     let mut out = Vec::new();
     for name in text.split(',').map(str::trim) {
         let b = Backend::from_name(name).ok_or_else(|| {
-            format!("unknown backend `{name}`, expected a list of wgsl, spirv, glsl")
+            format!(
+                "unknown backend `{name}`, expected a list of wgsl, spirv, glsl, gl, gl-330, gl-300es"
+            )
         })?;
         if !out.contains(&b) {
             out.push(b);
@@ -52,8 +54,10 @@ pub struct ConformArgs {
     /// Seed of the random cases.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// GPU backends, comma-separated: wgsl, spirv, glsl.
-    #[arg(long, default_value = "wgsl,spirv,glsl", value_parser = parse_backends)]
+    /// GPU backends, comma-separated: wgsl, spirv and glsl on lavapipe (Vulkan); gl
+    /// (compute, the 450 include), gl-330 and gl-300es (fragment shaders, one pixel per
+    /// case) on Mesa's OpenGL, the includes compiled by Mesa's own GLSL compiler.
+    #[arg(long, default_value = "wgsl,spirv,glsl,gl,gl-330,gl-300es", value_parser = parse_backends)]
     backends: BackendList,
     /// Write the report as JSON to this file.
     #[arg(long)]

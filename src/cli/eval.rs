@@ -20,6 +20,8 @@ pub enum EvalBackend {
     Spirv,
     /// The exported GLSL 450 include, compiled by glslangValidator, on lavapipe.
     Glsl,
+    /// The exported GLSL 450 include, compiled by Mesa's GLSL compiler (raw OpenGL 4.5).
+    Gl,
 }
 
 impl EvalBackend {
@@ -29,6 +31,7 @@ impl EvalBackend {
             EvalBackend::Wgsl => Some(Backend::Wgsl),
             EvalBackend::Spirv => Some(Backend::Spirv),
             EvalBackend::Glsl => Some(Backend::Glsl),
+            EvalBackend::Gl => Some(Backend::Gl),
         }
     }
 }

@@ -28,11 +28,32 @@ pub enum Backend {
     /// The exported `glsl/phong-450.glsl` inside a GLSL harness, compiled by
     /// glslangValidator, passed through.
     Glsl,
+    /// The same harness with the include pasted in, compiled by Mesa's own GLSL compiler
+    /// in an OpenGL 4.5 core context (raw OpenGL through EGL, [`crate::gl`]).
+    Gl,
+    /// The committed `glsl/phong-330.glsl` in a fragment shader, one pixel per case, in
+    /// an OpenGL 3.3 core context ([`crate::gl::fragment`]).
+    Gl330,
+    /// The committed `glsl/phong-300es.glsl` in a fragment shader, one pixel per case, in
+    /// an OpenGL ES 3.0 context ([`crate::gl::fragment`]).
+    Gl300es,
 }
 
 impl Backend {
     /// Every backend, in report order.
-    pub const ALL: [Backend; 3] = [Backend::Wgsl, Backend::Spirv, Backend::Glsl];
+    pub const ALL: [Backend; 6] = [
+        Backend::Wgsl,
+        Backend::Spirv,
+        Backend::Glsl,
+        Backend::Gl,
+        Backend::Gl330,
+        Backend::Gl300es,
+    ];
+
+    /// Whether it runs on raw OpenGL ([`crate::gl`]) rather than a wgpu pipeline.
+    pub fn is_gl(self) -> bool {
+        matches!(self, Backend::Gl | Backend::Gl330 | Backend::Gl300es)
+    }
 
     /// The command-line name.
     pub fn name(self) -> &'static str {
@@ -40,6 +61,9 @@ impl Backend {
             Backend::Wgsl => "wgsl",
             Backend::Spirv => "spirv",
             Backend::Glsl => "glsl",
+            Backend::Gl => "gl",
+            Backend::Gl330 => "gl-330",
+            Backend::Gl300es => "gl-300es",
         }
     }
 
@@ -199,6 +223,11 @@ pub(super) fn pipeline(
     backend: Backend,
     library: &str,
 ) -> Result<wgpu::ComputePipeline, GpuError> {
+    if backend.is_gl() {
+        return Err(shader_error(backend)(
+            "the gl backend is raw OpenGL, not a wgpu pipeline".into(),
+        ));
+    }
     if backend == Backend::Glsl && library != crate::WGSL {
         return Err(shader_error(backend)(
             "the glsl backend runs the committed glsl/phong-450.glsl, not another library".into(),
@@ -211,7 +240,7 @@ pub(super) fn pipeline(
             label: Some("conformance-wgsl"),
             source: wgpu::ShaderSource::Wgsl(Cow::Owned(kernel_wgsl(library))),
         }),
-        Backend::Spirv | Backend::Glsl => {
+        Backend::Spirv | Backend::Glsl | Backend::Gl | Backend::Gl330 | Backend::Gl300es => {
             let words = if backend == Backend::Spirv {
                 spirv_from_wgsl(library)?
             } else {

@@ -40,6 +40,8 @@ pub enum GpuError {
     Limit(String),
     /// The lights (or the buffers) do not fit the scene shader's features.
     Scene(crate::specialise::SpecialiseError),
+    /// The `gl` backend (raw OpenGL) failed.
+    Gl(crate::gl::GlError),
 }
 
 impl fmt::Display for GpuError {
@@ -54,6 +56,7 @@ impl fmt::Display for GpuError {
             GpuError::Run(m) => write!(f, "running on the GPU: {m}"),
             GpuError::Limit(m) => write!(f, "device limit: {m}"),
             GpuError::Scene(e) => write!(f, "the scene does not fit the shader: {e}"),
+            GpuError::Gl(e) => write!(f, "the gl backend: {e}"),
         }
     }
 }
@@ -62,8 +65,15 @@ impl std::error::Error for GpuError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
             GpuError::Scene(e) => Some(e),
+            GpuError::Gl(e) => Some(e),
             _ => None,
         }
+    }
+}
+
+impl From<crate::gl::GlError> for GpuError {
+    fn from(e: crate::gl::GlError) -> GpuError {
+        GpuError::Gl(e)
     }
 }
 

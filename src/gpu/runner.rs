@@ -93,10 +93,28 @@ impl Growable {
 pub struct Runner {
     gpu: &'static Gpu,
     layout: wgpu::BindGroupLayout,
-    pipelines: Vec<(Backend, wgpu::ComputePipeline)>,
+    pipelines: Vec<(Backend, Pipeline)>,
     inputs: [Growable; 4],
     results: Growable,
     readback: Growable,
+}
+
+/// How one backend runs: a wgpu compute pipeline, or raw OpenGL.
+enum Pipeline {
+    Wgpu(wgpu::ComputePipeline),
+    Gl(Box<crate::gl::compute::ComputeRunner>),
+    GlFragment(Box<crate::gl::fragment::FragmentRunner>),
+}
+
+impl Pipeline {
+    /// The OpenGL context's description and case limit, for the raw-GL backends.
+    fn gl(&self) -> Option<(String, usize)> {
+        match self {
+            Pipeline::Wgpu(_) => None,
+            Pipeline::Gl(r) => Some((r.describe(), r.max_cases())),
+            Pipeline::GlFragment(r) => Some((r.describe(), r.max_cases())),
+        }
+    }
 }
 
 /// One backend's results for a batch and the time the dispatch and read-back took.
@@ -141,7 +159,30 @@ impl Runner {
         let layout = kernel::bind_group_layout(gpu);
         let pipelines = backends
             .iter()
-            .map(|&b| Ok((b, kernel::pipeline(gpu, &layout, b, library)?)))
+            .map(|&b| {
+                if b.is_gl() && library != crate::WGSL {
+                    return Err(GpuError::Shader {
+                        backend: b.name(),
+                        message:
+                            "the gl backends run the committed glsl/ includes, not another library"
+                                .into(),
+                    });
+                }
+                use crate::gl::fragment::{FragmentRunner, Version};
+                let p = match b {
+                    Backend::Gl => {
+                        Pipeline::Gl(Box::new(crate::gl::compute::ComputeRunner::new()?))
+                    }
+                    Backend::Gl330 => {
+                        Pipeline::GlFragment(Box::new(FragmentRunner::new(Version::Core330)?))
+                    }
+                    Backend::Gl300es => {
+                        Pipeline::GlFragment(Box::new(FragmentRunner::new(Version::Es300)?))
+                    }
+                    _ => Pipeline::Wgpu(kernel::pipeline(gpu, &layout, b, library)?),
+                };
+                Ok((b, p))
+            })
             .collect::<Result<_, GpuError>>()?;
         gpu.take_uncaptured()?;
         let storage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST;
@@ -168,12 +209,22 @@ impl Runner {
 
     /// The adapter and driver this runner uses.
     pub fn describe(&self) -> String {
-        self.gpu.describe()
+        let mut d = self.gpu.describe();
+        for (b, p) in &self.pipelines {
+            if let Some((gl, _)) = p.gl() {
+                d.push_str(&format!("; {}: {gl}", b.name()));
+            }
+        }
+        d
     }
 
-    /// The largest number of cases one batch may hold on this device.
+    /// The largest number of cases one batch may hold on this device (and on the OpenGL
+    /// context of the `gl` backend).
     pub fn max_cases(&self) -> usize {
-        max_cases(&self.gpu.limits)
+        self.pipelines
+            .iter()
+            .filter_map(|(_, p)| p.gl().map(|(_, max)| max))
+            .fold(max_cases(&self.gpu.limits), usize::min)
     }
 
     fn check_limits(&self, batch: &Batch) -> Result<(), GpuError> {
@@ -238,6 +289,22 @@ impl Runner {
         let mut out = Vec::with_capacity(self.pipelines.len());
         for (backend, pipeline) in &self.pipelines {
             let start = Instant::now();
+            let gl_results = match pipeline {
+                Pipeline::Wgpu(_) => None,
+                Pipeline::Gl(gl) => Some(gl.run(batch)?),
+                Pipeline::GlFragment(gl) => Some(gl.run(batch)?),
+            };
+            let pipeline = match (pipeline, gl_results) {
+                (Pipeline::Wgpu(p), _) => p,
+                (_, results) => {
+                    out.push(BackendResults {
+                        backend: *backend,
+                        results: results.unwrap_or_default(),
+                        time: start.elapsed(),
+                    });
+                    continue;
+                }
+            };
             let mut encoder = gpu.device.create_command_encoder(&Default::default());
             {
                 let mut pass = encoder.begin_compute_pass(&Default::default());
