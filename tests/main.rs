@@ -14,6 +14,7 @@ mod examples;
 mod export;
 #[cfg(feature = "fuzzing")]
 mod fuzz_regressions;
+mod gl_includes;
 mod golden;
 mod gpu_conformance;
 mod layout;

@@ -129,6 +129,15 @@ pub fn fragment_source(version: Version, include: &str) -> String {
     format!("{}{include}{FRAGMENT}", version.preamble())
 }
 
+/// The GLSL 330 fragment shader that `#include`s `phong-330.glsl` (relative: found on
+/// the search path) through `GL_ARB_shading_language_include` instead of pasting it.
+pub fn arb_include_source() -> String {
+    format!(
+        "{}#extension GL_ARB_shading_language_include : require\n#include \"phong-330.glsl\"\n{FRAGMENT}",
+        Version::Core330.preamble()
+    )
+}
+
 /// The fragment path compiled on its context.
 pub struct FragmentRunner {
     ctx: Context,
@@ -146,11 +155,33 @@ impl FragmentRunner {
     /// As [`FragmentRunner::new`], with `include` in place of the committed file.
     pub fn with_include(version: Version, include: &str) -> Result<FragmentRunner, GlError> {
         let ctx = Context::new(version.api())?;
+        let fragment = ctx.shader(glow::FRAGMENT_SHADER, &fragment_source(version, include))?;
+        FragmentRunner::link(ctx, version, fragment)
+    }
+
+    /// The GLSL 330 path with the include not pasted but `#include`d through
+    /// `GL_ARB_shading_language_include`: the committed file registered as the named
+    /// string `/phongkit/phong-330.glsl`, the shader compiled with the search path
+    /// `/phongkit` (Mesa refuses `/` itself as a search path).
+    pub fn with_arb_include() -> Result<FragmentRunner, GlError> {
+        let version = Version::Core330;
+        let ctx = Context::new(version.api())?;
+        ctx.named_string("/phongkit/phong-330.glsl", version.include())?;
+        let fragment =
+            ctx.shader_with_includes(glow::FRAGMENT_SHADER, &arb_include_source(), &["/phongkit"])?;
+        FragmentRunner::link(ctx, version, fragment)
+    }
+
+    /// Links `fragment` with the full-screen vertex shader.
+    fn link(
+        ctx: Context,
+        version: Version,
+        fragment: glow::Shader,
+    ) -> Result<FragmentRunner, GlError> {
         let vertex = ctx.shader(
             glow::VERTEX_SHADER,
             &format!("{}{VERTEX}", version.preamble()),
         )?;
-        let fragment = ctx.shader(glow::FRAGMENT_SHADER, &fragment_source(version, include))?;
         let (program, _) = ctx.program(&[vertex, fragment])?;
         let gl = &ctx.gl;
         // SAFETY: the context is current on this thread.

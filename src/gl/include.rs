@@ -2,8 +2,11 @@
 //! `GL_ARB_shading_language_include` (desktop GL; Mesa has it): the host registers each
 //! include as a named string whose name starts with `/` (`glNamedStringARB`), the shader
 //! says `#extension GL_ARB_shading_language_include : require` and
-//! `#include "/phong-330.glsl"`, and it is compiled with `glCompileShaderIncludeARB` and
-//! a search path (`/`). glow wraps neither call, so they are loaded from EGL by name.
+//! `#include "phong-330.glsl"`, and it is compiled with `glCompileShaderIncludeARB` and a
+//! search path. Mesa refuses `/` itself as a search path (GL_INVALID_VALUE), so phongkit
+//! registers the files under `/phongkit`; an absolute `#include "/phongkit/phong-330.glsl"`
+//! needs no search path and compiles with plain `glCompileShader`. glow wraps neither
+//! call, so they are loaded from EGL by name.
 
 use std::ffi::{CString, c_char};
 
@@ -73,6 +76,11 @@ impl Context {
                 pointers.as_ptr(),
                 std::ptr::null(),
             );
+            // Mesa reports a bad search path (`/` itself) as GL_INVALID_VALUE, not in the log.
+            if let Err(e) = self.check("glCompileShaderIncludeARB") {
+                gl.delete_shader(shader);
+                return Err(e);
+            }
             self.compiled(shader, kind)
         }
     }

@@ -83,6 +83,8 @@ pub enum Api {
     Core33,
     /// OpenGL ES 3.0 (`glsl/phong-300es.glsl`).
     Es30,
+    /// OpenGL ES 3.1: compute shaders (`glsl/phong-310es.glsl`).
+    Es31,
 }
 
 impl Api {
@@ -98,6 +100,13 @@ impl Api {
                 khronos_egl::OPENGL_ES3_BIT,
                 false,
             ),
+            Api::Es31 => (
+                khronos_egl::OPENGL_ES_API,
+                3,
+                1,
+                khronos_egl::OPENGL_ES3_BIT,
+                false,
+            ),
         }
     }
 
@@ -107,6 +116,7 @@ impl Api {
             Api::Core45 => "OpenGL 4.5 core",
             Api::Core33 => "OpenGL 3.3 core",
             Api::Es30 => "OpenGL ES 3.0",
+            Api::Es31 => "OpenGL ES 3.1",
         }
     }
 }
