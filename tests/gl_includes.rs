@@ -95,8 +95,8 @@ fn arb_shading_language_include_on_mesa_passes_the_interval_verdict() {
     let results = runner.run(&pack(&cases)).unwrap();
     for (c, r) in cases.iter().zip(&results) {
         let bounds = interval::shade_unclamped(&c.lights, &c.fragment).to_array();
-        for ch in 0..3 {
-            assert!(bounds[ch].contains(r.unclamped[ch].into()), "{c:?}: {r:?}");
+        for (b, u) in bounds.iter().zip(r.unclamped) {
+            assert!(b.contains(u.into()), "{c:?}: {r:?}");
         }
     }
     // Unregistered, the include is an error of the shader.
