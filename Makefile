@@ -35,7 +35,7 @@ test: setup
 
 bench: setup
 	$(CARGO) build --release --quiet --features cli
-	$(PHONGKIT) conform --cases 10000000 --report docs/conform-10m.json
+	$(PHONGKIT) conform --cases 10000000 --backends wgsl,spirv,glsl --report docs/conform-10m.json
 	$(PHONGKIT) bench specialisation --report docs/bench-specialisation.md
 	$(PHONGKIT) bench variants --report docs/bench-variants.md --plot docs/variants.svg
 	$(PHONGKIT) bench cpu --report docs/bench-cpu.md
