@@ -15,6 +15,7 @@ mod export;
 #[cfg(feature = "fuzzing")]
 mod fuzz_regressions;
 mod gl_includes;
+mod gl_scene;
 mod golden;
 mod gpu_conformance;
 mod layout;

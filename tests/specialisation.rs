@@ -43,7 +43,7 @@ fn text_targets(stage: Stage) -> Vec<Target> {
         Target::Glsl(GlslVersion::Core450),
         Target::Glsl(GlslVersion::Es310),
     ];
-    if stage == Stage::Fragment {
+    if stage != Stage::Compute {
         t.extend([
             Target::Glsl(GlslVersion::Core330),
             Target::Glsl(GlslVersion::Es300),
@@ -179,11 +179,11 @@ fn every_scene_shader_compiles_in_every_target() {
         .iter()
         .enumerate()
     {
-        for stage in [Stage::Fragment, Stage::Compute] {
-            let ext = if stage == Stage::Fragment {
-                "frag"
-            } else {
-                "comp"
+        for stage in [Stage::Fragment, Stage::Vertex, Stage::Compute] {
+            let ext = match stage {
+                Stage::Fragment => "frag",
+                Stage::Vertex => "vert",
+                _ => "comp",
             };
             for target in text_targets(stage) {
                 let Target::Glsl(v) = target else { continue };
@@ -433,7 +433,7 @@ fn export_scene_cli() {
         ],
         vec!["export", "--scene", "/nonexistent.json", "--target", "wgsl"],
         vec![
-            "export", "--scene", s, "--target", "wgsl", "--stage", "vertex",
+            "export", "--scene", s, "--target", "wgsl", "--stage", "geometry",
         ],
         vec!["export", "--scene", s],
     ] {

@@ -69,6 +69,8 @@ pub struct ExportArgs {
 enum StageArg {
     /// `phong_fragment_main`, for renderers.
     Fragment,
+    /// `phong_vertex_main`, the vertex shader whose outputs the fragment stage reads.
+    Vertex,
     /// `phong_compute_main`, for conformance and benchmarks.
     Compute,
 }
@@ -133,6 +135,7 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
     }
     let stage = match args.stage {
         StageArg::Fragment => Stage::Fragment,
+        StageArg::Vertex => Stage::Vertex,
         StageArg::Compute => Stage::Compute,
     };
     let exported = match scene_features(args)? {

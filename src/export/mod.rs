@@ -6,6 +6,7 @@
 
 mod front;
 mod glsl;
+pub mod interface;
 mod scene;
 mod spirv;
 mod text;

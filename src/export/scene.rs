@@ -72,6 +72,43 @@ fn header(features: &SceneFeatures, stage: Stage, comment: &str) -> String {
     )
 }
 
+/// The names naga gives a GLSL scene shader's interface, each with phongkit's stable name
+/// ([`super::interface`]): every block (`<Type>_block_<n><Stage>` -> `PhongSceneBlock`,
+/// ...) and instance (`_group_0_binding_<b>_<stage>` -> the WGSL variable's own name,
+/// `phong_scene`, ...), and the varyings by location.
+fn interface_names(
+    module: &naga::Module,
+    reflection: &glsl::ReflectionInfo,
+    stage: Stage,
+) -> Vec<(String, String)> {
+    let suffix = match stage.naga() {
+        naga::ShaderStage::Vertex => "vs",
+        naga::ShaderStage::Fragment => "fs",
+        _ => "cs",
+    };
+    let mut names = Vec::new();
+    for (&handle, block) in &reflection.uniforms {
+        let var = &module.global_variables[handle];
+        let (Some(name), Some(binding)) = (&var.name, &var.binding) else {
+            continue;
+        };
+        names.push((
+            format!(
+                "_group_{}_binding_{}_{suffix}",
+                binding.group, binding.binding
+            ),
+            name.clone(),
+        ));
+        names.push((block.clone(), super::interface::block_name(name)));
+    }
+    names.extend(
+        super::interface::VARYINGS
+            .iter()
+            .map(|(naga, ours)| (naga.to_string(), ours.to_string())),
+    );
+    names
+}
+
 /// The scene shader for `features` with the entry point of `stage` as GLSL `version`
 /// text: [`scene_shader`] for a target that is always text.
 ///
@@ -141,7 +178,7 @@ pub fn scene_shader(
                 writer_flags: glsl::WriterFlags::empty(),
                 // Group 0, binding b -> binding b (the documented layout); naga writes the
                 // `binding =` qualifier where the version has it (450, 310 es).
-                binding_map: (0..7)
+                binding_map: (0..12)
                     .map(|b| {
                         (
                             naga::ResourceBinding {
@@ -160,7 +197,7 @@ pub fn scene_shader(
                 multiview: None,
             };
             let mut out = String::new();
-            glsl::Writer::new(
+            let reflection = glsl::Writer::new(
                 &mut out,
                 &module,
                 &info,
@@ -168,8 +205,9 @@ pub fn scene_shader(
                 &pipeline,
                 naga::proc::BoundsCheckPolicies::default(),
             )
-            .and_then(|mut w| w.write().map(|_| ()))
+            .and_then(|mut w| w.write())
             .map_err(|e| err(e.to_string()))?;
+            let out = super::interface::rename(&out, &interface_names(&module, &reflection, stage));
             // `#version` must stay the first line; the header follows it.
             let (version_line, rest) = out.split_once('\n').unwrap_or((&out, ""));
             format!("{version_line}\n{}{rest}", header(features, stage, "//"))
