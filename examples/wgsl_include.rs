@@ -113,7 +113,10 @@ fn perspective(fov_y: f32, near: f32, far: f32) -> Mat4 {
 
 /// Renders the sphere and returns `SIZE` x `SIZE` RGBA8 pixels.
 pub fn render() -> Result<Vec<u8>, String> {
-    let gpu = phongkit::gpu::Gpu::shared().map_err(|e| e.to_string())?;
+    // Any adapter: the machine's GPU where it has one (lavapipe or llvmpipe otherwise).
+    let gpu = phongkit::gpu::Gpu::for_application(phongkit::gpu::Adapter::Any)
+        .map_err(|e| e.to_string())?;
+    let gpu = &gpu;
     let device = &gpu.device;
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {

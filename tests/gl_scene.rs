@@ -1,16 +1,16 @@
 //! Exported GLSL 330 scene shaders on Mesa's own compiler: `export --stage vertex` and
 //! `--stage fragment` link with no unwritten varying, a host binds every block by its
-//! stable name, and the picture equals the f32 reference pixel by pixel.
+//! stable name with the bytes of `specialise::light_bindings` and `material_binding`, and
+//! the picture equals the f32 reference pixel by pixel.
 
 use glam::{Vec3, vec3};
 use glow::HasContext;
 use phongkit::bench::scenes;
 use phongkit::export::{GlslVersion, scene_glsl};
 use phongkit::gl::{Api, Context};
-use phongkit::layout::{GpuMaterial, GpuPointLight, GpuSceneUniform};
 use phongkit::reference;
 use phongkit::scene::Fragment;
-use phongkit::specialise::{SceneFeatures, Stage};
+use phongkit::specialise::{SceneFeatures, Stage, light_bindings, material_binding};
 
 const SIZE: i32 = 32;
 
@@ -55,30 +55,18 @@ fn exported_vertex_and_fragment_stages_link_and_render_the_reference_on_mesa() {
     // slices match the sizes given to GL.
     let pixels = unsafe {
         gl.use_program(Some(program));
+        // The host helpers' bytes, bound by the stable block names.
         let identity: [f32; 16] = glam::Mat4::IDENTITY.to_cols_array();
-        let point: Vec<GpuPointLight> = lights.point.iter().map(GpuPointLight::from).collect();
-        let blocks: [(&str, u32, Vec<u8>); 4] = [
-            (
-                "PhongSceneBlock",
-                0,
-                bytemuck::bytes_of(&GpuSceneUniform::from(&lights)).to_vec(),
-            ),
-            (
-                "PhongMaterialBlock",
-                1,
-                bytemuck::bytes_of(&GpuMaterial::from(&scene.material)).to_vec(),
-            ),
-            (
-                "PhongPointLightsBlock",
-                3,
-                bytemuck::cast_slice(&point).to_vec(),
-            ),
-            (
-                "PhongTransformBlock",
-                11,
-                bytemuck::cast_slice(&identity).to_vec(),
-            ),
-        ];
+        let mut blocks: Vec<(&str, u32, Vec<u8>)> = light_bindings(&features, &lights)
+            .into_iter()
+            .chain([material_binding(&scene.material)])
+            .map(|b| (b.block, b.binding, b.bytes))
+            .collect();
+        blocks.push((
+            "PhongTransformBlock",
+            11,
+            bytemuck::cast_slice(&identity).to_vec(),
+        ));
         for (name, binding, bytes) in &blocks {
             let index = gl
                 .get_uniform_block_index(program, name)

@@ -422,3 +422,18 @@ fn merged_shard_reports_equal_the_unsharded_run() {
         assert!(Report::merge(&twice).is_err());
     }
 }
+
+/// An application's device: lavapipe when asked for, any adapter otherwise.
+#[test]
+fn applications_choose_their_adapter() {
+    use phongkit::gpu::{Adapter, Gpu};
+    let lavapipe = Gpu::for_application(Adapter::Lavapipe).unwrap();
+    assert!(
+        lavapipe.describe().contains("llvmpipe"),
+        "{}",
+        lavapipe.describe()
+    );
+    assert_eq!(lavapipe.info.device_type, wgpu::DeviceType::Cpu);
+    let any = Gpu::for_application(Adapter::Any).unwrap();
+    assert!(!any.describe().is_empty());
+}

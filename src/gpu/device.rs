@@ -4,7 +4,18 @@ use std::sync::{Arc, Mutex, OnceLock};
 
 use super::GpuError;
 
-/// The wgpu device phongkit runs on: lavapipe, chosen deterministically.
+/// Which adapter [`Gpu::for_application`] opens.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Adapter {
+    /// wgpu's high-performance adapter on any backend: the machine's GPU where it has one.
+    Any,
+    /// Mesa's lavapipe (a Vulkan CPU adapter, chosen deterministically), as phongkit's
+    /// conformance runs use.
+    Lavapipe,
+}
+
+/// A wgpu device: lavapipe, chosen deterministically ([`Gpu::shared`]), or an
+/// application's choice ([`Gpu::for_application`]).
 pub struct Gpu {
     /// The device.
     pub device: wgpu::Device,
@@ -29,6 +40,54 @@ impl Gpu {
         GPU.get_or_init(|| pollster::block_on(Gpu::new()))
             .as_ref()
             .map_err(Clone::clone)
+    }
+
+    /// A device of its own for an application, on the adapter `choice` names. Unlike
+    /// [`Gpu::shared`] (lavapipe only, for phongkit's conformance runs), [`Adapter::Any`]
+    /// takes whatever GPU the machine has.
+    ///
+    /// ```no_run
+    /// use phongkit::gpu::{Adapter, Gpu};
+    /// let gpu = Gpu::for_application(Adapter::Any).unwrap();
+    /// println!("{}", gpu.describe());
+    /// ```
+    pub fn for_application(choice: Adapter) -> Result<Gpu, GpuError> {
+        match choice {
+            Adapter::Lavapipe => pollster::block_on(Gpu::new()),
+            Adapter::Any => pollster::block_on(Gpu::any()),
+        }
+    }
+
+    /// wgpu's high-performance adapter, with the optional features it has: on the
+    /// primary backends (Vulkan, Metal, DX12) first, then on any (OpenGL too).
+    async fn any() -> Result<Gpu, GpuError> {
+        let mut last_error = String::new();
+        let mut found = None;
+        for backends in [wgpu::Backends::PRIMARY, wgpu::Backends::all()] {
+            let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+            desc.backends = backends;
+            desc.flags = wgpu::InstanceFlags::empty();
+            let instance = wgpu::Instance::new(desc);
+            match instance
+                .request_adapter(&wgpu::RequestAdapterOptions {
+                    power_preference: wgpu::PowerPreference::HighPerformance,
+                    ..Default::default()
+                })
+                .await
+            {
+                Ok(a) => {
+                    found = Some(a);
+                    break;
+                }
+                Err(e) => last_error = e.to_string(),
+            }
+        }
+        let adapter = found.ok_or_else(|| {
+            GpuError::NoAdapter(format!("no adapter on any backend ({last_error})"))
+        })?;
+        let optional = wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::SHADER_F16;
+        let features = adapter.features() & optional;
+        Gpu::open(adapter, features).await
     }
 
     async fn new() -> Result<Gpu, GpuError> {
@@ -67,17 +126,22 @@ impl Gpu {
                 )));
             }
         };
-        let info = adapter.get_info();
         let needed = wgpu::Features::PASSTHROUGH_SHADERS;
         if !adapter.features().contains(needed) {
             return Err(GpuError::Device(format!(
                 "{} lacks PASSTHROUGH_SHADERS",
-                info.name
+                adapter.get_info().name
             )));
         }
         // Optional: timestamps for the benchmarks, f16 shaders for the `f16` variant.
         let optional = wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::SHADER_F16;
         let features = needed | (adapter.features() & optional);
+        Gpu::open(adapter, features).await
+    }
+
+    /// The device of `adapter` with `features` (which it has) and its own limits.
+    async fn open(adapter: wgpu::Adapter, features: wgpu::Features) -> Result<Gpu, GpuError> {
+        let info = adapter.get_info();
         let limits = adapter.limits();
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {

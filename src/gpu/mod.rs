@@ -12,11 +12,11 @@ pub(crate) mod scene;
 
 use std::fmt;
 
-pub use device::Gpu;
+pub use device::{Adapter, Gpu};
 pub use kernel::{Backend, CONFORMANCE_GLSL, CONFORMANCE_WGSL, spirv_from_glsl_include};
 pub use readback::{read_buffer, read_texture};
 pub use runner::{BackendResults, Batch, Runner, check_limits, max_cases};
-pub use scene::{SceneKernel, TimedColors};
+pub use scene::{SceneKernel, TimedColors, scene_buffers};
 
 /// A GPU step that failed, naming the step.
 #[derive(Debug, Clone, PartialEq)]

@@ -6,11 +6,11 @@ use std::time::Duration;
 
 use super::{Gpu, GpuError};
 use crate::export::{self, Exported, Target};
-use crate::layout::{
-    GpuDirectionalLight, GpuFragment, GpuMaterial, GpuPointLight, GpuSceneUniform, GpuSpotLight,
-};
+use crate::layout::GpuFragment;
 use crate::scene::{Fragment, Lights, Material};
-use crate::specialise::{LightCount, SceneFeatures, Stage, WORKGROUP_SIZE, array_len};
+use crate::specialise::{
+    SceneFeatures, Stage, WORKGROUP_SIZE, light_bindings, material_binding, range_bindings,
+};
 
 /// A scene shader's compute pipeline.
 pub struct SceneKernel {
@@ -36,67 +36,26 @@ fn shader_error(message: String) -> GpuError {
     }
 }
 
-/// A light array padded to the shader's uniform array length.
-fn light_array<T: bytemuck::Pod + Default>(count: LightCount, lights: Vec<T>) -> Vec<T> {
-    let mut v = lights;
-    v.resize((array_len(count) as usize).max(v.len()), T::default());
-    v
-}
-
-/// The uniform buffers every scene shader stage reads, with their bindings: the scene
-/// uniform (0) and, for each light type the shader has, its padded light array (2, 3, 4).
-pub(crate) fn light_buffers(
+/// The buffers of bindings 0, 2, 3 and 4 ([`light_bindings`]) on `gpu`: uniform buffers,
+/// which binding 0 and the spot array (4) may also be bound as read-only storage, as the
+/// compute and render stages read them (src/specialise/generate.rs).
+pub fn scene_buffers(
     gpu: &Gpu,
     features: &SceneFeatures,
     lights: &Lights,
 ) -> Vec<(u32, wgpu::Buffer)> {
     let uniform = wgpu::BufferUsages::UNIFORM;
-    // Binding 0 is a storage buffer in the compute stage (src/specialise/generate.rs).
-    let scene_usage = uniform | wgpu::BufferUsages::STORAGE;
-    let scene = bytemuck::bytes_of(&GpuSceneUniform::from(lights)).to_vec();
-    let f = features;
-    let arrays = [
-        (
-            f.directional.present(),
-            2,
-            bytemuck::cast_slice(&light_array(
-                f.directional,
-                lights
-                    .directional
-                    .iter()
-                    .map(GpuDirectionalLight::from)
-                    .collect(),
-            ))
-            .to_vec(),
-        ),
-        (
-            f.point.present(),
-            3,
-            bytemuck::cast_slice(&light_array(
-                f.point,
-                lights.point.iter().map(GpuPointLight::from).collect(),
-            ))
-            .to_vec(),
-        ),
-        (
-            f.spot.present(),
-            4,
-            bytemuck::cast_slice(&light_array(
-                f.spot,
-                lights.spot.iter().map(GpuSpotLight::from).collect(),
-            ))
-            .to_vec(),
-        ),
-    ];
-    let mut buffers = vec![(0, gpu.buffer_with("scene", &scene, scene_usage))];
-    for (present, binding, bytes) in arrays {
-        if present {
-            // The spot array is a storage buffer in the compute stage (as binding 0).
-            let usage = if binding == 4 { scene_usage } else { uniform };
-            buffers.push((binding, gpu.buffer_with("lights", &bytes, usage)));
-        }
-    }
-    buffers
+    light_bindings(features, lights)
+        .into_iter()
+        .map(|b| {
+            let usage = if b.binding == 0 || b.binding == 4 {
+                uniform | wgpu::BufferUsages::STORAGE
+            } else {
+                uniform
+            };
+            (b.binding, gpu.buffer_with(b.block, &b.bytes, usage))
+        })
+        .collect()
 }
 
 impl SceneKernel {
@@ -189,13 +148,10 @@ impl SceneKernel {
         }
         let device = &gpu.device;
         let init = |label, contents: &[u8], usage| gpu.buffer_with(label, contents, usage);
-        let material = init(
-            "material",
-            bytemuck::bytes_of(&GpuMaterial::from(material_value)),
-            wgpu::BufferUsages::UNIFORM,
-        );
+        let material = material_binding(material_value);
+        let material = init(material.block, &material.bytes, wgpu::BufferUsages::UNIFORM);
         let f = &self.features;
-        let lights_buffers = light_buffers(gpu, f, lights);
+        let lights_buffers = scene_buffers(gpu, f, lights);
         let gpu_fragments: Vec<GpuFragment> = fragments.iter().map(GpuFragment::from).collect();
         let fragment_buffer = init(
             "fragments",
@@ -215,23 +171,15 @@ impl SceneKernel {
             .collect();
         entries.push((1, &material));
         // Range culling's bindings, only when the shader culls.
-        let mut ranges = Vec::new();
-        if f.light_range {
-            let (point_ranges, spot_ranges) =
-                crate::specialise::range::light_ranges(lights, material_value);
-            for (count, binding, r) in [(f.point, 7, point_ranges), (f.spot, 8, spot_ranges)] {
-                if count.present() {
-                    let padded =
-                        light_array(count, r.into_iter().map(|x| [x, 0.0, 0.0, 0.0]).collect());
-                    let buffer = init(
-                        "light ranges",
-                        bytemuck::cast_slice(&padded),
-                        wgpu::BufferUsages::STORAGE,
-                    );
-                    ranges.push((binding, buffer));
-                }
-            }
-        }
+        let ranges: Vec<(u32, wgpu::Buffer)> = range_bindings(f, lights, material_value)
+            .into_iter()
+            .map(|b| {
+                (
+                    b.binding,
+                    init(b.block, &b.bytes, wgpu::BufferUsages::STORAGE),
+                )
+            })
+            .collect();
         entries.extend(ranges.iter().map(|(binding, buffer)| (*binding, buffer)));
         entries.push((5, &fragment_buffer));
         entries.push((6, &colors));

@@ -6,7 +6,7 @@
 use std::borrow::Cow;
 
 use crate::export::{self, Exported, Target};
-use crate::gpu::scene::light_buffers;
+use crate::gpu::scene_buffers;
 use crate::gpu::{Gpu, GpuError, read_texture};
 use crate::layout::GpuRenderObject;
 use crate::render::{Camera, Image};
@@ -112,7 +112,7 @@ pub fn render(scene: &Scene, camera: &Camera, variant: Variant) -> Result<Image,
 
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let uniform = wgpu::BufferUsages::UNIFORM;
-    let mut buffers = light_buffers(gpu, &features, &scene.lights);
+    let mut buffers = scene_buffers(gpu, &features, &scene.lights);
     buffers.push((
         9,
         gpu.buffer_with(

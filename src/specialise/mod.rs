@@ -2,6 +2,7 @@
 //! them ([`scene_wgsl`]), and the CPU plan that does the same work ([`ScenePlan`]).
 
 pub mod batch;
+mod bindings;
 mod error;
 mod features;
 mod generate;
@@ -9,6 +10,7 @@ mod plan;
 pub mod range;
 
 pub use batch::shade_batch;
+pub use bindings::{BindingData, light_bindings, material_binding, range_bindings};
 pub use error::SpecialiseError;
 pub use features::{LightCount, SceneFeatures, SpotEdge, generic_limits};
 pub use generate::{Stage, WORKGROUP_SIZE, array_len, scene_wgsl};

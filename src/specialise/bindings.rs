@@ -1,0 +1,114 @@
+//! The bytes a scene shader's read-only bindings hold, in the documented layout
+//! (`generate.rs`), for any host: wgpu ([`crate::gpu::scene_buffers`]), raw OpenGL or
+//! Vulkan. The light arrays are padded to the shader's array length `N`.
+
+use crate::layout::{
+    GpuDirectionalLight, GpuMaterial, GpuPointLight, GpuSceneUniform, GpuSpotLight,
+};
+use crate::scene::{Lights, Material};
+
+use super::features::{LightCount, SceneFeatures};
+use super::generate::array_len;
+
+/// One binding's contents.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct BindingData {
+    /// The binding number in group 0 (and the GLSL block's binding).
+    pub binding: u32,
+    /// The GLSL block name a GL host binds it by
+    /// ([`crate::export::interface`]: `PhongSceneBlock`, ...).
+    pub block: &'static str,
+    /// The bytes (std140 and std430 alike: every struct is a multiple of 16 bytes).
+    pub bytes: Vec<u8>,
+}
+
+/// `lights` as an array of `N` (the shader's length; unused entries zero).
+fn padded<T: bytemuck::Pod + Default>(count: LightCount, mut v: Vec<T>) -> Vec<u8> {
+    v.resize((array_len(count) as usize).max(v.len()), T::default());
+    bytemuck::cast_slice(&v).to_vec()
+}
+
+/// Bindings 0 (the scene uniform: ambient light, camera, counts) and 2, 3, 4 (the light
+/// arrays the features have), which every stage of a scene shader reads.
+///
+/// ```
+/// use phongkit::bench::scenes;
+/// use phongkit::specialise::{SceneFeatures, light_bindings};
+///
+/// let scene = &scenes::scenes()[2]; // 4 point lights
+/// let features = SceneFeatures::of_lights(&scene.lights, true);
+/// let b = light_bindings(&features, &scene.lights);
+/// assert_eq!(b.iter().map(|b| b.binding).collect::<Vec<_>>(), [0, 3]);
+/// assert_eq!(b[1].block, "PhongPointLightsBlock");
+/// assert_eq!(b[1].bytes.len(), 4 * 64);
+/// ```
+pub fn light_bindings(features: &SceneFeatures, lights: &Lights) -> Vec<BindingData> {
+    let f = features;
+    let mut out = vec![BindingData {
+        binding: 0,
+        block: "PhongSceneBlock",
+        bytes: bytemuck::bytes_of(&GpuSceneUniform::from(lights)).to_vec(),
+    }];
+    let arrays = [
+        (f.directional, 2, "PhongDirectionalLightsBlock", {
+            let v: Vec<GpuDirectionalLight> = lights.directional.iter().map(Into::into).collect();
+            padded(f.directional, v)
+        }),
+        (f.point, 3, "PhongPointLightsBlock", {
+            let v: Vec<GpuPointLight> = lights.point.iter().map(Into::into).collect();
+            padded(f.point, v)
+        }),
+        (f.spot, 4, "PhongSpotLightsBlock", {
+            let v: Vec<GpuSpotLight> = lights.spot.iter().map(Into::into).collect();
+            padded(f.spot, v)
+        }),
+    ];
+    for (count, binding, block, bytes) in arrays {
+        if count.present() {
+            out.push(BindingData {
+                binding,
+                block,
+                bytes,
+            });
+        }
+    }
+    out
+}
+
+/// Binding 1: the material.
+pub fn material_binding(material: &Material) -> BindingData {
+    BindingData {
+        binding: 1,
+        block: "PhongMaterialBlock",
+        bytes: bytemuck::bytes_of(&GpuMaterial::from(material)).to_vec(),
+    }
+}
+
+/// Bindings 7 and 8 (range culling's storage buffers: the range of each point and spot
+/// light in x), for the light types the features have; none without range culling.
+pub fn range_bindings(
+    features: &SceneFeatures,
+    lights: &Lights,
+    material: &Material,
+) -> Vec<BindingData> {
+    if !features.light_range {
+        return Vec::new();
+    }
+    let (point, spot) = super::range::light_ranges(lights, material);
+    let f = features;
+    [
+        (f.point, 7, "PhongPointRangesBlock", point),
+        (f.spot, 8, "PhongSpotRangesBlock", spot),
+    ]
+    .into_iter()
+    .filter(|(count, ..)| count.present())
+    .map(|(count, binding, block, ranges)| BindingData {
+        binding,
+        block,
+        bytes: padded(
+            count,
+            ranges.into_iter().map(|x| [x, 0.0, 0.0, 0.0]).collect(),
+        ),
+    })
+    .collect()
+}
