@@ -20,6 +20,46 @@ mod glsl_include;
 #[path = "../examples/naga_oil_import.rs"]
 mod naga_oil_import;
 
+#[allow(dead_code)]
+#[path = "../examples/gl_multiple_lights.rs"]
+mod gl_multiple_lights;
+
+#[test]
+fn gl_multiple_lights_on_mesa_matches_the_reference_per_pixel() {
+    use gl_multiple_lights::{SIZE, fragment, lights, maps, render};
+    let pixels = render().unwrap();
+    let (diffuse, specular) = maps();
+    let mut worst = 0f32;
+    let mut lit_by_spot = 0;
+    let no_spot = Lights {
+        spot: Vec::new(),
+        ..lights()
+    };
+    for j in 0..SIZE {
+        for i in 0..SIZE {
+            let f = fragment(i, j, &diffuse, &specular);
+            let want = reference::shade(&lights(), &f);
+            let p = ((j * SIZE + i) * 4) as usize;
+            worst = worst.max(
+                (Vec3::from_slice(&pixels[p..p + 3]) - want)
+                    .abs()
+                    .max_element(),
+            );
+            if (want - reference::shade(&no_spot, &f)).max_element() > 0.05 {
+                lit_by_spot += 1;
+            }
+        }
+    }
+    assert!(worst < 1e-4, "largest difference to the reference {worst}");
+    assert!(
+        lit_by_spot > 50,
+        "the spot light lights {lit_by_spot} pixels"
+    );
+    // A tutorial shader without the N.L gate changes some colours, not most.
+    let changed = gl_multiple_lights::gate_study(20_000);
+    assert!((0.01..0.3).contains(&changed), "{changed}");
+}
+
 #[cfg(feature = "naga_oil")]
 #[test]
 fn naga_oil_import_composes_the_library_into_a_valid_shader() {
