@@ -19,6 +19,7 @@
 //! | `render` | `phongkit render`: the ray-cast render pipeline and its CPU mirror | `gpu` |
 //! | [`mod@bench`] | benchmark workloads; the harnesses behind `phongkit bench` | default; harnesses: `gpu` |
 //! | `compose` | the library as a naga_oil composable module (`#import phongkit::phong::...`) | `naga_oil` |
+//! | `wesl_package` | the library as a WESL package (`import phongkit::phong::...`) | `wesl` |
 //! | `cli`, `fuzzing` | hidden from the docs: public only for the `phongkit` binary and the fuzz targets | `cli`, `fuzzing` |
 //!
 //! The default features are none: a dependent that takes the shader text or the export
@@ -69,6 +70,8 @@ pub mod render;
 pub mod scene;
 pub mod specialise;
 pub mod variant;
+#[cfg(feature = "wesl")]
+pub mod wesl_package;
 
 /// The WGSL source of the Phong library: structs and pure functions, no bindings and no
 /// entry point. Prepend it to a shader (or concatenate it into one) to call

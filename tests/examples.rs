@@ -24,6 +24,94 @@ mod naga_oil_import;
 #[path = "../examples/gl_multiple_lights.rs"]
 mod gl_multiple_lights;
 
+#[cfg(feature = "wesl")]
+#[allow(dead_code)]
+#[path = "../examples/wesl_import.rs"]
+mod wesl_import;
+
+/// A user's compute shader importing the library through WESL, on the scene shader's
+/// bindings (0 scene, 1 material, 3 four point lights, 5 fragments, 6 colours).
+#[cfg(feature = "wesl")]
+const WESL_COMPUTE: &str = "
+import phongkit::phong::{PhongMaterial, PhongPointLight, phong_ambient, phong_point, phong_saturate};
+
+struct Scene {
+    ambient_light: vec3f,
+    directional_count: u32,
+    camera: vec3f,
+    point_count: u32,
+    spot_count: u32,
+}
+
+struct Fragment {
+    position: vec3f,
+    normal: vec3f,
+}
+
+@group(0) @binding(0) var<storage, read> scene: Scene;
+@group(0) @binding(1) var<uniform> material: PhongMaterial;
+@group(0) @binding(3) var<uniform> lights: array<PhongPointLight, 4>;
+@group(0) @binding(5) var<storage, read> fragments: array<Fragment>;
+@group(0) @binding(6) var<storage, read_write> colors: array<vec4f>;
+
+@compute @workgroup_size(64)
+fn user_main(@builtin(global_invocation_id) id: vec3u) {
+    let i = id.x;
+    if (i >= arrayLength(&fragments)) {
+        return;
+    }
+    let f = fragments[i];
+    var c = phong_ambient(scene.ambient_light, material);
+    for (var k = 0u; k < 4u; k++) {
+        c += phong_point(lights[k], material, f.position, f.normal, scene.camera - f.position);
+    }
+    colors[i] = vec4f(phong_saturate(c), 1.0);
+}
+";
+
+#[cfg(feature = "wesl")]
+#[test]
+fn wesl_import_compiles_to_valid_wgsl_and_runs_on_lavapipe_like_the_reference() {
+    use phongkit::bench::scenes;
+    use phongkit::gpu::SceneKernel;
+    use phongkit::specialise::SceneFeatures;
+    let wgsl = wesl_import::compile_and_validate().unwrap();
+    assert!(
+        wgsl.contains("fn fs_main") && wgsl.contains("phong_point"),
+        "{wgsl}"
+    );
+    // The compute shader, on lavapipe, on the buffers phongkit's own scene shaders get.
+    let wgsl = wesl_import::compile(WESL_COMPUTE).unwrap();
+    let scene = &scenes::scenes()[2]; // 4 point lights
+    let features = SceneFeatures::of_lights(&scene.lights, true);
+    let fragments = scenes::fragments(2048, 8.0, scene.material);
+    let colors = SceneKernel::from_wgsl(&features, wgsl, "user_main")
+        .unwrap()
+        .run(&scene.lights, &scene.material, &fragments, 1)
+        .unwrap()
+        .colors;
+    for (f, c) in fragments.iter().zip(&colors) {
+        let cpu = reference::shade(&scene.lights, f);
+        let gpu = Vec3::new(c[0], c[1], c[2]);
+        assert!(
+            (gpu - cpu).abs().max_element() < 2e-5,
+            "GPU {gpu} against {cpu} at {f:?}"
+        );
+    }
+    // A shader importing a name the package lacks fails with the name.
+    let e =
+        wesl_import::compile("import phongkit::phong::phong_nothing;\n@compute @workgroup_size(1) fn main() { phong_nothing(); }")
+            .unwrap_err();
+    assert!(e.contains("phong_nothing"), "{e}");
+    // WESL mangles the imported names, so a user's own `phong_length` does not collide
+    // (it does when the library is prepended: `wgsl_library`).
+    let own = wesl_import::compile(
+        "import phongkit::phong::{PhongMaterial, phong_ambient};\nfn phong_length(v: vec3f) -> f32 { return 2.0; }\n@compute @workgroup_size(1) fn main() { let c = phong_ambient(vec3f(phong_length(vec3f(1.0))), PhongMaterial(vec3f(0.1), vec3f(0.2), vec3f(0.3), 4.0)); }",
+    )
+    .unwrap();
+    naga::front::wgsl::parse_str(&own).unwrap_or_else(|e| panic!("{}", e.emit_to_string(&own)));
+}
+
 #[test]
 fn gl_multiple_lights_on_mesa_matches_the_reference_per_pixel() {
     use gl_multiple_lights::{SIZE, fragment, lights, maps, render};
