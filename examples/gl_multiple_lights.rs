@@ -237,41 +237,13 @@ pub fn render() -> Result<Vec<f32>, String> {
         );
         gl.enable_vertex_attrib_array(0);
         gl.vertex_attrib_pointer_f32(0, 2, glow::FLOAT, false, 8, 0);
-        let target = gl.create_texture()?;
+        let size = SIZE as usize;
         gl.active_texture(glow::TEXTURE2);
-        gl.bind_texture(glow::TEXTURE_2D, Some(target));
-        gl.tex_image_2d(
-            glow::TEXTURE_2D,
-            0,
-            glow::RGBA32F as i32,
-            SIZE,
-            SIZE,
-            0,
-            glow::RGBA,
-            glow::FLOAT,
-            glow::PixelUnpackData::Slice(None),
-        );
-        let fbo = gl.create_framebuffer()?;
-        gl.bind_framebuffer(glow::FRAMEBUFFER, Some(fbo));
-        gl.framebuffer_texture_2d(
-            glow::FRAMEBUFFER,
-            glow::COLOR_ATTACHMENT0,
-            glow::TEXTURE_2D,
-            Some(target),
-            0,
-        );
+        let target = ctx.rgba32f_texture(size, size, None).map_err(err)?;
+        ctx.framebuffer(&[target]).map_err(err)?;
         gl.viewport(0, 0, SIZE, SIZE);
         gl.draw_arrays(glow::TRIANGLES, 0, 6);
-        let mut pixels = vec![0f32; (SIZE * SIZE * 4) as usize];
-        gl.read_pixels(
-            0,
-            0,
-            SIZE,
-            SIZE,
-            glow::RGBA,
-            glow::FLOAT,
-            glow::PixelPackData::Slice(Some(bytemuck::cast_slice_mut(&mut pixels))),
-        );
+        let pixels = ctx.read_rgba32f(0, size, size).map_err(err)?;
         ctx.check("drawing").map_err(err)?;
         Ok(pixels)
     }

@@ -32,10 +32,10 @@ fn fs_main(@location(0) world: vec3f, @location(1) normal: vec3f) -> @location(0
 
 /// Compiles `shader` (a WESL module importing `phongkit::phong`) to WGSL: the shader as
 /// the root module `package::main` in memory, phongkit's package for every other import.
-pub fn compile(shader: &'static str) -> Result<String, String> {
+pub fn compile(shader: &str) -> Result<String, String> {
     let main = ModulePath::new(PathOrigin::Absolute, vec!["main".to_string()]);
     let mut files = VirtualResolver::new();
-    files.add_module(main.clone(), Cow::Borrowed(shader));
+    files.add_module(main.clone(), Cow::Owned(shader.to_string()));
     let mut packages = PkgResolver::new();
     packages.add_package(&phongkit::wesl_package::PACKAGE);
     let mut router = Router::new();

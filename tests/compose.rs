@@ -2,49 +2,11 @@
 //! prepending, where only the `phong_`/`Phong` prefix keeps names apart, is checked in
 //! `wgsl_library`.
 
+use crate::common::{USER_COMPUTE_BODY, USER_COMPUTE_IMPORTS};
 use glam::Vec3;
 use phongkit::bench::scenes;
 use phongkit::specialise::SceneFeatures;
 use phongkit::variant::Variant;
-
-/// A user's own compute shader, lighting by imported library functions, on the scene
-/// shader's bindings (0 scene, 1 material, 3 four point lights, 5 fragments, 6 colours).
-const USER_COMPUTE: &str = r#"
-#import phongkit::phong::{PhongMaterial, PhongPointLight, phong_ambient, phong_point, phong_saturate}
-
-struct Scene {
-    ambient_light: vec3f,
-    directional_count: u32,
-    camera: vec3f,
-    point_count: u32,
-    spot_count: u32,
-}
-
-struct Fragment {
-    position: vec3f,
-    normal: vec3f,
-}
-
-@group(0) @binding(0) var<storage, read> scene: Scene;
-@group(0) @binding(1) var<uniform> material: PhongMaterial;
-@group(0) @binding(3) var<uniform> lights: array<PhongPointLight, 4>;
-@group(0) @binding(5) var<storage, read> fragments: array<Fragment>;
-@group(0) @binding(6) var<storage, read_write> colors: array<vec4f>;
-
-@compute @workgroup_size(64)
-fn user_main(@builtin(global_invocation_id) id: vec3u) {
-    let i = id.x;
-    if (i >= arrayLength(&fragments)) {
-        return;
-    }
-    let f = fragments[i];
-    var c = phong_ambient(scene.ambient_light, material);
-    for (var k = 0u; k < 4u; k++) {
-        c += phong_point(lights[k], material, f.position, f.normal, scene.camera - f.position);
-    }
-    colors[i] = vec4f(phong_saturate(c), 1.0);
-}
-"#;
 
 #[test]
 fn a_naga_oil_composed_shader_runs_on_lavapipe_like_the_reference() {
@@ -56,7 +18,7 @@ fn a_naga_oil_composed_shader_runs_on_lavapipe_like_the_reference() {
         phongkit::compose::add_to(&mut composer, variant).unwrap();
         let module = composer
             .make_naga_module(NagaModuleDescriptor {
-                source: USER_COMPUTE,
+                source: &format!("#import {USER_COMPUTE_IMPORTS}\n{USER_COMPUTE_BODY}"),
                 file_path: "user_compute.wgsl",
                 ..Default::default()
             })

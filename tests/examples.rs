@@ -29,46 +29,6 @@ mod gl_multiple_lights;
 #[path = "../examples/wesl_import.rs"]
 mod wesl_import;
 
-/// A user's compute shader importing the library through WESL, on the scene shader's
-/// bindings (0 scene, 1 material, 3 four point lights, 5 fragments, 6 colours).
-#[cfg(feature = "wesl")]
-const WESL_COMPUTE: &str = "
-import phongkit::phong::{PhongMaterial, PhongPointLight, phong_ambient, phong_point, phong_saturate};
-
-struct Scene {
-    ambient_light: vec3f,
-    directional_count: u32,
-    camera: vec3f,
-    point_count: u32,
-    spot_count: u32,
-}
-
-struct Fragment {
-    position: vec3f,
-    normal: vec3f,
-}
-
-@group(0) @binding(0) var<storage, read> scene: Scene;
-@group(0) @binding(1) var<uniform> material: PhongMaterial;
-@group(0) @binding(3) var<uniform> lights: array<PhongPointLight, 4>;
-@group(0) @binding(5) var<storage, read> fragments: array<Fragment>;
-@group(0) @binding(6) var<storage, read_write> colors: array<vec4f>;
-
-@compute @workgroup_size(64)
-fn user_main(@builtin(global_invocation_id) id: vec3u) {
-    let i = id.x;
-    if (i >= arrayLength(&fragments)) {
-        return;
-    }
-    let f = fragments[i];
-    var c = phong_ambient(scene.ambient_light, material);
-    for (var k = 0u; k < 4u; k++) {
-        c += phong_point(lights[k], material, f.position, f.normal, scene.camera - f.position);
-    }
-    colors[i] = vec4f(phong_saturate(c), 1.0);
-}
-";
-
 #[cfg(feature = "wesl")]
 #[test]
 fn wesl_import_compiles_to_valid_wgsl_and_runs_on_lavapipe_like_the_reference() {
@@ -81,7 +41,9 @@ fn wesl_import_compiles_to_valid_wgsl_and_runs_on_lavapipe_like_the_reference() 
         "{wgsl}"
     );
     // The compute shader, on lavapipe, on the buffers phongkit's own scene shaders get.
-    let wgsl = wesl_import::compile(WESL_COMPUTE).unwrap();
+    use crate::common::{USER_COMPUTE_BODY, USER_COMPUTE_IMPORTS};
+    let source = format!("import {USER_COMPUTE_IMPORTS};\n{USER_COMPUTE_BODY}");
+    let wgsl = wesl_import::compile(&source).unwrap();
     let scene = &scenes::scenes()[2]; // 4 point lights
     let features = SceneFeatures::of_lights(&scene.lights, true);
     let fragments = scenes::fragments(2048, 8.0, scene.material);

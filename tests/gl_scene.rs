@@ -103,44 +103,12 @@ fn exported_vertex_and_fragment_stages_link_and_render_the_reference_on_mesa() {
             gl.enable_vertex_attrib_array(location);
             gl.vertex_attrib_pointer_f32(location, 3, glow::FLOAT, false, 24, offset);
         }
-        let target = gl.create_texture().unwrap();
-        gl.bind_texture(glow::TEXTURE_2D, Some(target));
-        gl.tex_image_2d(
-            glow::TEXTURE_2D,
-            0,
-            glow::RGBA32F as i32,
-            SIZE,
-            SIZE,
-            0,
-            glow::RGBA,
-            glow::FLOAT,
-            glow::PixelUnpackData::Slice(None),
-        );
-        let fbo = gl.create_framebuffer().unwrap();
-        gl.bind_framebuffer(glow::FRAMEBUFFER, Some(fbo));
-        gl.framebuffer_texture_2d(
-            glow::FRAMEBUFFER,
-            glow::COLOR_ATTACHMENT0,
-            glow::TEXTURE_2D,
-            Some(target),
-            0,
-        );
-        assert_eq!(
-            gl.check_framebuffer_status(glow::FRAMEBUFFER),
-            glow::FRAMEBUFFER_COMPLETE
-        );
+        let size = SIZE as usize;
+        let target = ctx.rgba32f_texture(size, size, None).unwrap();
+        ctx.framebuffer(&[target]).unwrap();
         gl.viewport(0, 0, SIZE, SIZE);
         gl.draw_arrays(glow::TRIANGLES, 0, 6);
-        let mut pixels = vec![0f32; (SIZE * SIZE * 4) as usize];
-        gl.read_pixels(
-            0,
-            0,
-            SIZE,
-            SIZE,
-            glow::RGBA,
-            glow::FLOAT,
-            glow::PixelPackData::Slice(Some(bytemuck::cast_slice_mut(&mut pixels))),
-        );
+        let pixels = ctx.read_rgba32f(0, size, size).unwrap();
         ctx.check("the draw").unwrap();
         pixels
     };

@@ -220,39 +220,40 @@ fn conform_cli_rejects_bad_arguments_with_exit_2() {
     }
 }
 
-/// Judges `library` (a copy of wgsl/phong.wgsl) on 2000 random cases with the interval
+/// The 2000 random cases the mutation tests judge.
+fn mutation_cases() -> Vec<cases::Case> {
+    (0..2000).map(|i| cases::random_case(31, i)).collect()
+}
+
+/// How many of `results` (for `cases`, in order) fail the interval verdict.
+fn interval_failure_count(cases: &[cases::Case], results: &[phongkit::layout::GpuResult]) -> usize {
+    use phongkit::reference::interval;
+    let tol = Rule::DEFAULT.tolerance(1.0);
+    cases
+        .iter()
+        .zip(results)
+        .filter(|(c, r)| {
+            let got = Output {
+                unclamped: Vec3::from_slice(&r.unclamped[..3]),
+                clamped: Vec3::from_slice(&r.clamped[..3]),
+            };
+            let bounds = interval::shade_unclamped(&c.lights, &c.fragment).to_array();
+            let oracle = reference::f64::shade_unclamped(&c.lights, &c.fragment);
+            !verdict::judge_intervals(got, bounds, oracle, Expect::Oracle, tol).passed()
+        })
+        .count()
+}
+
+/// Judges `library` (a copy of wgsl/phong.wgsl) on the mutation cases with the interval
 /// verdict; returns the number of failures per backend.
 fn interval_failures(library: &str) -> Vec<(Backend, usize)> {
-    use phongkit::reference::interval;
-    let cases: Vec<cases::Case> = (0..2000).map(|i| cases::random_case(31, i)).collect();
+    let cases = mutation_cases();
     let mut runner = Runner::with_library(&[Backend::Wgsl, Backend::Spirv], library).unwrap();
-    let tol = Rule::DEFAULT.tolerance(1.0);
     runner
         .run(&pack(&cases))
         .unwrap()
         .into_iter()
-        .map(
-            |phongkit::gpu::BackendResults {
-                 backend: b,
-                 results,
-                 ..
-             }| {
-                let failures = cases
-                    .iter()
-                    .zip(&results)
-                    .filter(|(c, r)| {
-                        let got = Output {
-                            unclamped: Vec3::from_slice(&r.unclamped[..3]),
-                            clamped: Vec3::from_slice(&r.clamped[..3]),
-                        };
-                        let bounds = interval::shade_unclamped(&c.lights, &c.fragment).to_array();
-                        let oracle = reference::f64::shade_unclamped(&c.lights, &c.fragment);
-                        !verdict::judge_intervals(got, bounds, oracle, Expect::Oracle, tol).passed()
-                    })
-                    .count();
-                (b, failures)
-            },
-        )
+        .map(|r| (r.backend, interval_failure_count(&cases, &r.results)))
         .collect()
 }
 
@@ -284,27 +285,12 @@ fn a_kernel_with_a_missing_normalize_fails_the_interval_verdict() {
     }
 }
 
-/// Failures on 2000 random cases of raw-GL results from `run`.
+/// Failures on the mutation cases of raw-GL results from `run`.
 fn gl_interval_failures(
     run: impl Fn(&phongkit::gpu::Batch) -> Vec<phongkit::layout::GpuResult>,
 ) -> usize {
-    use phongkit::reference::interval;
-    let cases: Vec<cases::Case> = (0..2000).map(|i| cases::random_case(31, i)).collect();
-    let results = run(&pack(&cases));
-    let tol = Rule::DEFAULT.tolerance(1.0);
-    cases
-        .iter()
-        .zip(&results)
-        .filter(|(c, r)| {
-            let got = Output {
-                unclamped: Vec3::from_slice(&r.unclamped[..3]),
-                clamped: Vec3::from_slice(&r.clamped[..3]),
-            };
-            let bounds = interval::shade_unclamped(&c.lights, &c.fragment).to_array();
-            let oracle = reference::f64::shade_unclamped(&c.lights, &c.fragment);
-            !verdict::judge_intervals(got, bounds, oracle, Expect::Oracle, tol).passed()
-        })
-        .count()
+    let cases = mutation_cases();
+    interval_failure_count(&cases, &run(&pack(&cases)))
 }
 
 /// `include` with phong_point's normal no longer normalised (naga's names for it).

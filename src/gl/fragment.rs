@@ -244,8 +244,8 @@ impl FragmentRunner {
                 textures.push(self.data_texture(bytes)?);
             }
             let targets = [
-                self.texture(WIDTH, rows, None)?,
-                self.texture(WIDTH, rows, None)?,
+                self.ctx.rgba32f_texture(WIDTH, rows, None)?,
+                self.ctx.rgba32f_texture(WIDTH, rows, None)?,
             ];
             for (unit, ((name, _), t)) in (0..).zip(inputs.iter().zip(&textures)) {
                 gl.active_texture(glow::TEXTURE0 + unit);
@@ -255,46 +255,14 @@ impl FragmentRunner {
             }
             let count = gl.get_uniform_location(self.program, "case_count");
             gl.uniform_1_i32(count.as_ref(), n as i32);
-            let framebuffer = gl.create_framebuffer().map_err(GlError::Run)?;
-            gl.bind_framebuffer(glow::FRAMEBUFFER, Some(framebuffer));
-            for (attachment, t) in [glow::COLOR_ATTACHMENT0, glow::COLOR_ATTACHMENT1]
-                .into_iter()
-                .zip(targets)
-            {
-                gl.framebuffer_texture_2d(
-                    glow::FRAMEBUFFER,
-                    attachment,
-                    glow::TEXTURE_2D,
-                    Some(t),
-                    0,
-                );
-            }
-            gl.draw_buffers(&[glow::COLOR_ATTACHMENT0, glow::COLOR_ATTACHMENT1]);
-            let status = gl.check_framebuffer_status(glow::FRAMEBUFFER);
-            if status != glow::FRAMEBUFFER_COMPLETE {
-                return Err(GlError::Run(format!(
-                    "the RGBA32F framebuffer is incomplete (0x{status:04x})"
-                )));
-            }
+            let framebuffer = self.ctx.framebuffer(&targets)?;
             gl.viewport(0, 0, WIDTH as i32, rows as i32);
             gl.bind_vertex_array(Some(self.vertex_array));
             gl.draw_arrays(glow::TRIANGLES, 0, 3);
-            let mut planes = [vec![0f32; WIDTH * rows * 4], vec![0f32; WIDTH * rows * 4]];
-            for (attachment, plane) in [glow::COLOR_ATTACHMENT0, glow::COLOR_ATTACHMENT1]
-                .into_iter()
-                .zip(&mut planes)
-            {
-                gl.read_buffer(attachment);
-                gl.read_pixels(
-                    0,
-                    0,
-                    WIDTH as i32,
-                    rows as i32,
-                    glow::RGBA,
-                    glow::FLOAT,
-                    glow::PixelPackData::Slice(Some(bytemuck::cast_slice_mut(plane))),
-                );
-            }
+            let planes = [
+                self.ctx.read_rgba32f(0, WIDTH, rows)?,
+                self.ctx.read_rgba32f(1, WIDTH, rows)?,
+            ];
             self.ctx.check("the fragment draw")?;
             gl.bind_framebuffer(glow::FRAMEBUFFER, None);
             gl.delete_framebuffer(framebuffer);
@@ -317,50 +285,7 @@ impl FragmentRunner {
         let rows = texels.div_ceil(WIDTH);
         let mut data = bytes.to_vec();
         data.resize(rows * WIDTH * 16, 0);
-        self.texture(WIDTH, rows, Some(&data))
-    }
-
-    /// An RGBA32F texture, nearest-sampled, with `data` or uninitialised.
-    fn texture(
-        &self,
-        width: usize,
-        rows: usize,
-        data: Option<&[u8]>,
-    ) -> Result<glow::Texture, GlError> {
-        if rows > self.max_size {
-            return Err(GlError::Run(format!(
-                "{rows} texture rows, MAX_TEXTURE_SIZE is {}",
-                self.max_size
-            )));
-        }
-        let gl = &self.ctx.gl;
-        // SAFETY: the context is current; `data` holds width x rows RGBA32F texels.
-        unsafe {
-            let t = gl.create_texture().map_err(GlError::Run)?;
-            gl.bind_texture(glow::TEXTURE_2D, Some(t));
-            gl.tex_parameter_i32(
-                glow::TEXTURE_2D,
-                glow::TEXTURE_MIN_FILTER,
-                glow::NEAREST as i32,
-            );
-            gl.tex_parameter_i32(
-                glow::TEXTURE_2D,
-                glow::TEXTURE_MAG_FILTER,
-                glow::NEAREST as i32,
-            );
-            gl.tex_image_2d(
-                glow::TEXTURE_2D,
-                0,
-                glow::RGBA32F as i32,
-                width as i32,
-                rows as i32,
-                0,
-                glow::RGBA,
-                glow::FLOAT,
-                glow::PixelUnpackData::Slice(data),
-            );
-            Ok(t)
-        }
+        self.ctx.rgba32f_texture(WIDTH, rows, Some(&data))
     }
 }
 

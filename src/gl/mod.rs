@@ -295,6 +295,100 @@ impl Context {
         }
     }
 
+    /// An RGBA32F texture of `width` x `height` texels, nearest-sampled, holding `data`
+    /// (RGBA32F bytes, `width * height * 16` of them) or uninitialised. It is left bound
+    /// to the active texture unit.
+    pub fn rgba32f_texture(
+        &self,
+        width: usize,
+        height: usize,
+        data: Option<&[u8]>,
+    ) -> Result<glow::Texture, GlError> {
+        // SAFETY: the context is current (by the caller's use of it); `data` holds
+        // width x height RGBA32F texels, as documented.
+        unsafe {
+            let max = self.gl.get_parameter_i32(glow::MAX_TEXTURE_SIZE).max(0) as usize;
+            if width > max || height > max {
+                return Err(GlError::Run(format!(
+                    "a {width} x {height} texture, MAX_TEXTURE_SIZE is {max}"
+                )));
+            }
+            if data.is_some_and(|d| d.len() != width * height * 16) {
+                return Err(GlError::Run("texture data of the wrong size".into()));
+            }
+            let gl = &self.gl;
+            let t = gl.create_texture().map_err(GlError::Run)?;
+            gl.bind_texture(glow::TEXTURE_2D, Some(t));
+            for filter in [glow::TEXTURE_MIN_FILTER, glow::TEXTURE_MAG_FILTER] {
+                gl.tex_parameter_i32(glow::TEXTURE_2D, filter, glow::NEAREST as i32);
+            }
+            gl.tex_image_2d(
+                glow::TEXTURE_2D,
+                0,
+                glow::RGBA32F as i32,
+                width as i32,
+                height as i32,
+                0,
+                glow::RGBA,
+                glow::FLOAT,
+                glow::PixelUnpackData::Slice(data),
+            );
+            Ok(t)
+        }
+    }
+
+    /// A framebuffer drawing to `targets` (colour attachments 0, 1, ...), bound, with
+    /// every attachment a draw buffer; an error if GL finds it incomplete.
+    pub fn framebuffer(&self, targets: &[glow::Texture]) -> Result<glow::Framebuffer, GlError> {
+        let gl = &self.gl;
+        // SAFETY: the context is current; the textures are its own.
+        unsafe {
+            let fbo = gl.create_framebuffer().map_err(GlError::Run)?;
+            gl.bind_framebuffer(glow::FRAMEBUFFER, Some(fbo));
+            let attachments: Vec<u32> = (0..targets.len() as u32)
+                .map(|i| glow::COLOR_ATTACHMENT0 + i)
+                .collect();
+            for (&a, &t) in attachments.iter().zip(targets) {
+                gl.framebuffer_texture_2d(glow::FRAMEBUFFER, a, glow::TEXTURE_2D, Some(t), 0);
+            }
+            gl.draw_buffers(&attachments);
+            let status = gl.check_framebuffer_status(glow::FRAMEBUFFER);
+            if status != glow::FRAMEBUFFER_COMPLETE {
+                gl.delete_framebuffer(fbo);
+                return Err(GlError::Run(format!(
+                    "the framebuffer is incomplete (0x{status:04x})"
+                )));
+            }
+            Ok(fbo)
+        }
+    }
+
+    /// Colour attachment `index` of the bound framebuffer, `width` x `height` RGBA32F
+    /// pixels, row 0 at the bottom.
+    pub fn read_rgba32f(
+        &self,
+        index: u32,
+        width: usize,
+        height: usize,
+    ) -> Result<Vec<f32>, GlError> {
+        let mut pixels = vec![0f32; width * height * 4];
+        // SAFETY: the context is current; `pixels` holds width x height RGBA floats.
+        unsafe {
+            self.gl.read_buffer(glow::COLOR_ATTACHMENT0 + index);
+            self.gl.read_pixels(
+                0,
+                0,
+                width as i32,
+                height as i32,
+                glow::RGBA,
+                glow::FLOAT,
+                glow::PixelPackData::Slice(Some(bytemuck::cast_slice_mut(&mut pixels))),
+            );
+        }
+        self.check("reading the framebuffer")?;
+        Ok(pixels)
+    }
+
     /// `Err` naming `what` if GL reports an error.
     pub fn check(&self, what: &str) -> Result<(), GlError> {
         // SAFETY: the context is current.

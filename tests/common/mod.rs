@@ -2,3 +2,45 @@
 #![allow(dead_code)]
 
 pub mod tools;
+
+/// A user's own compute shader on the scene shader's bindings (0 scene, 1 material, 3 four
+/// point lights, 5 fragments, 6 colours), lighting by the library's functions, after the
+/// line that imports them (`#import` for naga_oil, `import` for WESL).
+pub const USER_COMPUTE_BODY: &str = r#"
+struct Scene {
+    ambient_light: vec3f,
+    directional_count: u32,
+    camera: vec3f,
+    point_count: u32,
+    spot_count: u32,
+}
+
+struct Fragment {
+    position: vec3f,
+    normal: vec3f,
+}
+
+@group(0) @binding(0) var<storage, read> scene: Scene;
+@group(0) @binding(1) var<uniform> material: PhongMaterial;
+@group(0) @binding(3) var<uniform> lights: array<PhongPointLight, 4>;
+@group(0) @binding(5) var<storage, read> fragments: array<Fragment>;
+@group(0) @binding(6) var<storage, read_write> colors: array<vec4f>;
+
+@compute @workgroup_size(64)
+fn user_main(@builtin(global_invocation_id) id: vec3u) {
+    let i = id.x;
+    if (i >= arrayLength(&fragments)) {
+        return;
+    }
+    let f = fragments[i];
+    var c = phong_ambient(scene.ambient_light, material);
+    for (var k = 0u; k < 4u; k++) {
+        c += phong_point(lights[k], material, f.position, f.normal, scene.camera - f.position);
+    }
+    colors[i] = vec4f(phong_saturate(c), 1.0);
+}
+"#;
+
+/// The names `USER_COMPUTE_BODY` imports.
+pub const USER_COMPUTE_IMPORTS: &str =
+    "phongkit::phong::{PhongMaterial, PhongPointLight, phong_ambient, phong_point, phong_saturate}";
