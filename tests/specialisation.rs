@@ -444,3 +444,105 @@ fn export_scene_cli() {
     }
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// The public bind group layout entries build pipelines of the exported scene shaders:
+/// compute, and a render pipeline of the vertex and fragment stages together.
+#[test]
+fn scene_shaders_build_with_the_public_bind_group_layouts() {
+    use phongkit::gpu::{Gpu, scene_bind_group_layout_entries};
+    use std::borrow::Cow;
+    let gpu = Gpu::shared().unwrap();
+    let device = &gpu.device;
+    let module = |f: &SceneFeatures, stage| {
+        device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: None,
+            source: wgpu::ShaderSource::Wgsl(Cow::Owned(phongkit::specialise::scene_wgsl(
+                f, stage,
+            ))),
+        })
+    };
+    let ranged = SceneFeatures {
+        light_range: true,
+        ..SceneFeatures::of_lights(&bench::scenes()[3].lights, true)
+    };
+    for features in [MATTE_SUN, SceneFeatures::GENERIC, ranged] {
+        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let layout_of = |entries: &[wgpu::BindGroupLayoutEntry]| {
+            let group = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: None,
+                entries,
+            });
+            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: None,
+                bind_group_layouts: &[Some(&group)],
+                immediate_size: 0,
+            })
+        };
+        let compute = layout_of(&scene_bind_group_layout_entries(&features, Stage::Compute));
+        let _ = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: None,
+            layout: Some(&compute),
+            module: &module(&features, Stage::Compute),
+            entry_point: Some(Stage::Compute.entry_point()),
+            compilation_options: Default::default(),
+            cache: None,
+        });
+        if !features.light_range {
+            let mut entries = scene_bind_group_layout_entries(&features, Stage::Fragment);
+            entries.extend(scene_bind_group_layout_entries(&features, Stage::Vertex));
+            let render = layout_of(&entries);
+            let vertex = module(&features, Stage::Vertex);
+            let fragment = module(&features, Stage::Fragment);
+            let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+            let _ = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: None,
+                layout: Some(&render),
+                vertex: wgpu::VertexState {
+                    module: &vertex,
+                    entry_point: Some(Stage::Vertex.entry_point()),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(wgpu::VertexBufferLayout {
+                        array_stride: 24,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &attributes,
+                    })],
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module: &fragment,
+                    entry_point: Some(Stage::Fragment.entry_point()),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::TextureFormat::Rgba8Unorm.into())],
+                }),
+                primitive: Default::default(),
+                depth_stencil: None,
+                multisample: Default::default(),
+                multiview_mask: None,
+                cache: None,
+            });
+        }
+        let error = pollster::block_on(scope.pop());
+        assert!(error.is_none(), "{features:?}: {error:?}");
+    }
+    // Missing the light array the shader reads, the layout is refused.
+    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let mut entries = scene_bind_group_layout_entries(&SceneFeatures::GENERIC, Stage::Compute);
+    entries.retain(|e| e.binding != 3);
+    let group = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: None,
+        entries: &entries,
+    });
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: None,
+        bind_group_layouts: &[Some(&group)],
+        immediate_size: 0,
+    });
+    let _ = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: None,
+        layout: Some(&layout),
+        module: &module(&SceneFeatures::GENERIC, Stage::Compute),
+        entry_point: Some(Stage::Compute.entry_point()),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    assert!(pollster::block_on(scope.pop()).is_some());
+}

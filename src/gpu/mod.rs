@@ -16,7 +16,7 @@ pub use device::{Adapter, Gpu};
 pub use kernel::{Backend, CONFORMANCE_GLSL, CONFORMANCE_WGSL, spirv_from_glsl_include};
 pub use readback::{read_buffer, read_texture};
 pub use runner::{BackendResults, Batch, Runner, check_limits, max_cases};
-pub use scene::{SceneKernel, TimedColors, scene_buffers};
+pub use scene::{SceneKernel, TimedColors, scene_bind_group_layout_entries, scene_buffers};
 
 /// A GPU step that failed, naming the step.
 #[derive(Debug, Clone, PartialEq)]

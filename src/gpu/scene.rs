@@ -58,6 +58,82 @@ pub fn scene_buffers(
         .collect()
 }
 
+/// The bind group layout entries (group 0) of the scene shader for `features` in `stage`:
+/// what `layout: None` derives, for hosts that build their pipeline layouts themselves.
+/// Each entry is visible to `stage`'s shader stage; a render pipeline of
+/// [`Stage::Vertex`] and [`Stage::Fragment`] takes the entries of both (binding 11 is the
+/// vertex stage's, the rest the fragment stage's).
+///
+/// ```
+/// use phongkit::gpu::scene_bind_group_layout_entries;
+/// use phongkit::specialise::{SceneFeatures, Stage};
+///
+/// let entries = scene_bind_group_layout_entries(&SceneFeatures::GENERIC, Stage::Compute);
+/// let bindings: Vec<u32> = entries.iter().map(|e| e.binding).collect();
+/// assert_eq!(bindings, [0, 1, 2, 3, 4, 5, 6]);
+/// ```
+pub fn scene_bind_group_layout_entries(
+    features: &SceneFeatures,
+    stage: Stage,
+) -> Vec<wgpu::BindGroupLayoutEntry> {
+    let visibility = match stage {
+        Stage::Compute => wgpu::ShaderStages::COMPUTE,
+        Stage::Vertex => wgpu::ShaderStages::VERTEX,
+        Stage::Fragment | Stage::Render => wgpu::ShaderStages::FRAGMENT,
+    };
+    let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility,
+        ty: wgpu::BindingType::Buffer {
+            ty,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    };
+    let uniform = wgpu::BufferBindingType::Uniform;
+    let read = wgpu::BufferBindingType::Storage { read_only: true };
+    if stage == Stage::Vertex {
+        return vec![entry(11, uniform)];
+    }
+    // Bindings 0 and 4 are read-only storage in the compute and render stages.
+    let scene_space = if stage == Stage::Fragment {
+        uniform
+    } else {
+        read
+    };
+    let f = features;
+    let mut entries = vec![entry(0, scene_space), entry(1, uniform)];
+    for (count, binding, ty) in [
+        (f.directional, 2, uniform),
+        (f.point, 3, uniform),
+        (f.spot, 4, scene_space),
+    ] {
+        if count.present() {
+            entries.push(entry(binding, ty));
+        }
+    }
+    if stage == Stage::Compute {
+        entries.push(entry(5, read));
+        entries.push(entry(
+            6,
+            wgpu::BufferBindingType::Storage { read_only: false },
+        ));
+    }
+    if f.light_range {
+        for (count, binding) in [(f.point, 7), (f.spot, 8)] {
+            if count.present() {
+                entries.push(entry(binding, read));
+            }
+        }
+    }
+    if stage == Stage::Render {
+        entries.push(entry(9, uniform));
+        entries.push(entry(10, read));
+    }
+    entries
+}
+
 impl SceneKernel {
     /// Builds the compute scene shader for `features` (naga's compacted WGSL, compiled by
     /// wgpu).
