@@ -1,4 +1,4 @@
-//! The README's table of bad input, row by row: every command line below exits 2 with one
+//! The table of bad input in docs/reliability.md, row by row: every command line below exits 2 with one
 //! line on stderr that names the argument or field, and writes nothing.
 
 use crate::common::tools::{phongkit, scratch};

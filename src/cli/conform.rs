@@ -37,7 +37,7 @@ pub(super) fn parse_backends(text: &str) -> Result<BackendList, String> {
 enum VerdictArg {
     /// Each result inside the interval WGSL's accuracy rules allow for the case.
     Intervals,
-    /// |result - oracle| <= atol + rtol |oracle| with the constants in the README.
+    /// |result - oracle| <= atol + rtol |oracle| with the constants in docs/conformance.md.
     Tolerance,
 }
 

@@ -25,7 +25,7 @@ pub enum RenderBackend {
 #[derive(Args, Debug)]
 #[command(allow_negative_numbers = true)]
 pub struct RenderArgs {
-    /// Scene file with `objects` and a camera (see README, "Rendering").
+    /// Scene file with `objects` and a camera (see docs/rendering.md).
     #[arg(long)]
     scene: String,
     /// The PNG to write.

@@ -18,7 +18,7 @@ use crate::reference::interval::{self, Interval};
 /// The acceptance rule: per channel `|got - oracle| <= atol + rtol_s * |oracle|`, where
 /// the relative part grows with the case's exponent, because pow multiplies the relative
 /// rounding error of R.V by the exponent: `rtol_s = rtol + rtol_per_shininess *
-/// shininess`. The constants are measured (README, "Conformance").
+/// shininess`. The constants are measured (docs/conformance.md).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Rule {
     /// Absolute part.
