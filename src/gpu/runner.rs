@@ -246,7 +246,45 @@ impl Runner {
                 })
                 .collect());
         }
+        // The wgpu buffers, only when a wgpu pipeline will read them.
+        let uploaded = self
+            .pipelines
+            .iter()
+            .any(|(_, p)| matches!(p, Pipeline::Wgpu(_)))
+            .then(|| self.upload(batch));
+        let mut out = Vec::with_capacity(self.pipelines.len());
+        for (backend, pipeline) in &self.pipelines {
+            let start = Instant::now();
+            let results = match (pipeline, &uploaded) {
+                (Pipeline::Wgpu(p), Some(u)) => self.dispatch(p, u)?,
+                (Pipeline::Wgpu(_), None) => unreachable!("uploaded for every wgpu pipeline"),
+                (Pipeline::Gl(gl), _) => gl.run(batch)?,
+                (Pipeline::GlFragment(gl), _) => gl.run(batch)?,
+            };
+            out.push(BackendResults {
+                backend: *backend,
+                results,
+                time: start.elapsed(),
+            });
+        }
+        Ok(out)
+    }
+}
+
+/// A batch in the wgpu buffers, bound for the conformance kernel.
+struct Uploaded {
+    bind_group: wgpu::BindGroup,
+    results: wgpu::Buffer,
+    readback: wgpu::Buffer,
+    result_bytes: u64,
+    workgroups: u32,
+}
+
+impl Runner {
+    /// Uploads `batch` (at least one case) and binds the buffers.
+    fn upload(&mut self, batch: &Batch) -> Uploaded {
         let gpu = self.gpu;
+        let n = batch.cases.len();
         let params = gpu.buffer_with(
             "params",
             bytemuck::cast_slice(&[n as u32, 0, 0, 0]),
@@ -285,44 +323,34 @@ impl Runner {
             })
             .collect::<Vec<_>>(),
         });
-        let workgroups = (n as u32).div_ceil(WORKGROUP_SIZE);
-        let mut out = Vec::with_capacity(self.pipelines.len());
-        for (backend, pipeline) in &self.pipelines {
-            let start = Instant::now();
-            let gl_results = match pipeline {
-                Pipeline::Wgpu(_) => None,
-                Pipeline::Gl(gl) => Some(gl.run(batch)?),
-                Pipeline::GlFragment(gl) => Some(gl.run(batch)?),
-            };
-            let pipeline = match (pipeline, gl_results) {
-                (Pipeline::Wgpu(p), _) => p,
-                (_, results) => {
-                    out.push(BackendResults {
-                        backend: *backend,
-                        results: results.unwrap_or_default(),
-                        time: start.elapsed(),
-                    });
-                    continue;
-                }
-            };
-            let mut encoder = gpu.device.create_command_encoder(&Default::default());
-            {
-                let mut pass = encoder.begin_compute_pass(&Default::default());
-                pass.set_pipeline(pipeline);
-                pass.set_bind_group(0, &bind_group, &[]);
-                pass.dispatch_workgroups(workgroups, 1, 1);
-            }
-            encoder.copy_buffer_to_buffer(&results, 0, &readback, 0, result_bytes);
-            gpu.queue.submit([encoder.finish()]);
-            let values = read_buffer(&gpu.device, &readback, result_bytes)?;
-            gpu.take_uncaptured()?;
-            out.push(BackendResults {
-                backend: *backend,
-                results: values,
-                time: start.elapsed(),
-            });
+        Uploaded {
+            bind_group,
+            results,
+            readback,
+            result_bytes,
+            workgroups: (n as u32).div_ceil(WORKGROUP_SIZE),
         }
-        Ok(out)
+    }
+
+    /// Runs `pipeline` on the uploaded batch and reads the results back.
+    fn dispatch(
+        &self,
+        pipeline: &wgpu::ComputePipeline,
+        u: &Uploaded,
+    ) -> Result<Vec<GpuResult>, GpuError> {
+        let gpu = self.gpu;
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_compute_pass(&Default::default());
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, &u.bind_group, &[]);
+            pass.dispatch_workgroups(u.workgroups, 1, 1);
+        }
+        encoder.copy_buffer_to_buffer(&u.results, 0, &u.readback, 0, u.result_bytes);
+        gpu.queue.submit([encoder.finish()]);
+        let values = read_buffer(&gpu.device, &u.readback, u.result_bytes)?;
+        gpu.take_uncaptured()?;
+        Ok(values)
     }
 }
 
