@@ -9,7 +9,8 @@ use crate::export::{self, Exported, Target};
 use crate::layout::GpuFragment;
 use crate::scene::{Fragment, Lights, Material};
 use crate::specialise::{
-    SceneFeatures, Stage, WORKGROUP_SIZE, light_bindings, material_binding, range_bindings,
+    SceneFeatures, Stage, WORKGROUP_SIZE, is_storage, light_bindings, material_binding,
+    range_bindings,
 };
 
 /// A scene shader's compute pipeline.
@@ -37,8 +38,8 @@ fn shader_error(message: String) -> GpuError {
 }
 
 /// The buffers of bindings 0, 2, 3 and 4 ([`light_bindings`]) on `gpu`: uniform buffers,
-/// which binding 0 and the spot array (4) may also be bound as read-only storage, as the
-/// compute and render stages read them (src/specialise/generate.rs).
+/// which may also be bound as read-only storage where a stage reads them so
+/// ([`crate::specialise::is_storage`]).
 pub fn scene_buffers(
     gpu: &Gpu,
     features: &SceneFeatures,
@@ -48,7 +49,10 @@ pub fn scene_buffers(
     light_bindings(features, lights)
         .into_iter()
         .map(|b| {
-            let usage = if b.binding == 0 || b.binding == 4 {
+            let storage = [Stage::Compute, Stage::Render]
+                .into_iter()
+                .any(|stage| is_storage(b.binding, stage));
+            let usage = if storage {
                 uniform | wgpu::BufferUsages::STORAGE
             } else {
                 uniform
@@ -96,21 +100,18 @@ pub fn scene_bind_group_layout_entries(
     if stage == Stage::Vertex {
         return vec![entry(11, uniform)];
     }
-    // Bindings 0 and 4 are read-only storage in the compute and render stages.
-    let scene_space = if stage == Stage::Fragment {
-        uniform
-    } else {
-        read
+    let space = |binding| {
+        if is_storage(binding, stage) {
+            read
+        } else {
+            uniform
+        }
     };
     let f = features;
-    let mut entries = vec![entry(0, scene_space), entry(1, uniform)];
-    for (count, binding, ty) in [
-        (f.directional, 2, uniform),
-        (f.point, 3, uniform),
-        (f.spot, 4, scene_space),
-    ] {
+    let mut entries = vec![entry(0, space(0)), entry(1, space(1))];
+    for (count, binding) in [(f.directional, 2), (f.point, 3), (f.spot, 4)] {
         if count.present() {
-            entries.push(entry(binding, ty));
+            entries.push(entry(binding, space(binding)));
         }
     }
     if stage == Stage::Compute {

@@ -85,13 +85,13 @@ const RENDER_WGSL: &str = include_str!("../../wgsl/render.wgsl");
 /// Workgroup size of the compute entry point.
 pub const WORKGROUP_SIZE: u32 = 64;
 
-/// The scene uniform's struct and the bindings 0 (in [`space`]) and 1 (a uniform).
+/// The scene uniform's struct and the bindings 0 (see [`is_storage`]) and 1 (a uniform).
 ///
 /// The compute and render stages read binding 0 as a read-only storage buffer (same
 /// bytes, same layout), so the runtime counts of "up to" light types are no uniform
 /// values that lavapipe would inline and recompile for.
 fn uniforms(stage: Stage) -> String {
-    let space = space(stage);
+    let space = space(0, stage);
     format!(
         "
 struct PhongSceneUniform {{
@@ -254,9 +254,11 @@ pub fn array_len(count: LightCount) -> u32 {
     }
 }
 
-/// The address space of binding 0 and of the spot array (binding 4) in `stage`: a
-/// read-only storage buffer in the compute and render stages, a uniform in the fragment
-/// stage (GLSL 330 and ES 300 have no storage buffers).
+/// Whether the read-only scene binding `binding` (0 to 4) is a read-only storage buffer
+/// in `stage`, rather than a uniform: binding 0 and the spot array (4) in the compute and
+/// render stages. The fragment stage keeps uniforms (GLSL 330 and ES 300 have no storage
+/// buffers). Hosts size their buffers' usages and layouts by it
+/// ([`crate::gpu::scene_buffers`], [`crate::gpu::scene_bind_group_layout_entries`]).
 ///
 /// lavapipe 22.3 inlines uniform values into the shader and recompiles it at each
 /// dispatch (docs/specialisation.md); storage values it does not touch. And with the light
@@ -265,10 +267,16 @@ pub fn array_len(count: LightCount) -> u32 {
 /// thread, as a fourth uniform array (the ranges) did before; with the spot array in
 /// storage, at most three remain (material, directional and point lights), and every
 /// scene and variant runs (`tests/specialisation.rs`).
-fn space(stage: Stage) -> &'static str {
-    match stage {
-        Stage::Compute | Stage::Render => "storage, read",
-        Stage::Fragment | Stage::Vertex => "uniform",
+pub fn is_storage(binding: u32, stage: Stage) -> bool {
+    matches!(binding, 0 | 4) && matches!(stage, Stage::Compute | Stage::Render)
+}
+
+/// The WGSL address space of the read-only scene binding `binding` in `stage`.
+fn space(binding: u32, stage: Stage) -> &'static str {
+    if is_storage(binding, stage) {
+        "storage, read"
+    } else {
+        "uniform"
     }
 }
 
@@ -286,11 +294,7 @@ fn light_bindings(f: &SceneFeatures, stage: Stage) -> String {
     ] {
         if count.present() {
             let n = array_len(count);
-            let space = if binding == 4 {
-                space(stage)
-            } else {
-                "uniform"
-            };
+            let space = space(binding, stage);
             let _ = writeln!(
                 s,
                 "@group(0) @binding({binding}) var<{space}> {name}: array<{ty}, {n}>;"

@@ -13,5 +13,5 @@ pub use batch::shade_batch;
 pub use bindings::{BindingData, light_bindings, material_binding, range_bindings};
 pub use error::SpecialiseError;
 pub use features::{LightCount, SceneFeatures, SpotEdge, generic_limits};
-pub use generate::{Stage, WORKGROUP_SIZE, array_len, scene_wgsl};
+pub use generate::{Stage, WORKGROUP_SIZE, array_len, is_storage, scene_wgsl};
 pub use plan::ScenePlan;
