@@ -113,10 +113,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
                 sizes.join(","),
                 bench::table(&measured, &adapter)
             );
-            if let Some(path) = report {
-                super::write_output("--report", path, table.as_bytes())?;
-            }
-            super::stdout(table.as_bytes())
+            report_and_print(report.as_deref(), &table)
         }
         BenchWhat::Cpu {
             sizes,
@@ -133,10 +130,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
                 sizes.join(","),
                 cpu::table(&measured)
             );
-            if let Some(path) = report {
-                super::write_output("--report", path, table.as_bytes())?;
-            }
-            super::stdout(table.as_bytes())
+            report_and_print(report.as_deref(), &table)
         }
         BenchWhat::Variants {
             fragments,
@@ -166,6 +160,15 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
             super::stdout(table.as_bytes())
         }
     }
+}
+
+/// Writes `table` to `--report` when given, then to stdout (the report first: a failing
+/// stdout must not lose a finished run).
+fn report_and_print(report: Option<&std::path::Path>, table: &str) -> Result<(), CliError> {
+    if let Some(path) = report {
+        super::write_output("--report", path, table.as_bytes())?;
+    }
+    super::stdout(table.as_bytes())
 }
 
 /// `--sizes` as fragment counts: at least two, ascending.
