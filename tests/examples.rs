@@ -71,7 +71,7 @@ fn wesl_import_compiles_to_valid_wgsl_and_runs_on_lavapipe_like_the_reference() 
         "import phongkit::phong::{PhongMaterial, phong_ambient};\nfn phong_length(v: vec3f) -> f32 { return 2.0; }\n@compute @workgroup_size(1) fn main() { let c = phong_ambient(vec3f(phong_length(vec3f(1.0))), PhongMaterial(vec3f(0.1), vec3f(0.2), vec3f(0.3), 4.0)); }",
     )
     .unwrap();
-    naga::front::wgsl::parse_str(&own).unwrap_or_else(|e| panic!("{}", e.emit_to_string(&own)));
+    crate::common::tools::valid_wgsl(&own, "a user's phong_length beside the imports");
 }
 
 #[test]
@@ -118,13 +118,7 @@ fn naga_oil_import_composes_the_library_into_a_valid_shader() {
     // valid WGSL again.
     assert!(wgsl.contains("fn fs_main"), "{wgsl}");
     assert!(wgsl.matches("phong_point").count() >= 1, "{wgsl}");
-    let module = naga::front::wgsl::parse_str(&wgsl).unwrap();
-    naga::valid::Validator::new(
-        naga::valid::ValidationFlags::all(),
-        naga::valid::Capabilities::empty(),
-    )
-    .validate(&module)
-    .unwrap();
+    crate::common::tools::valid_wgsl(&wgsl, "the composed shader");
 }
 
 #[test]

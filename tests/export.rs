@@ -169,13 +169,7 @@ fn text_targets_keep_every_public_name() {
     }
     // The normalised WGSL is valid WGSL again.
     let wgsl = export::to_wgsl(Variant::Precise).unwrap();
-    let module = naga::front::wgsl::parse_str(&wgsl).unwrap();
-    naga::valid::Validator::new(
-        naga::valid::ValidationFlags::all(),
-        naga::valid::Capabilities::empty(),
-    )
-    .validate(&module)
-    .unwrap();
+    crate::common::tools::valid_wgsl(&wgsl, "the normalised WGSL");
 }
 
 #[test]

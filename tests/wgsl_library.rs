@@ -119,13 +119,7 @@ fn fs_main(@location(0) n: vec3f) -> @location(0) vec4f {
 }
 "#;
     let source = format!("{}\n{user}", phongkit::WGSL);
-    let module = naga::front::wgsl::parse_str(&source).unwrap_or_else(|e| panic!("{e}"));
-    naga::valid::Validator::new(
-        naga::valid::ValidationFlags::all(),
-        naga::valid::Capabilities::empty(),
-    )
-    .validate(&module)
-    .unwrap();
+    crate::common::tools::valid_wgsl(&source, "the library beside unprefixed user names");
     // And a user name with the prefix does collide, which is why the rule is stated.
     let clash = format!(
         "{}\nfn phong_length(v: vec3f) -> f32 {{ return 0.0; }}",

@@ -49,3 +49,17 @@ pub fn phongkit(args: &[&str]) -> Output {
         .output()
         .unwrap()
 }
+
+/// `wgsl` parsed and validated by naga (every validation flag, no capabilities); panics
+/// with naga's message, naming `what`, when it is not.
+pub fn valid_wgsl(wgsl: &str, what: &str) -> naga::Module {
+    let module = naga::front::wgsl::parse_str(wgsl)
+        .unwrap_or_else(|e| panic!("{what}: {}", e.emit_to_string(wgsl)));
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::empty(),
+    )
+    .validate(&module)
+    .unwrap_or_else(|e| panic!("{what}: {e}"));
+    module
+}
