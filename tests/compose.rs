@@ -2,16 +2,13 @@
 //! prepending, where only the `phong_`/`Phong` prefix keeps names apart, is checked in
 //! `wgsl_library`.
 
-use crate::common::{USER_COMPUTE_BODY, USER_COMPUTE_IMPORTS};
+use crate::common::{USER_COMPUTE_BODY, USER_COMPUTE_IMPORTS, user_compute_matches};
 use glam::Vec3;
-use phongkit::bench::scenes;
-use phongkit::specialise::SceneFeatures;
 use phongkit::variant::Variant;
 
 #[test]
 fn a_naga_oil_composed_shader_runs_on_lavapipe_like_the_reference() {
     use naga_oil::compose::{Composer, NagaModuleDescriptor};
-    use phongkit::gpu::SceneKernel;
 
     for variant in [Variant::Precise, Variant::Stable, Variant::Fast] {
         let mut composer = Composer::default();
@@ -33,24 +30,15 @@ fn a_naga_oil_composed_shader_runs_on_lavapipe_like_the_reference() {
             naga::back::wgsl::write_string(&module, &info, naga::back::wgsl::WriterFlags::empty())
                 .unwrap();
         // On lavapipe, on the buffers phongkit's own scene shaders get.
-        let scene = &scenes::scenes()[2]; // 4 point lights
-        let features = SceneFeatures::of_lights(&scene.lights, true);
-        let fragments = scenes::fragments(2048, 8.0, scene.material);
-        let colors = SceneKernel::from_wgsl(&features, wgsl, "user_main")
-            .unwrap()
-            .run(&scene.lights, &scene.material, &fragments, 1)
-            .unwrap()
-            .colors;
-        for (f, c) in fragments.iter().zip(&colors) {
-            let cpu = variant
-                .shade_unclamped(&scene.lights, f)
-                .clamp(Vec3::ZERO, Vec3::ONE);
-            let gpu = Vec3::new(c[0], c[1], c[2]);
-            assert!(
-                (gpu - cpu).abs().max_element() < 2e-5,
-                "{variant:?}: GPU {gpu} against the reference {cpu} at {f:?}"
-            );
-        }
+        user_compute_matches(
+            wgsl,
+            |lights, f| {
+                variant
+                    .shade_unclamped(lights, f)
+                    .clamp(Vec3::ZERO, Vec3::ONE)
+            },
+            &format!("{variant:?}"),
+        );
     }
 }
 

@@ -32,9 +32,6 @@ mod wesl_import;
 #[cfg(feature = "wesl")]
 #[test]
 fn wesl_import_compiles_to_valid_wgsl_and_runs_on_lavapipe_like_the_reference() {
-    use phongkit::bench::scenes;
-    use phongkit::gpu::SceneKernel;
-    use phongkit::specialise::SceneFeatures;
     let wgsl = wesl_import::compile_and_validate().unwrap();
     assert!(
         wgsl.contains("fn fs_main") && wgsl.contains("phong_point"),
@@ -44,22 +41,7 @@ fn wesl_import_compiles_to_valid_wgsl_and_runs_on_lavapipe_like_the_reference() 
     use crate::common::{USER_COMPUTE_BODY, USER_COMPUTE_IMPORTS};
     let source = format!("import {USER_COMPUTE_IMPORTS};\n{USER_COMPUTE_BODY}");
     let wgsl = wesl_import::compile(&source).unwrap();
-    let scene = &scenes::scenes()[2]; // 4 point lights
-    let features = SceneFeatures::of_lights(&scene.lights, true);
-    let fragments = scenes::fragments(2048, 8.0, scene.material);
-    let colors = SceneKernel::from_wgsl(&features, wgsl, "user_main")
-        .unwrap()
-        .run(&scene.lights, &scene.material, &fragments, 1)
-        .unwrap()
-        .colors;
-    for (f, c) in fragments.iter().zip(&colors) {
-        let cpu = reference::shade(&scene.lights, f);
-        let gpu = Vec3::new(c[0], c[1], c[2]);
-        assert!(
-            (gpu - cpu).abs().max_element() < 2e-5,
-            "GPU {gpu} against {cpu} at {f:?}"
-        );
-    }
+    crate::common::user_compute_matches(wgsl, reference::shade, "the WESL-compiled shader");
     // A shader importing a name the package lacks fails with the name.
     let e =
         wesl_import::compile("import phongkit::phong::phong_nothing;\n@compute @workgroup_size(1) fn main() { phong_nothing(); }")

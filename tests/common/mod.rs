@@ -44,3 +44,31 @@ fn user_main(@builtin(global_invocation_id) id: vec3u) {
 /// The names `USER_COMPUTE_BODY` imports.
 pub const USER_COMPUTE_IMPORTS: &str =
     "phongkit::phong::{PhongMaterial, PhongPointLight, phong_ambient, phong_point, phong_saturate}";
+
+/// Runs the compiled user compute shader `wgsl` (entry `user_main`, on
+/// `USER_COMPUTE_BODY`'s bindings) on lavapipe with the 4-point-light bench scene, and
+/// checks every colour against `cpu` (the clamped colour the shader's library gives),
+/// within 2e-5; `what` names the shader in a failure.
+pub fn user_compute_matches(
+    wgsl: String,
+    cpu: impl Fn(&phongkit::scene::Lights, &phongkit::scene::Fragment) -> glam::Vec3,
+    what: &str,
+) {
+    use phongkit::bench::scenes;
+    let scene = &scenes::scenes()[2]; // 4 point lights
+    let features = phongkit::specialise::SceneFeatures::of_lights(&scene.lights, true);
+    let fragments = scenes::fragments(2048, 8.0, scene.material);
+    let colors = phongkit::gpu::SceneKernel::from_wgsl(&features, wgsl, "user_main")
+        .unwrap()
+        .run(&scene.lights, &scene.material, &fragments, 1)
+        .unwrap()
+        .colors;
+    for (f, c) in fragments.iter().zip(&colors) {
+        let want = cpu(&scene.lights, f);
+        let gpu = glam::Vec3::new(c[0], c[1], c[2]);
+        assert!(
+            (gpu - want).abs().max_element() < 2e-5,
+            "{what}: GPU {gpu} against the reference {want} at {f:?}"
+        );
+    }
+}
