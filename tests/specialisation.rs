@@ -9,7 +9,9 @@ use phongkit::conformance::cases::random_case;
 use phongkit::export::{self, Exported, GlslVersion, Target};
 use phongkit::gpu::SceneKernel;
 use phongkit::reference::{self, interval};
-use phongkit::specialise::{LightCount, SceneFeatures, ScenePlan, SpotEdge, Stage, range};
+use phongkit::specialise::{
+    COUNT_OVERRIDES, LightCount, PipelineCounts, SceneFeatures, ScenePlan, SpotEdge, Stage, range,
+};
 use phongkit::variant::Variant;
 
 /// One directional light, no specular: the example of a scene that must not pay.
@@ -256,15 +258,25 @@ fn specialised_and_generic_shaders_pass_the_interval_verdict_on_lavapipe() {
             SceneKernel::new(&features).unwrap(),
             SceneKernel::new(&hdr).unwrap(),
         );
+        let counts = PipelineCounts::of_lights(&SceneFeatures::GENERIC, &scene.lights).unwrap();
+        let fixed = SceneKernel::with_counts(&SceneFeatures::GENERIC, &counts).unwrap();
+        let mut generic_colors = Vec::new();
         for (name, kernel, clamped) in [
             ("specialised", &special, true),
             ("specialised HDR", &special_hdr, false),
             ("generic", &generic, true),
+            ("generic, counts fixed", &fixed, true),
         ] {
             let colors = kernel
                 .run(&scene.lights, &scene.material, &fragments, 1)
                 .unwrap()
                 .colors;
+            // Fixing the counts changes the loops, not one operation of their bodies.
+            match name {
+                "generic" => generic_colors = colors.clone(),
+                "generic, counts fixed" => assert_eq!(colors, generic_colors, "{}", scene.name),
+                _ => {}
+            }
             for (f, c) in fragments.iter().zip(&colors) {
                 let bounds = interval::shade_unclamped(&scene.lights, f).to_array();
                 for ch in 0..3 {
@@ -545,4 +557,43 @@ fn scene_shaders_build_with_the_public_bind_group_layouts() {
         cache: None,
     });
     assert!(pollster::block_on(scope.pop()).is_some());
+}
+
+/// The generic shader's light counts are pipeline constants in WGSL, read at run time
+/// when a pipeline leaves them at their defaults; the other targets have no pipeline
+/// constants, and there the counts are the runtime ones.
+#[test]
+fn only_wgsl_keeps_the_light_count_overrides() {
+    for target in text_targets(Stage::Fragment) {
+        let text = text(&SceneFeatures::GENERIC, target, Stage::Fragment);
+        for name in COUNT_OVERRIDES {
+            if target == Target::Wgsl {
+                assert!(text.contains(&format!("override {name}: u32 = 4294967295u;")));
+            } else {
+                // Their defaults, folded in (GLSL) or written as constants (MSL).
+                assert!(!text.contains("override"), "{} {name}", target.name());
+            }
+        }
+    }
+    // A specialised shader's counts are constants already: nothing to override.
+    let wgsl = text(&MATTE_SUN, Target::Wgsl, Stage::Compute);
+    assert!(!wgsl.contains("override"), "{wgsl}");
+}
+
+#[test]
+fn a_pipeline_with_fixed_counts_takes_only_those_counts() {
+    let scenes = bench::scenes();
+    let (four_points, eight_mixed) = (&scenes[2], &scenes[3]);
+    let counts = PipelineCounts::of_lights(&SceneFeatures::GENERIC, &four_points.lights).unwrap();
+    let kernel = SceneKernel::with_counts(&SceneFeatures::GENERIC, &counts).unwrap();
+    let fragments = bench::fragments(64, 8.0, eight_mixed.material);
+    let e = kernel
+        .run(&eight_mixed.lights, &eight_mixed.material, &fragments, 1)
+        .err()
+        .unwrap();
+    assert!(
+        e.to_string()
+            .contains("3 directional lights, the shader takes Exactly(0)"),
+        "{e}"
+    );
 }

@@ -13,7 +13,7 @@ use super::scenes::{BenchScene, fragments, patch_size, scenes};
 use super::stats::{markdown_table, median, per_fragment_light_ns};
 use crate::gpu::{GpuError, SceneKernel};
 use crate::reference;
-use crate::specialise::{SceneFeatures, ScenePlan};
+use crate::specialise::{PipelineCounts, SceneFeatures, ScenePlan};
 
 /// The hand-written baseline kernel's WGSL, without its constants.
 const BASELINE_WGSL: &str = include_str!("baseline.wgsl");
@@ -36,7 +36,13 @@ fn baseline(scene: &BenchScene) -> Result<SceneKernel, GpuError> {
 }
 
 /// The kernels of one row group, in table order.
-pub const KERNELS: [&str; 4] = ["baseline", "specialised", "generic", "range-culled"];
+pub const KERNELS: [&str; 5] = [
+    "baseline",
+    "specialised",
+    "generic",
+    "generic, counts fixed",
+    "range-culled",
+];
 
 /// One kernel on one scene.
 pub struct KernelRow {
@@ -132,7 +138,10 @@ pub fn run(
             ..features
         })?;
         let base = baseline(&scene)?;
-        let kernels = [&base, &special, &generic, &ranged];
+        // The generic shader's text with the scene's light counts as pipeline constants.
+        let counts = PipelineCounts::of_lights(&SceneFeatures::GENERIC, &scene.lights)?;
+        let fixed = SceneKernel::with_counts(&SceneFeatures::GENERIC, &counts)?;
+        let kernels = [&base, &special, &generic, &fixed, &ranged];
         // llvmpipe compiles a pipeline's shader at its first dispatch: a one-time cost,
         // paid here, untimed.
         let warm_up = fragments(1024, patch_size(&scene), scene.material);

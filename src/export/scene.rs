@@ -148,9 +148,24 @@ pub fn scene_shader(
     super::check_supported(features.variant, target)?;
     let (module, info) = scene_module(features, stage)?;
     let err = backend(target);
+    // WGSL keeps the light-count overrides for the pipeline to set; the other backends
+    // take none, so there they are their defaults: the runtime counts.
+    let processed;
+    let (module, info) = if target == Target::Wgsl {
+        (&module, &info)
+    } else {
+        processed = naga::back::pipeline_constants::process_overrides(
+            &module,
+            &info,
+            None,
+            &Default::default(),
+        )
+        .map_err(|e| err(e.to_string()))?;
+        (&*processed.0, &*processed.1)
+    };
     let text = match target {
         Target::Wgsl => {
-            let body = wgsl::write_string(&module, &info, wgsl::WriterFlags::empty())
+            let body = wgsl::write_string(module, info, wgsl::WriterFlags::empty())
                 .map_err(|e| err(e.to_string()))?;
             format!("{}{body}", header(features, stage, "//"))
         }
@@ -199,15 +214,15 @@ pub fn scene_shader(
             let mut out = String::new();
             let reflection = glsl::Writer::new(
                 &mut out,
-                &module,
-                &info,
+                module,
+                info,
                 &options,
                 &pipeline,
                 naga::proc::BoundsCheckPolicies::default(),
             )
             .and_then(|mut w| w.write())
             .map_err(|e| err(e.to_string()))?;
-            let out = super::interface::rename(&out, &interface_names(&module, &reflection, stage));
+            let out = super::interface::rename(&out, &interface_names(module, &reflection, stage));
             // `#version` must stay the first line; the header follows it.
             let (version_line, rest) = out.split_once('\n').unwrap_or((&out, ""));
             format!("{version_line}\n{}{rest}", header(features, stage, "//"))
@@ -218,7 +233,7 @@ pub fn scene_shader(
                 flags: spv::WriterFlags::DEBUG,
                 ..spv::Options::default()
             };
-            return spv::write_vec(&module, &info, &options, None)
+            return spv::write_vec(module, info, &options, None)
                 .map(Exported::Spirv)
                 .map_err(|e| err(e.to_string()));
         }
@@ -228,7 +243,7 @@ pub fn scene_shader(
                 ..msl::Options::default()
             };
             let (body, _) =
-                msl::write_string(&module, &info, &options, &msl::PipelineOptions::default())
+                msl::write_string(module, info, &options, &msl::PipelineOptions::default())
                     .map_err(|e| err(e.to_string()))?;
             format!("{}{body}", header(features, stage, "//"))
         }
@@ -239,7 +254,7 @@ pub fn scene_shader(
             };
             let mut body = String::new();
             hlsl::Writer::new(&mut body, &options, &hlsl::PipelineOptions::default())
-                .write(&module, &info, None)
+                .write(module, info, None)
                 .map_err(|e| err(e.to_string()))?;
             format!("{}{body}", header(features, stage, "//"))
         }

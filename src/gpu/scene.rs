@@ -9,14 +9,18 @@ use crate::export::{self, Exported, Target};
 use crate::layout::GpuFragment;
 use crate::scene::{Fragment, Lights, Material};
 use crate::specialise::{
-    SceneFeatures, Stage, WORKGROUP_SIZE, is_storage, light_bindings, material_binding,
-    range_bindings,
+    PipelineCounts, SceneFeatures, Stage, WORKGROUP_SIZE, is_storage, light_bindings,
+    material_binding, range_bindings,
 };
 
 /// A scene shader's compute pipeline.
 pub struct SceneKernel {
     gpu: &'static Gpu,
+    /// The shader's features: its bindings and array sizes.
     features: SceneFeatures,
+    /// The lights its pipeline takes: `features`, or with counts fixed by
+    /// [`PipelineCounts`].
+    admits: SceneFeatures,
     pipeline: wgpu::ComputePipeline,
 }
 
@@ -164,7 +168,47 @@ impl SceneKernel {
         else {
             return Err(shader_error("the WGSL target returned binary".into()));
         };
-        SceneKernel::from_wgsl(features, wgsl, Stage::Compute.entry_point())
+        SceneKernel::build(features, features, wgsl, Stage::Compute.entry_point(), &[])
+    }
+
+    /// Builds the compute scene shader for `features` with the light counts of `counts`
+    /// fixed when its pipeline is created (its `override` constants): one shader text for
+    /// any lights, looping to constants as a specialised shader does. Its
+    /// [`SceneKernel::run`] takes only lights of exactly those counts.
+    ///
+    /// ```
+    /// use phongkit::bench::scenes;
+    /// use phongkit::gpu::SceneKernel;
+    /// use phongkit::specialise::{PipelineCounts, SceneFeatures};
+    ///
+    /// let all = scenes::scenes();
+    /// let (four_points, one_sun) = (&all[2], &all[0]);
+    /// let counts = PipelineCounts::of_lights(&SceneFeatures::GENERIC, &four_points.lights).unwrap();
+    /// let kernel = SceneKernel::with_counts(&SceneFeatures::GENERIC, &counts).unwrap();
+    /// let fragments = scenes::fragments(256, 8.0, four_points.material);
+    /// let fixed = kernel.run(&four_points.lights, &four_points.material, &fragments, 1).unwrap();
+    /// let runtime = SceneKernel::new(&SceneFeatures::GENERIC).unwrap();
+    /// let generic = runtime.run(&four_points.lights, &four_points.material, &fragments, 1).unwrap();
+    /// assert_eq!(fixed.colors, generic.colors);
+    /// // Other counts need another pipeline.
+    /// assert!(kernel.run(&one_sun.lights, &one_sun.material, &fragments, 1).is_err());
+    /// ```
+    pub fn with_counts(
+        features: &SceneFeatures,
+        counts: &PipelineCounts,
+    ) -> Result<SceneKernel, GpuError> {
+        let Exported::Text(wgsl) = export::scene_shader(features, Target::Wgsl, Stage::Compute)
+            .map_err(|e| shader_error(e.to_string()))?
+        else {
+            return Err(shader_error("the WGSL target returned binary".into()));
+        };
+        SceneKernel::build(
+            features,
+            &counts.admits,
+            wgsl,
+            Stage::Compute.entry_point(),
+            &counts.constants,
+        )
     }
 
     /// A kernel of any WGSL compute shader that reads the compute scene shader's bindings
@@ -175,6 +219,18 @@ impl SceneKernel {
         layout: &SceneFeatures,
         wgsl: String,
         entry_point: &str,
+    ) -> Result<SceneKernel, GpuError> {
+        SceneKernel::build(layout, layout, wgsl, entry_point, &[])
+    }
+
+    /// The kernel of `wgsl`'s `entry_point` on the bindings of `layout`, its pipeline
+    /// created with the override values `constants`, taking the lights `admits` takes.
+    fn build(
+        layout: &SceneFeatures,
+        admits: &SceneFeatures,
+        wgsl: String,
+        entry_point: &str,
+        constants: &[(&str, f64)],
     ) -> Result<SceneKernel, GpuError> {
         let gpu = Gpu::shared()?;
         let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
@@ -191,7 +247,10 @@ impl SceneKernel {
                 layout: None,
                 module: &module,
                 entry_point: Some(entry_point),
-                compilation_options: Default::default(),
+                compilation_options: wgpu::PipelineCompilationOptions {
+                    constants,
+                    ..Default::default()
+                },
                 cache: None,
             });
         if let Some(e) = pollster::block_on(scope.pop()) {
@@ -200,6 +259,7 @@ impl SceneKernel {
         Ok(SceneKernel {
             gpu,
             features: *layout,
+            admits: *admits,
             pipeline,
         })
     }
@@ -213,7 +273,7 @@ impl SceneKernel {
         fragments: &[Fragment],
         repetitions: usize,
     ) -> Result<TimedColors, GpuError> {
-        self.features.admits(lights)?;
+        self.admits.admits(lights)?;
         let gpu = self.gpu;
         let max =
             gpu.limits.max_compute_workgroups_per_dimension as usize * WORKGROUP_SIZE as usize;

@@ -82,6 +82,18 @@ impl Stage {
 /// appended after `phong_shade_scene` for [`Stage::Render`].
 const RENDER_WGSL: &str = include_str!("../../wgsl/render.wgsl");
 
+/// The names of the pipeline-overridable constants (WGSL `override`) that fix the count
+/// of an "up to" light type when a pipeline is created: directional, point, spot.
+pub const COUNT_OVERRIDES: [&str; 3] = [
+    "phong_directional_light_count",
+    "phong_point_light_count",
+    "phong_spot_light_count",
+];
+
+/// The default value of each [`COUNT_OVERRIDES`] constant: the shader reads the runtime
+/// count from binding 0.
+pub const RUNTIME_COUNT: u32 = u32::MAX;
+
 /// Workgroup size of the compute entry point.
 pub const WORKGROUP_SIZE: u32 = 64;
 
@@ -108,13 +120,32 @@ struct PhongSceneUniform {{
     )
 }
 
-/// The loop bound of a light type: the constant count for an exact count (the driver
-/// unrolls or folds the loop; the uniform holds exactly `N`), or the runtime count capped
-/// at the maximum for an "up to" count.
-fn bound(count: LightCount, runtime: &str) -> String {
+/// The loop over the lights of one type: the opening and the closing around its body,
+/// which reads light `i`.
+///
+/// An exact count loops to the constant `N` (the driver unrolls it; the uniform holds
+/// exactly `N`). An "up to" count loops to its override constant `override_name` when a
+/// pipeline sets it ([`super::PipelineCounts`]; a constant again, so the driver unrolls),
+/// otherwise to the runtime count `phong_scene.<runtime>`, each capped at the maximum. That
+/// loop tests its bound at the bottom, behind an `if` for a count of 0: lavapipe runs a
+/// loop body once more, with every lane masked off, after a break at its top (each of
+/// the generic shader's three loops cost a body's time per fragment).
+fn light_loop(count: LightCount, runtime: &str, override_name: &str) -> (String, String) {
     match count {
-        LightCount::Exactly(n) => format!("{n}u"),
-        LightCount::UpTo(n) => format!("min(phong_scene.{runtime}, {n}u)"),
+        LightCount::Exactly(n) => (
+            format!("    for (var i = 0u; i < {n}u; i++) {{\n"),
+            "    }\n".to_string(),
+        ),
+        LightCount::UpTo(n) => (
+            format!(
+                "    let {runtime} = select(min(phong_scene.{runtime}, {n}u), min({override_name}, {n}u), {override_name} != {RUNTIME_COUNT}u);
+    if ({runtime} > 0u) {{
+    var i = 0u;
+    loop {{
+"
+            ),
+            format!("        i++;\n        if (i >= {runtime}) {{ break; }}\n    }}\n    }}\n"),
+        ),
     }
 }
 
@@ -184,26 +215,21 @@ fn shade_function(f: &SceneFeatures, stage: Stage) -> String {
         let _ = writeln!(s, "    let shiny = any(m.specular != vec3f(0.0));");
     }
     if f.directional.present() {
-        let _ = writeln!(
-            s,
-            "    for (var i = 0u; i < {}; i++) {{",
-            bound(f.directional, "directional_count")
-        );
+        let (open, end) = light_loop(f.directional, "directional_count", COUNT_OVERRIDES[0]);
+        s.push_str(&open);
         s.push_str("        let light = phong_directional_lights[i];\n");
         s.push_str("        let l = phong_safe_normalize(-light.direction);\n");
         s.push_str(&terms(f));
-        s.push_str("        color += c;\n    }\n");
+        s.push_str("        color += c;\n");
+        s.push_str(&end);
     }
     if f.point.present() {
-        let _ = writeln!(
-            s,
-            "    for (var i = 0u; i < {}; i++) {{",
-            bound(f.point, "point_count")
-        );
+        let (open, end) = light_loop(f.point, "point_count", COUNT_OVERRIDES[1]);
+        s.push_str(&open);
         s.push_str("        let light = phong_point_lights[i];\n");
         s.push_str("        let to_light = light.position - position;\n");
-        let (open, close) = range_guard(f, "phong_point_ranges");
-        s.push_str(&open);
+        let (guard, unguard) = range_guard(f, "phong_point_ranges");
+        s.push_str(&guard);
         s.push_str("        let l = phong_safe_normalize(to_light);\n");
         s.push_str(&terms(f));
         if f.attenuation {
@@ -212,19 +238,16 @@ fn shade_function(f: &SceneFeatures, stage: Stage) -> String {
             );
         }
         s.push_str("        color += c;\n");
-        s.push_str(close);
-        s.push_str("    }\n");
+        s.push_str(unguard);
+        s.push_str(&end);
     }
     if f.spot.present() {
-        let _ = writeln!(
-            s,
-            "    for (var i = 0u; i < {}; i++) {{",
-            bound(f.spot, "spot_count")
-        );
+        let (open, end) = light_loop(f.spot, "spot_count", COUNT_OVERRIDES[2]);
+        s.push_str(&open);
         s.push_str("        let light = phong_spot_lights[i];\n");
         s.push_str("        let to_light = light.position - position;\n");
-        let (open, close) = range_guard(f, "phong_spot_ranges");
-        s.push_str(&open);
+        let (guard, unguard) = range_guard(f, "phong_spot_ranges");
+        s.push_str(&guard);
         s.push_str("        let l = phong_safe_normalize(to_light);\n");
         // Per-fragment skip: outside the cone, no other work.
         let _ = writeln!(s, "        let cone = {};", cone(f));
@@ -236,8 +259,8 @@ fn shade_function(f: &SceneFeatures, stage: Stage) -> String {
             s.push_str("        color += cone * c;\n");
         }
         s.push_str("        }\n");
-        s.push_str(close);
-        s.push_str("    }\n");
+        s.push_str(unguard);
+        s.push_str(&end);
     }
     if f.clamped {
         s.push_str("    return phong_saturate(color);\n}\n");
@@ -282,6 +305,14 @@ fn space(binding: u32, stage: Stage) -> &'static str {
 
 fn light_bindings(f: &SceneFeatures, stage: Stage) -> String {
     let mut s = String::new();
+    for (count, name) in [f.directional, f.point, f.spot]
+        .into_iter()
+        .zip(COUNT_OVERRIDES)
+    {
+        if matches!(count, LightCount::UpTo(_)) && count.present() {
+            let _ = writeln!(s, "override {name}: u32 = {RUNTIME_COUNT}u;");
+        }
+    }
     for (count, binding, name, ty) in [
         (
             f.directional,

@@ -3,6 +3,7 @@
 
 pub mod batch;
 mod bindings;
+mod counts;
 mod error;
 mod features;
 mod generate;
@@ -11,7 +12,10 @@ pub mod range;
 
 pub use batch::shade_batch;
 pub use bindings::{BindingData, light_bindings, material_binding, range_bindings};
+pub use counts::PipelineCounts;
 pub use error::SpecialiseError;
 pub use features::{LightCount, SceneFeatures, SpotEdge, generic_limits};
-pub use generate::{Stage, WORKGROUP_SIZE, array_len, is_storage, scene_wgsl};
+pub use generate::{
+    COUNT_OVERRIDES, RUNTIME_COUNT, Stage, WORKGROUP_SIZE, array_len, is_storage, scene_wgsl,
+};
 pub use plan::ScenePlan;

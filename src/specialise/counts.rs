@@ -1,0 +1,94 @@
+//! Light counts fixed when a pipeline is created: the values of a scene shader's `override`
+//! constants ([`COUNT_OVERRIDES`]) for its "up to" light types.
+
+use super::error::SpecialiseError;
+use super::features::{LightCount, SceneFeatures};
+use super::generate::COUNT_OVERRIDES;
+use crate::scene::Lights;
+
+/// The pipeline constants that fix every "up to" light type of a scene shader at the
+/// number of lights a scene has, and what a pipeline created with them takes.
+///
+/// A pipeline of the generic shader (or of any with "up to" counts) left at the defaults
+/// reads its light counts at run time; one created with these constants loops to them as
+/// constants, so the driver unrolls the loops as it does for a specialised shader, from
+/// the same shader text. Precondition: a pipeline created with them is only given lights
+/// of exactly these counts ([`PipelineCounts::admits`]; `gpu::SceneKernel` checks).
+///
+/// ```
+/// use phongkit::bench::scenes;
+/// use phongkit::specialise::{LightCount, PipelineCounts, SceneFeatures};
+///
+/// let four_points = &scenes::scenes()[2].lights;
+/// let counts = PipelineCounts::of_lights(&SceneFeatures::GENERIC, four_points).unwrap();
+/// assert_eq!(
+///     counts.constants,
+///     [
+///         ("phong_directional_light_count", 0.0),
+///         ("phong_point_light_count", 4.0),
+///         ("phong_spot_light_count", 0.0)
+///     ]
+/// );
+/// assert_eq!(counts.admits.point, LightCount::Exactly(4));
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct PipelineCounts {
+    /// `(override name, count)` of each "up to" light type, for wgpu's
+    /// `PipelineCompilationOptions::constants`.
+    pub constants: Vec<(&'static str, f64)>,
+    /// The features a pipeline created with [`PipelineCounts::constants`] takes: the
+    /// shader's, with each "up to" count exactly the lights' count.
+    pub admits: SceneFeatures,
+}
+
+impl PipelineCounts {
+    /// The constants that fix the "up to" light types of `features` at the counts of
+    /// `lights`. Fails when `lights` do not fit `features`.
+    pub fn of_lights(
+        features: &SceneFeatures,
+        lights: &Lights,
+    ) -> Result<PipelineCounts, SpecialiseError> {
+        features.admits(lights)?;
+        let mut admits = *features;
+        let counts = [
+            lights.directional.len(),
+            lights.point.len(),
+            lights.spot.len(),
+        ];
+        let types = [&mut admits.directional, &mut admits.point, &mut admits.spot];
+        let mut constants = Vec::new();
+        for ((count, name), n) in types.into_iter().zip(COUNT_OVERRIDES).zip(counts) {
+            if matches!(*count, LightCount::UpTo(_)) && count.present() {
+                constants.push((name, n as f64));
+                *count = LightCount::Exactly(n as u32);
+            }
+        }
+        Ok(PipelineCounts { constants, admits })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bench::scenes::scenes;
+
+    #[test]
+    fn exact_counts_have_no_constants() {
+        let lights = &scenes()[3].lights;
+        let features = SceneFeatures::of_lights(lights, true);
+        let counts = PipelineCounts::of_lights(&features, lights).unwrap();
+        assert!(counts.constants.is_empty());
+        assert_eq!(counts.admits, features);
+    }
+
+    #[test]
+    fn lights_beyond_the_maximum_are_refused() {
+        let lights = &scenes()[4].lights; // 64 point lights
+        let features = SceneFeatures {
+            point: LightCount::UpTo(8),
+            ..SceneFeatures::GENERIC
+        };
+        let e = PipelineCounts::of_lights(&features, lights).unwrap_err();
+        assert_eq!(e.to_string(), "64 point lights, the shader takes UpTo(8)");
+    }
+}
