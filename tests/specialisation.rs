@@ -260,22 +260,25 @@ fn specialised_and_generic_shaders_pass_the_interval_verdict_on_lavapipe() {
         );
         let counts = PipelineCounts::of_lights(&SceneFeatures::GENERIC, &scene.lights).unwrap();
         let fixed = SceneKernel::with_counts(&SceneFeatures::GENERIC, &counts).unwrap();
+        let types = PipelineCounts::light_types_of(&SceneFeatures::GENERIC, &scene.lights).unwrap();
+        let typed = SceneKernel::with_counts(&SceneFeatures::GENERIC, &types).unwrap();
         let mut generic_colors = Vec::new();
         for (name, kernel, clamped) in [
             ("specialised", &special, true),
             ("specialised HDR", &special_hdr, false),
             ("generic", &generic, true),
             ("generic, counts fixed", &fixed, true),
+            ("generic, light types fixed", &typed, true),
         ] {
             let colors = kernel
                 .run(&scene.lights, &scene.material, &fragments, 1)
                 .unwrap()
                 .colors;
-            // Fixing the counts changes the loops, not one operation of their bodies.
-            match name {
-                "generic" => generic_colors = colors.clone(),
-                "generic, counts fixed" => assert_eq!(colors, generic_colors, "{}", scene.name),
-                _ => {}
+            // Fixing counts changes the loops, not one operation of their bodies.
+            if name == "generic" {
+                generic_colors = colors.clone();
+            } else if name.starts_with("generic,") {
+                assert_eq!(colors, generic_colors, "{} {name}", scene.name);
             }
             for (f, c) in fragments.iter().zip(&colors) {
                 let bounds = interval::shade_unclamped(&scene.lights, f).to_array();
@@ -595,5 +598,22 @@ fn a_pipeline_with_fixed_counts_takes_only_those_counts() {
         e.to_string()
             .contains("3 directional lights, the shader takes Exactly(0)"),
         "{e}"
+    );
+    // With only the absent types fixed, any number of point lights runs; other types do not.
+    let types =
+        PipelineCounts::light_types_of(&SceneFeatures::GENERIC, &four_points.lights).unwrap();
+    let kernel = SceneKernel::with_counts(&SceneFeatures::GENERIC, &types).unwrap();
+    let sixty_four = &scenes[4];
+    let runtime = SceneKernel::new(&SceneFeatures::GENERIC).unwrap();
+    let run = |k: &SceneKernel| {
+        k.run(&sixty_four.lights, &sixty_four.material, &fragments, 1)
+            .unwrap()
+            .colors
+    };
+    assert_eq!(run(&kernel), run(&runtime));
+    assert!(
+        kernel
+            .run(&eight_mixed.lights, &eight_mixed.material, &fragments, 1)
+            .is_err()
     );
 }

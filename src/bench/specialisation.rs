@@ -36,11 +36,12 @@ fn baseline(scene: &BenchScene) -> Result<SceneKernel, GpuError> {
 }
 
 /// The kernels of one row group, in table order.
-pub const KERNELS: [&str; 5] = [
+pub const KERNELS: [&str; 6] = [
     "baseline",
     "specialised",
     "generic",
     "generic, counts fixed",
+    "generic, light types fixed",
     "range-culled",
 ];
 
@@ -141,7 +142,10 @@ pub fn run(
         // The generic shader's text with the scene's light counts as pipeline constants.
         let counts = PipelineCounts::of_lights(&SceneFeatures::GENERIC, &scene.lights)?;
         let fixed = SceneKernel::with_counts(&SceneFeatures::GENERIC, &counts)?;
-        let kernels = [&base, &special, &generic, &fixed, &ranged];
+        // ... and with only its absent light types fixed (at 0), the counts at run time.
+        let types = PipelineCounts::light_types_of(&SceneFeatures::GENERIC, &scene.lights)?;
+        let typed = SceneKernel::with_counts(&SceneFeatures::GENERIC, &types)?;
+        let kernels = [&base, &special, &generic, &fixed, &typed, &ranged];
         // llvmpipe compiles a pipeline's shader at its first dispatch: a one-time cost,
         // paid here, untimed.
         let warm_up = fragments(1024, patch_size(&scene), scene.material);

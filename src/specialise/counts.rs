@@ -6,8 +6,9 @@ use super::features::{LightCount, SceneFeatures};
 use super::generate::COUNT_OVERRIDES;
 use crate::scene::Lights;
 
-/// The pipeline constants that fix every "up to" light type of a scene shader at the
-/// number of lights a scene has, and what a pipeline created with them takes.
+/// Pipeline constants that fix "up to" light counts of a scene shader (all of them at a
+/// scene's counts, [`PipelineCounts::of_lights`], or the absent types' at 0,
+/// [`PipelineCounts::light_types_of`]), and what a pipeline created with them takes.
 ///
 /// A pipeline of the generic shader (or of any with "up to" counts) left at the defaults
 /// reads its light counts at run time; one created with these constants loops to them as
@@ -65,6 +66,49 @@ impl PipelineCounts {
         }
         Ok(PipelineCounts { constants, admits })
     }
+
+    /// The constants that fix at 0 each "up to" light type of `features` that `lights`
+    /// has none of, leaving the counts of the others to run time: a pipeline for every
+    /// scene with these light types. Fails when `lights` do not fit `features`.
+    ///
+    /// It pays on lavapipe, which runs a runtime loop's first body for every fragment
+    /// even when the count is 0 (docs/specialisation.md).
+    ///
+    /// ```
+    /// use phongkit::bench::scenes;
+    /// use phongkit::specialise::{LightCount, PipelineCounts, SceneFeatures};
+    ///
+    /// let four_points = &scenes::scenes()[2].lights;
+    /// let types = PipelineCounts::light_types_of(&SceneFeatures::GENERIC, four_points).unwrap();
+    /// assert_eq!(
+    ///     types.constants,
+    ///     [("phong_directional_light_count", 0.0), ("phong_spot_light_count", 0.0)]
+    /// );
+    /// assert_eq!(types.admits.point, LightCount::UpTo(256));
+    /// assert_eq!(types.admits.spot, LightCount::Exactly(0));
+    /// ```
+    pub fn light_types_of(
+        features: &SceneFeatures,
+        lights: &Lights,
+    ) -> Result<PipelineCounts, SpecialiseError> {
+        let mut counts = PipelineCounts::of_lights(features, lights)?;
+        let types = [
+            &mut counts.admits.directional,
+            &mut counts.admits.point,
+            &mut counts.admits.spot,
+        ];
+        for (count, original) in
+            types
+                .into_iter()
+                .zip([features.directional, features.point, features.spot])
+        {
+            if count.present() {
+                *count = original;
+            }
+        }
+        counts.constants.retain(|&(_, n)| n == 0.0);
+        Ok(counts)
+    }
 }
 
 #[cfg(test)]
@@ -79,6 +123,14 @@ mod tests {
         let counts = PipelineCounts::of_lights(&features, lights).unwrap();
         assert!(counts.constants.is_empty());
         assert_eq!(counts.admits, features);
+    }
+
+    #[test]
+    fn light_types_fix_only_the_absent_types() {
+        let lights = &scenes()[3].lights; // 3 directional, 3 point, 2 spot
+        let types = PipelineCounts::light_types_of(&SceneFeatures::GENERIC, lights).unwrap();
+        assert!(types.constants.is_empty());
+        assert_eq!(types.admits, SceneFeatures::GENERIC);
     }
 
     #[test]

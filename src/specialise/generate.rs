@@ -127,9 +127,12 @@ struct PhongSceneUniform {{
 /// exactly `N`). An "up to" count loops to its override constant `override_name` when a
 /// pipeline sets it ([`super::PipelineCounts`]; a constant again, so the driver unrolls),
 /// otherwise to the runtime count `phong_scene.<runtime>`, each capped at the maximum. That
-/// loop tests its bound at the bottom, behind an `if` for a count of 0: lavapipe runs a
-/// loop body once more, with every lane masked off, after a break at its top (each of
-/// the generic shader's three loops cost a body's time per fragment).
+/// loop tests its bound at the bottom, behind an `if` for a count of 0: llvmpipe shades 8
+/// lanes in lock-step and branches only at the end of a loop, so a loop tested at the top
+/// runs its body once more, with every lane masked off, after the last light. It runs an
+/// `if` masked too, skipping nothing, so on lavapipe a light type left to run time costs
+/// one body per fragment even with no lights ([`super::PipelineCounts::light_types_of`]
+/// fixes the absent types at 0).
 fn light_loop(count: LightCount, runtime: &str, override_name: &str) -> (String, String) {
     match count {
         LightCount::Exactly(n) => (
