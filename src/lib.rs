@@ -9,7 +9,7 @@
 //! | [`WGSL`], [`variant`] | the library's WGSL source and its variants | default |
 //! | [`scene`] | scene types, scene files (JSON, TOML), the model's input domain | default |
 //! | [`export`] | naga translation to every target; scene shaders | default |
-//! | [`specialise`] | what a scene has, the scene shader for it, the CPU plan and batch evaluator | default |
+//! | [`specialise`] | what a scene has, the scene shader for it (and the pipeline constants that fix its light counts), the CPU plan and batch evaluator | default |
 //! | [`mod@reference`] | the f32 reference (mirrors the WGSL), the f64 oracle, the interval evaluator | default |
 //! | [`layout`] | byte-exact `#[repr(C)]` mirrors of the WGSL structs | default |
 //! | [`conformance`] | cases, verdicts, reports and their merge; the run on a device | default; the run: `gpu` |

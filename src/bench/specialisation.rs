@@ -114,8 +114,8 @@ fn cpu_times(
 }
 
 /// Runs every scene: at each of `sizes` (ascending) fragments, `rounds` rounds in which
-/// every kernel in turn dispatches `repetitions` times; a kernel's time at a size is the
-/// median of its round medians. The CPU side shades `cpu_fragments` fragments.
+/// the kernels take turns, one dispatch each, `repetitions` times over; a kernel's time
+/// at a size is the median of its round medians. The CPU side shades `cpu_fragments` fragments.
 pub fn run(
     sizes: &[usize],
     cpu_fragments: usize,
@@ -158,10 +158,18 @@ pub fn run(
             let frags = fragments(n, patch_size(&scene), scene.material);
             let mut round_medians = vec![Vec::new(); kernels.len()];
             for _ in 0..rounds {
-                for (k, kernel) in kernels.iter().enumerate() {
-                    let run = kernel.run(&scene.lights, &scene.material, &frags, repetitions)?;
-                    round_medians[k].push(median(run.times));
-                    colors[k] = run.colors;
+                // One dispatch of each kernel in turn, so that a spell of load from
+                // elsewhere on the machine falls on every kernel alike.
+                let mut round = vec![Vec::new(); kernels.len()];
+                for _ in 0..repetitions {
+                    for (k, kernel) in kernels.iter().enumerate() {
+                        let run = kernel.run(&scene.lights, &scene.material, &frags, 1)?;
+                        round[k].extend(run.times);
+                        colors[k] = run.colors;
+                    }
+                }
+                for (k, times) in round.into_iter().enumerate() {
+                    round_medians[k].push(median(times));
                 }
             }
             for (k, m) in round_medians.into_iter().enumerate() {
@@ -199,7 +207,7 @@ pub fn table(m: &Measured, adapter: &str) -> String {
     let mut t = String::new();
     let _ = writeln!(
         t,
-        "GPU: {adapter}; compute pass timed with timestamp queries; per size, {} alternating rounds of {} dispatches of each kernel, the median of the round medians. The first size's time is the fixed cost of a dispatch; ns per fragment-light is the slope between the two largest sizes; the ratios are to the hand-written baseline kernel (src/bench/baseline.wgsl) at each size.\n",
+        "GPU: {adapter}; compute pass timed with timestamp queries; per size, {} rounds of {} dispatches of each kernel, the kernels taking turns dispatch by dispatch; the median of the round medians. The first size's time is the fixed cost of a dispatch; ns per fragment-light is the slope between the two largest sizes; the ratios are to the hand-written baseline kernel (src/bench/baseline.wgsl) at each size.\n",
         m.rounds, m.repetitions
     );
     let sizes: Vec<String> = m.sizes.iter().map(|n| n.to_string()).collect();

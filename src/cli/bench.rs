@@ -35,7 +35,7 @@ enum BenchWhat {
         /// Alternating rounds; each kernel's time is the median of its round medians.
         #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..=100))]
         rounds: u64,
-        /// Dispatches of each kernel per round.
+        /// Dispatches of each kernel per round; the kernels take turns, one dispatch each.
         #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u64).range(1..=1000))]
         repetitions: u64,
         /// Also write the Markdown tables to this file.

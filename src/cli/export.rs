@@ -45,7 +45,8 @@ pub struct ExportArgs {
     /// Write the scene shader specialised for this scene file instead of the library.
     #[arg(long, requires = "target", conflicts_with_all = ["all", "generic"])]
     scene: Option<String>,
-    /// Write the generic scene shader (every light type, runtime counts).
+    /// Write the generic scene shader (every light type, runtime counts; in WGSL the counts
+    /// are also override constants a pipeline may fix).
     #[arg(long, requires = "target", conflicts_with = "all")]
     generic: bool,
     /// Entry point of a scene shader.
