@@ -21,9 +21,12 @@
 //!
 //! `N` is the exact count, or the maximum of an "up to" count. The uniform always holds
 //! the runtime counts; with an exact count it must equal `N` (precondition: the shader
-//! loops to the constant `N`). Nothing a compute or render scene shader branches or loops
-//! on is a uniform value: exact counts are constants, "up to" counts come from binding 0,
-//! a read-only storage buffer there, and material and light switches are `select`s
+//! loops to the constant `N`). Each "up to" count is also an `override` constant
+//! ([`COUNT_OVERRIDES`]): a pipeline that sets it loops to it as to a constant, and one
+//! that leaves it at [`RUNTIME_COUNT`] reads the count from binding 0. Nothing a compute
+//! or render scene shader branches or loops on is a uniform value: exact counts are
+//! constants, "up to" counts are overrides or come from binding 0, a read-only storage
+//! buffer there, and material and light switches are `select`s
 //! (docs/specialisation.md explains the driver trap this avoids; in the fragment stage,
 //! which keeps a uniform, "up to" counts are uniform values). Directional and point arrays
 //! are uniform buffers, and every binding is a uniform in the fragment stage, so that GLSL
