@@ -41,6 +41,15 @@ fn shader_error(message: String) -> GpuError {
     }
 }
 
+/// The compute scene shader for `features` as WGSL text.
+fn compute_wgsl(features: &SceneFeatures) -> Result<String, GpuError> {
+    match export::scene_shader(features, Target::Wgsl, Stage::Compute) {
+        Ok(Exported::Text(wgsl)) => Ok(wgsl),
+        Ok(Exported::Spirv(_)) => Err(shader_error("the WGSL target returned binary".into())),
+        Err(e) => Err(shader_error(e.to_string())),
+    }
+}
+
 /// The buffers of bindings 0, 2, 3 and 4 ([`light_bindings`]) on `gpu`: uniform buffers,
 /// which may also be bound as read-only storage where a stage reads them so
 /// ([`crate::specialise::is_storage`]).
@@ -163,11 +172,7 @@ impl SceneKernel {
     /// }
     /// ```
     pub fn new(features: &SceneFeatures) -> Result<SceneKernel, GpuError> {
-        let Exported::Text(wgsl) = export::scene_shader(features, Target::Wgsl, Stage::Compute)
-            .map_err(|e| shader_error(e.to_string()))?
-        else {
-            return Err(shader_error("the WGSL target returned binary".into()));
-        };
+        let wgsl = compute_wgsl(features)?;
         SceneKernel::build(features, features, wgsl, Stage::Compute.entry_point(), &[])
     }
 
@@ -197,11 +202,7 @@ impl SceneKernel {
         features: &SceneFeatures,
         counts: &PipelineCounts,
     ) -> Result<SceneKernel, GpuError> {
-        let Exported::Text(wgsl) = export::scene_shader(features, Target::Wgsl, Stage::Compute)
-            .map_err(|e| shader_error(e.to_string()))?
-        else {
-            return Err(shader_error("the WGSL target returned binary".into()));
-        };
+        let wgsl = compute_wgsl(features)?;
         SceneKernel::build(
             features,
             &counts.admits,

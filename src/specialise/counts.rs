@@ -49,22 +49,7 @@ impl PipelineCounts {
         features: &SceneFeatures,
         lights: &Lights,
     ) -> Result<PipelineCounts, SpecialiseError> {
-        features.admits(lights)?;
-        let mut admits = *features;
-        let counts = [
-            lights.directional.len(),
-            lights.point.len(),
-            lights.spot.len(),
-        ];
-        let types = [&mut admits.directional, &mut admits.point, &mut admits.spot];
-        let mut constants = Vec::new();
-        for ((count, name), n) in types.into_iter().zip(COUNT_OVERRIDES).zip(counts) {
-            if matches!(*count, LightCount::UpTo(_)) && count.present() {
-                constants.push((name, n as f64));
-                *count = LightCount::Exactly(n as u32);
-            }
-        }
-        Ok(PipelineCounts { constants, admits })
+        PipelineCounts::fixing(features, lights, |_| true)
     }
 
     /// The constants that fix at 0 each "up to" light type of `features` that `lights`
@@ -91,23 +76,32 @@ impl PipelineCounts {
         features: &SceneFeatures,
         lights: &Lights,
     ) -> Result<PipelineCounts, SpecialiseError> {
-        let mut counts = PipelineCounts::of_lights(features, lights)?;
-        let types = [
-            &mut counts.admits.directional,
-            &mut counts.admits.point,
-            &mut counts.admits.spot,
+        PipelineCounts::fixing(features, lights, |n| n == 0)
+    }
+
+    /// The constants that fix each overridable count of `features` whose number of
+    /// lights in `lights` satisfies `fix`, at that number.
+    fn fixing(
+        features: &SceneFeatures,
+        lights: &Lights,
+        fix: fn(usize) -> bool,
+    ) -> Result<PipelineCounts, SpecialiseError> {
+        features.admits(lights)?;
+        let mut admits = *features;
+        let counts = [
+            lights.directional.len(),
+            lights.point.len(),
+            lights.spot.len(),
         ];
-        for (count, original) in
-            types
-                .into_iter()
-                .zip([features.directional, features.point, features.spot])
-        {
-            if count.present() {
-                *count = original;
+        let types = [&mut admits.directional, &mut admits.point, &mut admits.spot];
+        let mut constants = Vec::new();
+        for ((count, name), n) in types.into_iter().zip(COUNT_OVERRIDES).zip(counts) {
+            if count.overridable() && fix(n) {
+                constants.push((name, n as f64));
+                *count = LightCount::Exactly(n as u32);
             }
         }
-        counts.constants.retain(|&(_, n)| n == 0.0);
-        Ok(counts)
+        Ok(PipelineCounts { constants, admits })
     }
 }
 

@@ -18,6 +18,12 @@ impl LightCount {
     pub fn present(self) -> bool {
         !matches!(self, LightCount::Exactly(0) | LightCount::UpTo(0))
     }
+
+    /// Whether the shader has a pipeline-overridable constant for this count (an "up to"
+    /// count of a present type: [`super::COUNT_OVERRIDES`]).
+    pub fn overridable(self) -> bool {
+        matches!(self, LightCount::UpTo(n) if n > 0)
+    }
 }
 
 /// The spot-cone edges a shader handles.

@@ -315,7 +315,7 @@ fn light_bindings(f: &SceneFeatures, stage: Stage) -> String {
         .into_iter()
         .zip(COUNT_OVERRIDES)
     {
-        if matches!(count, LightCount::UpTo(_)) && count.present() {
+        if count.overridable() {
             let _ = writeln!(s, "override {name}: u32 = {RUNTIME_COUNT}u;");
         }
     }
