@@ -8,19 +8,16 @@
 //! |---|---|---|
 //! | [`WGSL`], [`variant`] | the library's WGSL source and its variants | default |
 //! | [`scene`] | scene types, scene files (JSON, TOML), the model's input domain | default |
-//! | [`export`] | naga translation to every target; scene shaders | default |
-//! | [`specialise`] | what a scene has, the scene shader for it (and the pipeline constants that fix its light counts), the CPU plan and batch evaluator | default |
+//! | [`export`] | naga translation to every target; the committed GLSL includes; scene shaders | default |
+//! | [`specialise`] | what a scene has, the scene shader for it (and the pipeline constants that fix its light counts), host buffers, the CPU plan and batch evaluator | default |
 //! | [`mod@reference`] | the f32 reference (mirrors the WGSL), the f64 oracle, the interval evaluator | default |
 //! | [`layout`] | byte-exact `#[repr(C)]` mirrors of the WGSL structs | default |
-//! | [`conformance`] | cases, verdicts, reports and their merge; the run on a device | default; the run: `gpu` |
-//! | [`atomic`] | output files written atomically | default |
-//! | `gpu` | the wgpu device, the conformance runner, scene kernels | `gpu` |
-//! | `gl` | raw OpenGL on Mesa (EGL, no window): the committed GLSL includes compiled by the driver itself; the `gl` conformance backend | `gpu` |
-//! | `render` | `phongkit render`: the ray-cast render pipeline and its CPU mirror | `gpu` |
-//! | [`mod@bench`] | benchmark workloads; the harnesses behind `phongkit bench` | default; harnesses: `gpu` |
 //! | `compose` | the library as a naga_oil composable module (`#import phongkit::phong::...`) | `naga_oil` |
 //! | `wesl_package` | the library as a WESL package (`import phongkit::phong::...`) | `wesl` |
-//! | `cli`, `fuzzing` | hidden from the docs: public only for the `phongkit` binary and the fuzz targets | `cli`, `fuzzing` |
+//!
+//! The GPU half (a wgpu conformance runner and scene kernels on the caller's device, raw
+//! OpenGL, conformance reports, benchmarks and the `phongkit` command) is the crate
+//! `phongkit-conform` (conform/ in the repository).
 //!
 //! The default features are none: a dependent that takes the shader text or the export
 //! compiles no wgpu and no command-line crates. The model is specified in
@@ -45,28 +42,11 @@
 //!     .unwrap();
 //! ```
 
-pub mod atomic;
-pub mod bench;
-// Public only for the `phongkit` binary (src/main.rs), not an API.
-#[cfg(feature = "cli")]
-#[doc(hidden)]
-pub mod cli;
 #[cfg(feature = "naga_oil")]
 pub mod compose;
-pub mod conformance;
 pub mod export;
-// Public only for the fuzz targets (fuzz/), not an API.
-#[cfg(feature = "fuzzing")]
-#[doc(hidden)]
-pub mod fuzzing;
-#[cfg(feature = "gpu")]
-pub mod gl;
-#[cfg(feature = "gpu")]
-pub mod gpu;
 pub mod layout;
 pub mod reference;
-#[cfg(feature = "gpu")]
-pub mod render;
 pub mod scene;
 pub mod specialise;
 pub mod variant;

@@ -1,26 +1,8 @@
-//! phongkit's integration tests, one binary with a module per subject (as naga and wgpu
-//! do), so wgpu, naga and the library are linked once. Each module's header says what it
-//! checks; `docs/testing.md` has the table.
+//! The library's integration tests, one binary with a module per subject: everything here
+//! runs on the CPU (no GPU, no external tool), so a plain `cargo test` at the top runs it.
+//! The GPU and command-line tests are `phongkit-conform`'s (conform/tests); the table of
+//! both is in `docs/testing.md`.
 
-mod common;
-
-mod atomic_writes;
-mod bad_input;
-mod cli_eval;
-#[cfg(feature = "naga_oil")]
-mod compose;
-mod device_faults;
-mod examples;
-mod export;
-#[cfg(feature = "fuzzing")]
-mod fuzz_regressions;
-mod gl_includes;
-mod gl_scene;
 mod golden;
-mod gpu_conformance;
-mod layout;
 mod properties;
-mod render;
-mod specialisation;
-mod variants;
 mod wgsl_library;

@@ -119,7 +119,14 @@ fn fs_main(@location(0) n: vec3f) -> @location(0) vec4f {
 }
 "#;
     let source = format!("{}\n{user}", phongkit::WGSL);
-    crate::common::tools::valid_wgsl(&source, "the library beside unprefixed user names");
+    let module = naga::front::wgsl::parse_str(&source)
+        .unwrap_or_else(|e| panic!("{}", e.emit_to_string(&source)));
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::empty(),
+    )
+    .validate(&module)
+    .expect("the library beside unprefixed user names validates");
     // And a user name with the prefix does collide, which is why the rule is stated.
     let clash = format!(
         "{}\nfn phong_length(v: vec3f) -> f32 {{ return 0.0; }}",

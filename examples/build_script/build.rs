@@ -26,7 +26,8 @@ fn main() {
         }
     };
     let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
-    if let Err(e) = phongkit::atomic::write(&out.join("scene.frag.glsl"), shader.as_bytes()) {
+    // OUT_DIR is this build's own: cargo reruns the script, so a plain write is safe.
+    if let Err(e) = std::fs::write(out.join("scene.frag.glsl"), shader) {
         println!("cargo::error=writing scene.frag.glsl: {e}");
     }
 }

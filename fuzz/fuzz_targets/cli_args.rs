@@ -1,5 +1,5 @@
-//! Fuzz target `cli_args`: the body is `phongkit::fuzzing::cli_args` (see its table), which
+//! Fuzz target `cli_args`: the body is `phongkit_conform::fuzzing::cli_args` (see its table), which
 //! `tests/fuzz_regressions.rs` also replays on stable.
 #![no_main]
 
-libfuzzer_sys::fuzz_target!(|data: &[u8]| phongkit::fuzzing::cli_args(data));
+libfuzzer_sys::fuzz_target!(|data: &[u8]| phongkit_conform::fuzzing::cli_args(data));

@@ -1,5 +1,5 @@
-//! Fuzz target `differential`: the body is `phongkit::fuzzing::differential` (see its table), which
+//! Fuzz target `differential`: the body is `phongkit_conform::fuzzing::differential` (see its table), which
 //! `tests/fuzz_regressions.rs` also replays on stable.
 #![no_main]
 
-libfuzzer_sys::fuzz_target!(|data: &[u8]| phongkit::fuzzing::differential(data));
+libfuzzer_sys::fuzz_target!(|data: &[u8]| phongkit_conform::fuzzing::differential(data));

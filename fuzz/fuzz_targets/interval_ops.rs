@@ -1,5 +1,5 @@
-//! Fuzz target `interval_ops`: the body is `phongkit::fuzzing::interval_ops` (see its table), which
+//! Fuzz target `interval_ops`: the body is `phongkit_conform::fuzzing::interval_ops` (see its table), which
 //! `tests/fuzz_regressions.rs` also replays on stable.
 #![no_main]
 
-libfuzzer_sys::fuzz_target!(|data: &[u8]| phongkit::fuzzing::interval_ops(data));
+libfuzzer_sys::fuzz_target!(|data: &[u8]| phongkit_conform::fuzzing::interval_ops(data));

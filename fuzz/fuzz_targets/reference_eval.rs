@@ -1,5 +1,5 @@
-//! Fuzz target `reference_eval`: the body is `phongkit::fuzzing::reference_eval` (see its table), which
+//! Fuzz target `reference_eval`: the body is `phongkit_conform::fuzzing::reference_eval` (see its table), which
 //! `tests/fuzz_regressions.rs` also replays on stable.
 #![no_main]
 
-libfuzzer_sys::fuzz_target!(|data: &[u8]| phongkit::fuzzing::reference_eval(data));
+libfuzzer_sys::fuzz_target!(|data: &[u8]| phongkit_conform::fuzzing::reference_eval(data));

@@ -51,6 +51,23 @@ impl GlslVersion {
         }
     }
 
+    /// The committed include (`glsl/<file_name>`, header included), as a host pastes it
+    /// after its own `#version` line. A test (`phongkit-conform`'s export tests) fails
+    /// when it is not what [`to_glsl`] of [`Variant::Precise`] writes now.
+    ///
+    /// ```
+    /// use phongkit::export::GlslVersion;
+    /// assert!(GlslVersion::Core330.committed_include().contains("phong_point("));
+    /// ```
+    pub const fn committed_include(self) -> &'static str {
+        match self {
+            GlslVersion::Core330 => include_str!("../../glsl/phong-330.glsl"),
+            GlslVersion::Core450 => include_str!("../../glsl/phong-450.glsl"),
+            GlslVersion::Es300 => include_str!("../../glsl/phong-300es.glsl"),
+            GlslVersion::Es310 => include_str!("../../glsl/phong-310es.glsl"),
+        }
+    }
+
     /// The `#version` line a host shader must start with.
     pub fn version_line(self) -> &'static str {
         match self {

@@ -221,7 +221,7 @@ pub const MAX_SCENE_BYTES: u64 = 16 << 20;
 
 /// Reads at most [`MAX_SCENE_BYTES`] of UTF-8 text, refusing anything longer (scene files,
 /// and the conformance reports `phongkit conform merge` reads).
-pub(crate) fn read_limited(reader: impl std::io::Read) -> std::io::Result<String> {
+pub fn read_limited(reader: impl std::io::Read) -> std::io::Result<String> {
     let mut text = String::new();
     reader.take(MAX_SCENE_BYTES + 1).read_to_string(&mut text)?;
     if text.len() as u64 > MAX_SCENE_BYTES {

@@ -10,7 +10,7 @@ pub(crate) mod validate;
 
 use glam::Vec3;
 
-pub use validate::{SceneError, limits};
+pub use validate::{SceneError, limits, one_line};
 
 /// Surface reflection coefficients (k_a, k_d, k_s) and the Phong exponent.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -155,7 +155,7 @@ impl Lights {
     }
 }
 
-/// Where the camera looks, for rendering ([`crate::render`]); its position is
+/// Where the camera looks, for rendering (`phongkit render`, in `phongkit-conform`); its position is
 /// [`Lights::camera`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct View {

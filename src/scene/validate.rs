@@ -49,7 +49,7 @@ pub enum SceneError {
 
 /// `text` with control characters escaped (`\n` for a newline in a key, say), so an
 /// error stays on one line whatever the file holds.
-pub(crate) fn one_line(text: &str) -> String {
+pub fn one_line(text: &str) -> String {
     text.chars()
         .map(|c| {
             if c.is_control() {

@@ -1,5 +1,5 @@
 //! The bytes a scene shader's read-only bindings hold, in the documented layout
-//! (`generate.rs`), for any host: wgpu ([`crate::gpu::scene_buffers`]), raw OpenGL or
+//! (`generate.rs`), for any host: wgpu (`phongkit_conform::gpu::scene_buffers`), raw OpenGL or
 //! Vulkan. The light arrays are padded to the shader's array length `N`.
 
 use crate::layout::{

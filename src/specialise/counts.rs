@@ -104,37 +104,3 @@ impl PipelineCounts {
         Ok(PipelineCounts { constants, admits })
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::bench::scenes::scenes;
-
-    #[test]
-    fn exact_counts_have_no_constants() {
-        let lights = &scenes()[3].lights;
-        let features = SceneFeatures::of_lights(lights, true);
-        let counts = PipelineCounts::of_lights(&features, lights).unwrap();
-        assert!(counts.constants.is_empty());
-        assert_eq!(counts.admits, features);
-    }
-
-    #[test]
-    fn light_types_fix_only_the_absent_types() {
-        let lights = &scenes()[3].lights; // 3 directional, 3 point, 2 spot
-        let types = PipelineCounts::light_types_of(&SceneFeatures::GENERIC, lights).unwrap();
-        assert!(types.constants.is_empty());
-        assert_eq!(types.admits, SceneFeatures::GENERIC);
-    }
-
-    #[test]
-    fn lights_beyond_the_maximum_are_refused() {
-        let lights = &scenes()[4].lights; // 64 point lights
-        let features = SceneFeatures {
-            point: LightCount::UpTo(8),
-            ..SceneFeatures::GENERIC
-        };
-        let e = PipelineCounts::of_lights(&features, lights).unwrap_err();
-        assert_eq!(e.to_string(), "64 point lights, the shader takes UpTo(8)");
-    }
-}

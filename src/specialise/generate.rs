@@ -287,7 +287,7 @@ pub fn array_len(count: LightCount) -> u32 {
 /// in `stage`, rather than a uniform: binding 0 and the spot array (4) in the compute and
 /// render stages. The fragment stage keeps uniforms (GLSL 330 and ES 300 have no storage
 /// buffers). Hosts size their buffers' usages and layouts by it
-/// ([`crate::gpu::scene_buffers`], [`crate::gpu::scene_bind_group_layout_entries`]).
+/// (`phongkit_conform::gpu::scene_buffers`, `phongkit_conform::gpu::scene_bind_group_layout_entries`).
 ///
 /// lavapipe 22.3 inlines uniform values into the shader and recompiles it at each
 /// dispatch (docs/specialisation.md); storage values it does not touch. And with the light

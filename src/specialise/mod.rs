@@ -10,7 +10,7 @@ mod generate;
 mod plan;
 pub mod range;
 
-pub use batch::shade_batch;
+pub use batch::{shade_batch, shade_batch_on};
 pub use bindings::{BindingData, light_bindings, material_binding, range_bindings};
 pub use counts::PipelineCounts;
 pub use error::SpecialiseError;

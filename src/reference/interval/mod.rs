@@ -210,28 +210,4 @@ mod tests {
             Truth::True
         );
     }
-
-    #[test]
-    fn every_evaluator_lies_inside_the_interval_of_random_cases() {
-        for i in 0..3000 {
-            let c = crate::conformance::cases::random_case(11, i);
-            let bounds = shade_unclamped(&c.lights, &c.fragment).to_array();
-            let f32_ref = crate::reference::f32::shade_unclamped(&c.lights, &c.fragment);
-            let oracle = crate::reference::f64::shade_unclamped(&c.lights, &c.fragment);
-            for ch in 0..3 {
-                assert!(
-                    bounds[ch].contains(f32_ref[ch].into()),
-                    "case {i} ch {ch}: f32 {} not in {:?}",
-                    f32_ref[ch],
-                    bounds[ch]
-                );
-                assert!(
-                    bounds[ch].contains(oracle[ch]),
-                    "case {i} ch {ch}: oracle {} not in {:?}",
-                    oracle[ch],
-                    bounds[ch]
-                );
-            }
-        }
-    }
 }

@@ -1,0 +1,233 @@
+//! `phongkit bench cpu`: the CPU batch evaluator ([`phongkit::specialise::shade_batch`])
+//! against the scalar f32 reference looped over the same fragments on the same threads
+//! (the baseline), and against the batch evaluator's lanes with libm's `powf` and without
+//! AVX2 (how it shaded before `pow` ran in the lanes), at several fragment counts, with
+//! the fraction of the machine's peak it reaches.
+
+use std::fmt::Write as _;
+use std::time::{Duration, Instant};
+
+use glam::Vec3;
+
+use super::scenes::{BenchScene, fragments, patch_size, scenes};
+use super::stats::{markdown_table, median, per_fragment_light_ns};
+use phongkit::reference::lanes::{self, Isa, Pow};
+use phongkit::specialise::batch;
+
+/// The default fragment counts.
+pub const DEFAULT_SIZES: [usize; 3] = [4096, 65_536, 1 << 20];
+
+/// Floating-point operations of one point-light evaluation in the lanes, counted in
+/// `reference/lanes.rs` with add, sub, mul, div and sqrt one each (compares, selects,
+/// max, min and integer work not counted): the vector to the light 3, its normalisation
+/// 9, its length 6, attenuation 6, diffuse 11, specular 59 (of which pow 36: log2 16,
+/// the product 1, exp2 19), the light's sum, scale and accumulation 9.
+pub const POINT_LIGHT_FLOP: usize = 103;
+
+/// What a kernel runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kernel {
+    /// `reference::f32::shade` per fragment, on the batch evaluator's threads.
+    Scalar,
+    /// The lanes with this `pow` on this instruction set, on the batch's threads.
+    Lanes(Pow, Isa),
+}
+
+impl Kernel {
+    /// Its name in the table.
+    pub fn name(self) -> String {
+        match self {
+            Kernel::Scalar => "scalar reference (baseline)".into(),
+            Kernel::Lanes(pow, isa) => {
+                let pow = match pow {
+                    Pow::Lanes => "lane pow",
+                    Pow::Libm => "libm pow",
+                };
+                format!("lanes, {pow}, {}", isa.name())
+            }
+        }
+    }
+
+    fn run(self, scene: &BenchScene, frags: &[phongkit::scene::Fragment], out: &mut [Vec3]) {
+        let threads = batch::threads();
+        match self {
+            Kernel::Scalar => batch::on_threads(frags, out, threads, |f, o| {
+                for (f, o) in f.iter().zip(o) {
+                    *o = phongkit::reference::f32::shade(&scene.lights, f);
+                }
+            }),
+            Kernel::Lanes(pow, isa) => batch::on_threads(frags, out, threads, |f, o| {
+                lanes::shade_all_with(&scene.lights, f, o, pow, isa)
+            }),
+        }
+    }
+}
+
+/// The kernels in table order: the baseline, the lanes as they were (libm pow, the
+/// build's baseline instructions), lane pow on the baseline, and the batch evaluator's
+/// choice on this CPU.
+pub fn kernels() -> Vec<Kernel> {
+    let mut k = vec![
+        Kernel::Scalar,
+        Kernel::Lanes(Pow::Libm, Isa::Baseline),
+        Kernel::Lanes(Pow::Lanes, Isa::Baseline),
+    ];
+    if Isa::detected() != Isa::Baseline {
+        k.push(Kernel::Lanes(Pow::Lanes, Isa::detected()));
+    }
+    k
+}
+
+/// One scene's measurements.
+pub struct SceneRow {
+    /// Scene name.
+    pub name: &'static str,
+    /// Number of lights.
+    pub lights: usize,
+    /// Per kernel (in [`kernels`] order), the median time at each size.
+    pub times: Vec<Vec<Duration>>,
+}
+
+/// What `phongkit bench cpu` measured.
+pub struct Measured {
+    /// Fragment counts, ascending.
+    pub sizes: Vec<usize>,
+    /// Alternating rounds.
+    pub rounds: usize,
+    /// Runs of each kernel per round.
+    pub repetitions: usize,
+    /// Threads every kernel ran on.
+    pub threads: usize,
+    /// The kernels, in column order.
+    pub kernels: Vec<Kernel>,
+    /// The 4-point and 8-mixed scenes.
+    pub scenes: Vec<SceneRow>,
+}
+
+/// Runs the 4-point and 8-mixed scenes: at each of `sizes` fragments, `rounds` rounds in
+/// which every kernel in turn shades them `repetitions` times (after one untimed run);
+/// a kernel's time is the median of its round medians.
+pub fn run(sizes: &[usize], rounds: usize, repetitions: usize) -> Measured {
+    let kernels = kernels();
+    let mut rows = Vec::new();
+    for scene in scenes()
+        .into_iter()
+        .filter(|s| matches!(s.name, "4 point" | "8 mixed"))
+    {
+        let mut times = vec![Vec::new(); kernels.len()];
+        for &n in sizes {
+            let frags = fragments(n, patch_size(&scene), scene.material);
+            let mut out = vec![Vec3::ZERO; n];
+            let mut round_medians = vec![Vec::new(); kernels.len()];
+            for k in &kernels {
+                k.run(&scene, &frags, &mut out);
+            }
+            for _ in 0..rounds {
+                for (k, kernel) in kernels.iter().enumerate() {
+                    let mut t = Vec::new();
+                    for _ in 0..repetitions {
+                        let start = Instant::now();
+                        kernel.run(&scene, &frags, &mut out);
+                        t.push(start.elapsed());
+                        std::hint::black_box(&out);
+                    }
+                    round_medians[k].push(median(t));
+                }
+            }
+            for (k, m) in round_medians.into_iter().enumerate() {
+                times[k].push(median(m));
+            }
+        }
+        rows.push(SceneRow {
+            name: scene.name,
+            lights: scene.lights.count(),
+            times,
+        });
+    }
+    Measured {
+        sizes: sizes.to_vec(),
+        rounds,
+        repetitions,
+        threads: batch::threads(),
+        kernels,
+        scenes: rows,
+    }
+}
+
+/// A field of this machine's `/proc/cpuinfo` (its first core), if it has one.
+fn cpuinfo(field: &str) -> Option<String> {
+    let info = std::fs::read_to_string("/proc/cpuinfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with(field))?;
+    Some(line.split(':').nth(1)?.trim().to_string())
+}
+
+/// This machine's clock in GHz as `/proc/cpuinfo` reports it, if it does.
+pub fn clock_ghz() -> Option<f64> {
+    Some(cpuinfo("cpu MHz")?.parse::<f64>().ok()? / 1e3)
+}
+
+/// The Markdown table of `m`, and the batch evaluator's fraction of peak.
+pub fn table(m: &Measured) -> String {
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "CPU: {}, {} threads, the batch evaluator's lanes on {}; per size, {} alternating rounds of {} runs of each kernel, the median of the round medians. M evaluations/s is fragment-light evaluations at the largest size; ns per fragment-light is the slope between the two largest sizes; ratios are speed-ups over the lanes with libm pow on the baseline instructions (the batch evaluator before pow ran in the lanes).\n",
+        cpuinfo("model name").unwrap_or_else(|| "unknown model".into()),
+        m.threads,
+        Isa::detected().name(),
+        m.rounds,
+        m.repetitions
+    );
+    let sizes: Vec<String> = m.sizes.iter().map(usize::to_string).collect();
+    let mut header = vec!["scene".to_string(), "kernel".to_string()];
+    header.extend(sizes.iter().map(|s| format!("ms at {s}")));
+    header.push("M evaluations/s".into());
+    header.push("ns per fragment-light".into());
+    header.push(format!("speed-up ({})", sizes.join(" / ")));
+    let mut rows = Vec::new();
+    let rate = |times: &[Duration], lights: usize| {
+        let n = *m.sizes.last().unwrap_or(&0) as f64 * lights as f64;
+        n / times.last().map_or(f64::NAN, Duration::as_secs_f64) / 1e6
+    };
+    for s in &m.scenes {
+        let before = &s.times[1];
+        for (k, times) in m.kernels.iter().zip(&s.times) {
+            let mut row = vec![format!("{} ({} lights)", s.name, s.lights), k.name()];
+            row.extend(
+                times
+                    .iter()
+                    .map(|d| format!("{:.3}", d.as_secs_f64() * 1e3)),
+            );
+            row.push(format!("{:.1}", rate(times, s.lights)));
+            row.push(format!(
+                "{:.2}",
+                per_fragment_light_ns(&m.sizes, times, s.lights)
+            ));
+            let speed_up: Vec<String> = times
+                .iter()
+                .zip(before)
+                .map(|(a, b)| format!("{:.2}", b.as_secs_f64() / a.as_secs_f64().max(1e-12)))
+                .collect();
+            row.push(speed_up.join(" / "));
+            rows.push(row);
+        }
+    }
+    t.push_str(&markdown_table(&header, &rows));
+    if let (Some(ghz), Some(four)) = (clock_ghz(), m.scenes.iter().find(|s| s.name == "4 point")) {
+        let best = four
+            .times
+            .last()
+            .map(|t| rate(t, four.lights))
+            .unwrap_or(f64::NAN);
+        let peak = m.threads as f64 * ghz * 32.0;
+        let _ = writeln!(
+            t,
+            "\nFraction of peak, 4 point lights: {best:.1} M evaluations/s x {POINT_LIGHT_FLOP} flop (counted in `src/bench/cpu.rs`) = {:.1} GFLOP/s, {:.1}% of {peak:.0} GFLOP/s ({} threads x {ghz:.2} GHz from /proc/cpuinfo x 32 flop per cycle: two 256-bit FMA pipes per core, as Zen 4 and Golden Cove have). The lanes use no FMA (it would change the bits between instruction sets), so 16 flop per cycle, {:.0} GFLOP/s, is the most this code can reach.",
+            best * POINT_LIGHT_FLOP as f64 / 1e3,
+            100.0 * best * POINT_LIGHT_FLOP as f64 / 1e3 / peak,
+            m.threads,
+            peak / 2.0
+        );
+    }
+    t
+}

@@ -1,0 +1,291 @@
+//! The conformance kernel, built along three independent paths to the driver.
+
+use std::borrow::Cow;
+
+use super::{Gpu, GpuError};
+use phongkit::export::GlslVersion;
+
+/// The WGSL conformance kernel (appended to the library source).
+pub const CONFORMANCE_WGSL: &str = include_str!("conformance.wgsl");
+
+/// The GLSL 450 twin of the kernel, which `#include`s `glsl/phong-450.glsl`.
+pub const CONFORMANCE_GLSL: &str = include_str!("conformance.comp");
+
+/// The committed include the GLSL kernel compiles against.
+const PHONG_450: &str = GlslVersion::Core450.committed_include();
+
+const ENTRY_POINT: &str = "conformance_main";
+
+/// Workgroup size of the kernel (`@workgroup_size(64)`).
+pub(super) const WORKGROUP_SIZE: u32 = 64;
+
+/// A path from the one WGSL source to the driver.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Backend {
+    /// WGSL source, translated by wgpu's own naga.
+    Wgsl,
+    /// naga's SPIR-V backend in phongkit, passed through to the driver untouched.
+    Spirv,
+    /// The exported `glsl/phong-450.glsl` inside a GLSL harness, compiled by
+    /// glslangValidator, passed through.
+    Glsl,
+    /// The same harness with the include pasted in, compiled by Mesa's own GLSL compiler
+    /// in an OpenGL 4.5 core context (raw OpenGL through EGL, [`crate::gl`]).
+    Gl,
+    /// The committed `glsl/phong-330.glsl` in a fragment shader, one pixel per case, in
+    /// an OpenGL 3.3 core context ([`crate::gl::fragment`]).
+    Gl330,
+    /// The committed `glsl/phong-300es.glsl` in a fragment shader, one pixel per case, in
+    /// an OpenGL ES 3.0 context ([`crate::gl::fragment`]).
+    Gl300es,
+}
+
+impl Backend {
+    /// Every backend, in report order.
+    pub const ALL: [Backend; 6] = [
+        Backend::Wgsl,
+        Backend::Spirv,
+        Backend::Glsl,
+        Backend::Gl,
+        Backend::Gl330,
+        Backend::Gl300es,
+    ];
+
+    /// Whether it runs on raw OpenGL ([`crate::gl`]) rather than a wgpu pipeline.
+    pub fn is_gl(self) -> bool {
+        matches!(self, Backend::Gl | Backend::Gl330 | Backend::Gl300es)
+    }
+
+    /// The command-line name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Backend::Wgsl => "wgsl",
+            Backend::Spirv => "spirv",
+            Backend::Glsl => "glsl",
+            Backend::Gl => "gl",
+            Backend::Gl330 => "gl-330",
+            Backend::Gl300es => "gl-300es",
+        }
+    }
+
+    /// Looks a backend up by its command-line name.
+    pub fn from_name(name: &str) -> Option<Backend> {
+        Backend::ALL.into_iter().find(|b| b.name() == name)
+    }
+}
+
+fn shader_error(backend: Backend) -> impl Fn(String) -> GpuError {
+    move |message| GpuError::Shader {
+        backend: backend.name(),
+        message,
+    }
+}
+
+/// Library + kernel, the WGSL the `wgsl` and `spirv` backends start from.
+fn kernel_wgsl(library: &str) -> String {
+    format!("{library}\n{CONFORMANCE_WGSL}")
+}
+
+/// naga's SPIR-V of the WGSL kernel on `library` (the WGSL source of the Phong functions).
+pub fn spirv_from_wgsl(library: &str) -> Result<Vec<u32>, GpuError> {
+    let err = shader_error(Backend::Spirv);
+    let source = kernel_wgsl(library);
+    let module =
+        naga::front::wgsl::parse_str(&source).map_err(|e| err(e.emit_to_string(&source)))?;
+    // f16 for the `f16` variant's library (the device requests SHADER_F16 where offered).
+    let info = naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::SHADER_FLOAT16,
+    )
+    .validate(&module)
+    .map_err(|e| err(e.emit_to_string(&source)))?;
+    let options = naga::back::spv::Options {
+        lang_version: (1, 3),
+        flags: naga::back::spv::WriterFlags::empty(),
+        ..Default::default()
+    };
+    let pipeline = naga::back::spv::PipelineOptions {
+        shader_stage: naga::ShaderStage::Compute,
+        entry_point: ENTRY_POINT.to_string(),
+    };
+    naga::back::spv::write_vec(&module, &info, &options, Some(&pipeline))
+        .map_err(|e| err(e.to_string()))
+}
+
+/// glslangValidator's SPIR-V of the GLSL kernel and the committed 450 include, compiled
+/// once per process.
+pub fn spirv_from_glsl() -> Result<Vec<u32>, GpuError> {
+    static SPIRV: std::sync::OnceLock<Result<Vec<u32>, GpuError>> = std::sync::OnceLock::new();
+    SPIRV
+        .get_or_init(|| spirv_from_glsl_include(PHONG_450))
+        .clone()
+}
+
+/// glslangValidator's SPIR-V of the GLSL kernel `#include`-ing `include` as
+/// `phong-450.glsl` (e.g. an edited copy of the committed include). A broken include is a
+/// [`GpuError::Shader`] naming glslangValidator's first error.
+pub fn spirv_from_glsl_include(include: &str) -> Result<Vec<u32>, GpuError> {
+    static RUN: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(0);
+    let run = RUN.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir =
+        std::env::temp_dir().join(format!("phongkit-glsl-kernel-{}-{run}", std::process::id()));
+    let result = compile_glsl_in(&dir, include);
+    let _ = std::fs::remove_dir_all(&dir);
+    result
+}
+
+fn compile_glsl_in(dir: &std::path::Path, include: &str) -> Result<Vec<u32>, GpuError> {
+    let io = |e: std::io::Error| {
+        GpuError::Tool(format!(
+            "preparing the GLSL kernel in {}: {e}",
+            dir.display()
+        ))
+    };
+    std::fs::create_dir_all(dir).map_err(io)?;
+    std::fs::write(dir.join("phong-450.glsl"), include).map_err(io)?;
+    let src = dir.join("conformance.comp");
+    std::fs::write(&src, CONFORMANCE_GLSL).map_err(io)?;
+    let spv = dir.join("conformance.spv");
+    let out = std::process::Command::new("glslangValidator")
+        .arg(format!("-I{}", dir.display()))
+        .args(["-V", "--target-env", "vulkan1.1", "-o"])
+        .arg(&spv)
+        .arg(&src)
+        .output()
+        .map_err(|e| {
+            GpuError::Tool(format!(
+                "cannot run glslangValidator ({e}); install it with `apt-get install glslang-tools`"
+            ))
+        })?;
+    if !out.status.success() {
+        let text = String::from_utf8_lossy(&out.stdout);
+        let first_error = text
+            .lines()
+            .find(|l| l.contains("ERROR"))
+            .unwrap_or("failed");
+        return Err(shader_error(Backend::Glsl)(format!(
+            "glslangValidator: {first_error}"
+        )));
+    }
+    let bytes = std::fs::read(&spv).map_err(io)?;
+    if bytes.len() % 4 != 0 {
+        return Err(shader_error(Backend::Glsl)(
+            "SPIR-V size is not a multiple of 4".into(),
+        ));
+    }
+    Ok(bytes
+        .chunks_exact(4)
+        .map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+        .collect())
+}
+
+/// The bind group layout every backend's pipeline shares (see `wgsl/conformance.wgsl`).
+pub(super) fn bind_group_layout(gpu: &Gpu) -> wgpu::BindGroupLayout {
+    let storage = |binding, read_only| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Storage { read_only },
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    };
+    let uniform = wgpu::BindGroupLayoutEntry {
+        binding: 0,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Uniform,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    };
+    gpu.device
+        .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("conformance"),
+            entries: &[
+                uniform,
+                storage(1, true),
+                storage(2, true),
+                storage(3, true),
+                storage(4, true),
+                storage(5, false),
+            ],
+        })
+}
+
+/// The compute pipeline of one backend, on `library` (the WGSL Phong functions). The
+/// `glsl` backend always runs the committed `glsl/phong-450.glsl`, so it takes only
+/// phongkit's own library.
+pub(super) fn pipeline(
+    gpu: &Gpu,
+    layout: &wgpu::BindGroupLayout,
+    backend: Backend,
+    library: &str,
+) -> Result<wgpu::ComputePipeline, GpuError> {
+    if backend.is_gl() {
+        return Err(shader_error(backend)(
+            "the gl backend is raw OpenGL, not a wgpu pipeline".into(),
+        ));
+    }
+    if backend == Backend::Glsl && library != phongkit::WGSL {
+        return Err(shader_error(backend)(
+            "the glsl backend runs the committed glsl/phong-450.glsl, not another library".into(),
+        ));
+    }
+    let device = &gpu.device;
+    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let module = match backend {
+        Backend::Wgsl => device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("conformance-wgsl"),
+            source: wgpu::ShaderSource::Wgsl(Cow::Owned(kernel_wgsl(library))),
+        }),
+        Backend::Spirv | Backend::Glsl | Backend::Gl | Backend::Gl330 | Backend::Gl300es => {
+            let words = if backend == Backend::Spirv {
+                spirv_from_wgsl(library)?
+            } else {
+                spirv_from_glsl()?
+            };
+            let entry = [wgpu::PassthroughShaderEntryPoint {
+                name: Cow::Borrowed(if backend == Backend::Spirv {
+                    ENTRY_POINT
+                } else {
+                    "main"
+                }),
+                workgroup_size: (WORKGROUP_SIZE, 1, 1),
+            }];
+            // SAFETY: the SPIR-V comes from naga or glslang, was validated by them, and
+            // its bindings match `layout` (checked by tests/layout.rs and the GPU tests).
+            unsafe {
+                device.create_shader_module_passthrough(wgpu::ShaderModuleDescriptorPassthrough {
+                    label: Some(backend.name()),
+                    entry_points: Cow::Borrowed(&entry),
+                    spirv: Some(Cow::Owned(words)),
+                    ..Default::default()
+                })
+            }
+        }
+    };
+    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("conformance"),
+        bind_group_layouts: &[Some(layout)],
+        immediate_size: 0,
+    });
+    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some(backend.name()),
+        layout: Some(&pipeline_layout),
+        module: &module,
+        entry_point: Some(if backend == Backend::Glsl {
+            "main"
+        } else {
+            ENTRY_POINT
+        }),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    if let Some(e) = pollster::block_on(scope.pop()) {
+        return Err(shader_error(backend)(e.to_string()));
+    }
+    Ok(pipeline)
+}

@@ -1,0 +1,34 @@
+#![warn(missing_docs)]
+//! phongkit-conform: the GPU half of [phongkit](phongkit). It runs phongkit's WGSL (or
+//! your own shader built on it) on a wgpu device or raw OpenGL and judges every result
+//! against phongkit's reference with interval bounds.
+//!
+//! Every GPU entry point takes the caller's device: build a [`gpu::Gpu`] from your own
+//! `wgpu::Device` and `wgpu::Queue` ([`gpu::Gpu::from_device`]), or open lavapipe, as the
+//! `phongkit` command does ([`gpu::Gpu::lavapipe`]).
+//!
+//! | module | what |
+//! |---|---|
+//! | [`gpu`] | the wgpu glue: devices, the conformance kernel on three paths, the runner, scene kernels |
+//! | [`gl`] | raw OpenGL on Mesa (EGL, no window): the committed GLSL includes compiled by the driver itself |
+//! | [`conformance`] | cases, verdicts, reports and their merge; a whole run on a device |
+//! | [`render`] | the ray-cast render pipeline and its CPU mirror (`phongkit render`) |
+//! | [`mod@bench`] | benchmark workloads and the harnesses behind `phongkit bench` and `phongkit stress` |
+//! | [`atomic`] | output files written atomically |
+//! | `cli` | the `phongkit` command as a function (feature `cli`, on by default) |
+//! | `fuzzing` | the fuzz targets' bodies (feature `fuzzing`) |
+//!
+//! Layers point down only: `cli` uses the others; `conformance`, `render` and `bench`
+//! use [`gpu`] and [`gl`]; [`gpu`] and [`gl`] know each other only through
+//! [`gpu::Batch`]'s plain data and the [`gpu::Backend`] names.
+
+pub mod atomic;
+pub mod bench;
+#[cfg(feature = "cli")]
+pub mod cli;
+pub mod conformance;
+#[cfg(feature = "fuzzing")]
+pub mod fuzzing;
+pub mod gl;
+pub mod gpu;
+pub mod render;

@@ -1,0 +1,185 @@
+//! The library's evaluators on the harness's fixtures: the SIMD lanes and the interval
+//! evaluator on the conformance cases (random and catalogue), the CPU batch evaluator and
+//! the pipeline counts on the benchmark scenes. They live here, not in the library's unit
+//! tests, because the fixtures are `phongkit-conform`'s.
+
+use glam::Vec3;
+use phongkit::reference::interval::{self, shade_unclamped};
+use phongkit::reference::lanes::{Isa, LANES, Pow, shade_all_with};
+use phongkit::scene::{Fragment, Lights};
+use phongkit::specialise::{
+    LightCount, PipelineCounts, SceneFeatures, SpecialiseError, shade_batch, shade_batch_on,
+};
+use phongkit_conform::bench::scenes as bench;
+use phongkit_conform::bench::scenes::scenes;
+use phongkit_conform::conformance::cases::{catalogue, random_case};
+
+// --- the SIMD lanes (phongkit::reference::lanes)
+
+/// Every lane's colour for `lights` and `group` with both instruction sets, which
+/// must agree bit for bit.
+fn both_isas(lights: &Lights, group: &[Fragment; LANES], pow: Pow) -> Vec<Vec3> {
+    let mut base = vec![Vec3::NAN; LANES];
+    let mut avx2 = vec![Vec3::NAN; LANES];
+    shade_all_with(lights, group, &mut base, pow, Isa::Baseline);
+    shade_all_with(lights, group, &mut avx2, pow, Isa::Avx2);
+    for (a, b) in base.iter().zip(&avx2) {
+        assert_eq!(
+            a.to_array().map(f32::to_bits),
+            b.to_array().map(f32::to_bits)
+        );
+    }
+    base
+}
+
+/// Random cases share lights only within a group, so each group takes one case's
+/// lights and eight cases' fragments; then the catalogue's degenerate cases (zero
+/// vectors, grazing, edges, overflow), each in all eight lanes.
+fn groups() -> impl Iterator<Item = (Lights, [Fragment; LANES], String)> {
+    let random = (0..3000u64).map(|g| {
+        let lights = random_case(11, g * LANES as u64).lights;
+        let group = std::array::from_fn(|i| random_case(11, g * LANES as u64 + i as u64).fragment);
+        (lights, group, format!("random group {g}"))
+    });
+    let catalogue = catalogue()
+        .into_iter()
+        .map(|c| (c.case.lights, [c.case.fragment; LANES], c.name.to_string()));
+    random.chain(catalogue)
+}
+
+#[test]
+fn with_libm_pow_the_lanes_equal_the_scalar_reference_bit_for_bit() {
+    for (lights, group, name) in groups() {
+        let got = both_isas(&lights, &group, Pow::Libm);
+        for (f, c) in group.iter().zip(got) {
+            assert_eq!(
+                c,
+                phongkit::reference::f32::shade(&lights, f),
+                "{name}: {f:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn with_lane_pow_every_colour_lies_in_its_wgsl_interval() {
+    for (lights, group, name) in groups() {
+        let got = both_isas(&lights, &group, Pow::Lanes);
+        for (f, c) in group.iter().zip(got) {
+            let bounds = interval::shade_unclamped(&lights, f).to_array();
+            for (ch, b) in bounds.into_iter().enumerate() {
+                let b = interval::clamp(b, 0.0, 1.0);
+                assert!(
+                    b.contains(f64::from(c[ch])),
+                    "{name}: {c} channel {ch} outside {b:?}, {f:?}"
+                );
+            }
+        }
+    }
+}
+
+// --- the interval evaluator (phongkit::reference::interval)
+
+#[test]
+fn every_evaluator_lies_inside_the_interval_of_random_cases() {
+    for i in 0..3000 {
+        let c = random_case(11, i);
+        let bounds = shade_unclamped(&c.lights, &c.fragment).to_array();
+        let f32_ref = phongkit::reference::f32::shade_unclamped(&c.lights, &c.fragment);
+        let oracle = phongkit::reference::f64::shade_unclamped(&c.lights, &c.fragment);
+        for ch in 0..3 {
+            assert!(
+                bounds[ch].contains(f32_ref[ch].into()),
+                "case {i} ch {ch}: f32 {} not in {:?}",
+                f32_ref[ch],
+                bounds[ch]
+            );
+            assert!(
+                bounds[ch].contains(oracle[ch]),
+                "case {i} ch {ch}: oracle {} not in {:?}",
+                oracle[ch],
+                bounds[ch]
+            );
+        }
+    }
+}
+
+// --- the CPU batch evaluator (phongkit::specialise::shade_batch)
+
+/// The batch's colours: those of one thread's lanes, bit for bit, and within 1e-5
+/// of the scalar reference (they differ through `pow` only).
+fn check(scene: &bench::BenchScene, frags: &[Fragment], out: &[Vec3]) {
+    let mut one_thread = vec![Vec3::NAN; frags.len()];
+    phongkit::reference::lanes::shade_all(&scene.lights, frags, &mut one_thread);
+    for ((f, o), t) in frags.iter().zip(out).zip(&one_thread) {
+        assert_eq!(
+            o.to_array().map(f32::to_bits),
+            t.to_array().map(f32::to_bits)
+        );
+        let reference = phongkit::reference::f32::shade(&scene.lights, f);
+        assert!(
+            (*o - reference).abs().max_element() < 1e-5,
+            "{}: {o} against {reference}",
+            scene.name
+        );
+    }
+}
+
+#[test]
+fn a_batch_is_its_lanes_on_every_thread() {
+    for scene in bench::scenes() {
+        let frags = bench::fragments(10_000, bench::patch_size(&scene), scene.material);
+        let mut out = vec![Vec3::NAN; frags.len()];
+        shade_batch(&scene.lights, &frags, &mut out).unwrap();
+        check(&scene, &frags, &out);
+    }
+    // Lengths that are not multiples of the lanes or of the threads.
+    let scene = &bench::scenes()[3];
+    for (n, threads) in [(1, 1), (13, 2), (8195, 3)] {
+        let frags = bench::fragments(n, 8.0, scene.material);
+        let mut out = vec![Vec3::NAN; n];
+        shade_batch_on(&scene.lights, &frags, &mut out, threads).unwrap();
+        check(scene, &frags, &out);
+    }
+    let scene = &bench::scenes()[0];
+    let frags = bench::fragments(10, 8.0, scene.material);
+    let err = shade_batch(&scene.lights, &frags, &mut [Vec3::ZERO; 3]).unwrap_err();
+    assert_eq!(
+        err,
+        SpecialiseError::OutputLength {
+            colours: 3,
+            fragments: 10
+        }
+    );
+    assert_eq!(err.to_string(), "out: 3 colours for 10 fragments");
+}
+
+// --- pipeline counts (phongkit::specialise::PipelineCounts)
+
+#[test]
+fn exact_counts_have_no_constants() {
+    let lights = &scenes()[3].lights;
+    let features = SceneFeatures::of_lights(lights, true);
+    let counts = PipelineCounts::of_lights(&features, lights).unwrap();
+    assert!(counts.constants.is_empty());
+    assert_eq!(counts.admits, features);
+}
+
+#[test]
+fn light_types_fix_only_the_absent_types() {
+    let lights = &scenes()[3].lights; // 3 directional, 3 point, 2 spot
+    let types = PipelineCounts::light_types_of(&SceneFeatures::GENERIC, lights).unwrap();
+    assert!(types.constants.is_empty());
+    assert_eq!(types.admits, SceneFeatures::GENERIC);
+}
+
+#[test]
+fn lights_beyond_the_maximum_are_refused() {
+    let lights = &scenes()[4].lights; // 64 point lights
+    let features = SceneFeatures {
+        point: LightCount::UpTo(8),
+        ..SceneFeatures::GENERIC
+    };
+    let e = PipelineCounts::of_lights(&features, lights).unwrap_err();
+    assert_eq!(e.to_string(), "64 point lights, the shader takes UpTo(8)");
+}

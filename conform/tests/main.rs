@@ -1,0 +1,24 @@
+//! phongkit-conform's integration tests (the GPU, OpenGL and command-line ones), one binary with a module per subject (as naga and wgpu
+//! do), so wgpu, naga and the library are linked once. Each module's header says what it
+//! checks; `docs/testing.md` has the table.
+
+mod common;
+
+mod atomic_writes;
+mod bad_input;
+mod cli_eval;
+#[cfg(feature = "naga_oil")]
+mod compose;
+mod device_faults;
+mod examples;
+mod export;
+#[cfg(feature = "fuzzing")]
+mod fuzz_regressions;
+mod gl_includes;
+mod gl_scene;
+mod gpu_conformance;
+mod layout;
+mod library_fixtures;
+mod render;
+mod specialisation;
+mod variants;
