@@ -165,7 +165,7 @@ impl From<&SpotLight> for GpuSpotLight {
     }
 }
 
-/// Mirror of `ConformanceCase` of `wgsl/conformance.wgsl` (128 bytes): one fragment to
+/// Mirror of `ConformanceCase` of `conform/src/gpu/conformance.wgsl` (128 bytes): one fragment to
 /// shade, with the ranges of its lights in the three light arrays.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]

@@ -8,14 +8,15 @@
 // together (the tests that hold each to this file are named):
 // - src/reference/mod.rs: the f32 reference and the f64 oracle, one macro body
 //   (conformance on lavapipe, tests/golden.rs, tests/properties.rs);
-// - src/reference/lanes.rs: the f32 reference eight fragments at a time in SIMD lanes
-//   (bit-identical to the scalar reference, its unit tests);
-// - src/reference/interval.rs: the interval evaluator, each operation under WGSL's
+// - src/reference/lanes/: the f32 reference eight fragments at a time in SIMD lanes
+//   (bit-identical to the scalar reference: conform/tests/library_fixtures.rs);
+// - src/reference/interval/: the interval evaluator, each operation under WGSL's
 //   accuracy rules (the interval verdict; fuzz targets differential and interval_ops);
-// - src/reference/variants.rs: the variants' replacement functions (tests/variants.rs);
+// - src/reference/variants.rs: the variants' replacement functions
+//   (conform/tests/variants.rs);
 // - src/specialise/plan.rs: the CPU side of generated scene shaders
-//   (tests/specialisation.rs).
-// src/bench/baseline.wgsl is not a copy: a hand-written measuring stick for benchmarks.
+//   (conform/tests/specialisation.rs).
+// conform/src/bench/baseline.wgsl is not a copy: a hand-written measuring stick for benchmarks.
 //
 // Conventions: every colour is linear RGB; `*` between colours is per channel.
 // Vectors passed to `phong_diffuse` and `phong_specular` must be unit length (or zero);

@@ -11,7 +11,7 @@ use crate::common::tools::scratch;
 fn spawn(args: &[&str]) -> Child {
     Command::new(env!("CARGO_BIN_EXE_phongkit"))
         .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null())
         .spawn()
@@ -87,7 +87,7 @@ fn killing_a_render_while_it_writes_keeps_the_old_image() {
 #[test]
 fn killing_an_export_at_random_moments_leaves_whole_files() {
     let dir = scratch("atomic-kill-export");
-    let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("glsl");
+    let committed = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/..")).join("glsl");
     let names = [
         "phong-330.glsl",
         "phong-450.glsl",

@@ -10,8 +10,8 @@ fn every_class_of_bad_command_line_input_exits_2_naming_it() {
     let out = out.to_str().unwrap();
     let missing = dir.join("no/such/dir/out.txt");
     let missing = missing.to_str().unwrap();
-    let lecture = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/scenes/lecture.json");
-    let docs = concat!(env!("CARGO_MANIFEST_DIR"), "/docs");
+    let lecture = concat!(concat!(env!("CARGO_MANIFEST_DIR"), "/.."), "/docs/scenes/lecture.json");
+    let docs = concat!(concat!(env!("CARGO_MANIFEST_DIR"), "/.."), "/docs");
     let scene = |name: &str, text: &str| {
         let path = dir.join(name);
         std::fs::write(&path, text).unwrap();
@@ -230,7 +230,7 @@ fn every_class_of_bad_command_line_input_exits_2_naming_it() {
 fn with_stdout(args: &[&str], out: std::process::Stdio) -> std::process::Output {
     std::process::Command::new(env!("CARGO_BIN_EXE_phongkit"))
         .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
         .stdout(out)
         .output()
         .unwrap()

@@ -49,7 +49,7 @@ fn without_a_vulkan_adapter_gpu_commands_exit_1_naming_the_package() {
     ] {
         let out = Command::new(env!("CARGO_BIN_EXE_phongkit"))
             .args(args)
-            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
             // The Vulkan loader finds no driver manifest: no adapter at all.
             .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
             .env("VK_DRIVER_FILES", "/nonexistent/icd.json")

@@ -9,7 +9,7 @@ use phongkit::export::{self, GlslVersion, Target};
 use phongkit::variant::Variant;
 
 fn repo(path: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/..")).join(path)
 }
 
 #[test]

@@ -8,7 +8,7 @@ use glow::HasContext;
 use phongkit_conform::gl::fragment::{FragmentRunner, arb_include_source};
 use phongkit_conform::gl::{Api, Context, GlError, include_text};
 
-const GLSL_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/glsl");
+const GLSL_DIR: &str = concat!(concat!(env!("CARGO_MANIFEST_DIR"), "/.."), "/glsl");
 
 /// A host shader body calling a point light, after the include.
 const FRAGMENT_BODY: &str = "

@@ -110,7 +110,7 @@ fn a_gpu_result_moved_beyond_its_bound_fails() {
 
 #[test]
 fn eval_on_each_gpu_backend_matches_the_reference() {
-    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/scenes/lecture.json");
+    let scene = concat!(concat!(env!("CARGO_MANIFEST_DIR"), "/.."), "/docs/scenes/lecture.json");
     let parse = |out: std::process::Output| -> Vec<[f64; 3]> {
         assert!(
             out.status.success(),

@@ -9,7 +9,7 @@ use phongkit::variant::Variant;
 use phongkit_conform::render::{Camera, Image, image::decode_png, raycast};
 
 fn docs(name: &str) -> String {
-    format!("{}/docs/{name}", env!("CARGO_MANIFEST_DIR"))
+    format!("{}/docs/{name}", concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
 }
 
 fn scene(name: &str) -> Scene {

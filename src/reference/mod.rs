@@ -219,7 +219,7 @@ macro_rules! phong_evaluator {
 
         /// The unclamped colour of one fragment: ambient, then every directional, point
         /// and spot light in order, summed left to right. Mirrors the light loop of
-        /// `wgsl/conformance.wgsl`.
+        /// `conform/src/gpu/conformance.wgsl`.
         pub fn shade_unclamped(lights: &Lights, fragment: &Fragment) -> $v {
             let position = w(fragment.position);
             let normal = w(fragment.normal);

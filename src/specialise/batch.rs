@@ -21,19 +21,33 @@ const MIN_PER_THREAD: usize = 4096;
 ///
 /// ```
 /// use glam::{Vec3, vec3};
-/// use phongkit::bench::scenes;
 /// use phongkit::reference;
+/// use phongkit::scene::{DirectionalLight, Fragment, Lights, Material};
 ///
-/// let scene = &scenes::scenes()[3]; // 8 mixed lights
-/// let fragments = scenes::fragments(100, 8.0, scene.material);
+/// let lights = Lights {
+///     camera: vec3(0.0, 3.0, 6.0),
+///     directional: vec![DirectionalLight {
+///         direction: vec3(-0.3, -1.0, -0.5),
+///         color: Vec3::splat(0.8),
+///         specular: Vec3::ONE,
+///     }],
+///     ..Lights::default()
+/// };
+/// let material = Material { shininess: 32.0, specular: Vec3::ONE, ..Material::diffuse(vec3(0.7, 0.5, 0.3)) };
+/// let fragments: Vec<Fragment> = (0..100)
+///     .map(|i| Fragment {
+///         position: vec3(i as f32 * 0.1, 0.0, 0.0),
+///         normal: vec3(0.01 * i as f32, 1.0, 0.0),
+///         material,
+///     })
+///     .collect();
 /// let mut out = vec![Vec3::ZERO; fragments.len()];
-/// phongkit::specialise::shade_batch(&scene.lights, &fragments, &mut out).unwrap();
+/// phongkit::specialise::shade_batch(&lights, &fragments, &mut out).unwrap();
 /// for (f, c) in fragments.iter().zip(&out) {
 ///     // The scalar reference differs only through pow, by a few ULP.
-///     assert!((*c - reference::f32::shade(&scene.lights, f)).abs().max_element() < 1e-5);
+///     assert!((*c - reference::f32::shade(&lights, f)).abs().max_element() < 1e-5);
 /// }
-/// assert!(phongkit::specialise::shade_batch(&scene.lights, &fragments, &mut []).is_err());
-/// # let _ = vec3(0.0, 0.0, 0.0);
+/// assert!(phongkit::specialise::shade_batch(&lights, &fragments, &mut []).is_err());
 /// ```
 pub fn shade_batch(
     lights: &Lights,

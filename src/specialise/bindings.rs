@@ -32,12 +32,16 @@ fn padded<T: bytemuck::Pod + Default>(count: LightCount, mut v: Vec<T>) -> Vec<u
 /// arrays the features have), which every stage of a scene shader reads.
 ///
 /// ```
-/// use phongkit::bench::scenes;
+/// use glam::Vec3;
+/// use phongkit::scene::{Lights, PointLight};
 /// use phongkit::specialise::{SceneFeatures, light_bindings};
 ///
-/// let scene = &scenes::scenes()[2]; // 4 point lights
-/// let features = SceneFeatures::of_lights(&scene.lights, true);
-/// let b = light_bindings(&features, &scene.lights);
+/// let four_points = Lights {
+///     point: vec![PointLight { position: Vec3::Y, color: Vec3::ONE, specular: Vec3::ONE, attenuation: Vec3::X }; 4],
+///     ..Lights::default()
+/// };
+/// let features = SceneFeatures::of_lights(&four_points, true);
+/// let b = light_bindings(&features, &four_points);
 /// assert_eq!(b.iter().map(|b| b.binding).collect::<Vec<_>>(), [0, 3]);
 /// assert_eq!(b[1].block, "PhongPointLightsBlock");
 /// assert_eq!(b[1].bytes.len(), 4 * 64);

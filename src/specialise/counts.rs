@@ -17,11 +17,15 @@ use crate::scene::Lights;
 /// of exactly these counts ([`PipelineCounts::admits`]; `gpu::SceneKernel` checks).
 ///
 /// ```
-/// use phongkit::bench::scenes;
+/// use glam::Vec3;
+/// use phongkit::scene::{Lights, PointLight};
 /// use phongkit::specialise::{LightCount, PipelineCounts, SceneFeatures};
 ///
-/// let four_points = &scenes::scenes()[2].lights;
-/// let counts = PipelineCounts::of_lights(&SceneFeatures::GENERIC, four_points).unwrap();
+/// let four_points = Lights {
+///     point: vec![PointLight { position: Vec3::Y, color: Vec3::ONE, specular: Vec3::ONE, attenuation: Vec3::X }; 4],
+///     ..Lights::default()
+/// };
+/// let counts = PipelineCounts::of_lights(&SceneFeatures::GENERIC, &four_points).unwrap();
 /// assert_eq!(
 ///     counts.constants,
 ///     [
@@ -60,11 +64,15 @@ impl PipelineCounts {
     /// even when the count is 0 (docs/specialisation.md).
     ///
     /// ```
-    /// use phongkit::bench::scenes;
+    /// use glam::Vec3;
+    /// use phongkit::scene::{Lights, PointLight};
     /// use phongkit::specialise::{LightCount, PipelineCounts, SceneFeatures};
     ///
-    /// let four_points = &scenes::scenes()[2].lights;
-    /// let types = PipelineCounts::light_types_of(&SceneFeatures::GENERIC, four_points).unwrap();
+    /// let four_points = Lights {
+    ///     point: vec![PointLight { position: Vec3::Y, color: Vec3::ONE, specular: Vec3::ONE, attenuation: Vec3::X }; 4],
+    ///     ..Lights::default()
+    /// };
+    /// let types = PipelineCounts::light_types_of(&SceneFeatures::GENERIC, &four_points).unwrap();
     /// assert_eq!(
     ///     types.constants,
     ///     [("phong_directional_light_count", 0.0), ("phong_spot_light_count", 0.0)]

@@ -257,17 +257,32 @@ pub fn saturate(color: IVec3) -> IVec3 {
 }
 
 /// The interval of every legal unclamped colour of one fragment: mirrors the light loop
-/// of `wgsl/conformance.wgsl` (and `reference::f32::shade_unclamped`). Every light
+/// of `conform/src/gpu/conformance.wgsl` (and `reference::f32::shade_unclamped`). Every light
 /// function normalises the same normal and view vector; their intervals are computed
 /// once, which gives the same intervals faster.
 ///
 /// ```
-/// use phongkit::conformance::cases::random_case;
+/// use glam::{Vec3, vec3};
 /// use phongkit::reference::{self, interval};
+/// use phongkit::scene::{Fragment, Lights, Material, PointLight};
 ///
-/// let case = random_case(1, 42);
-/// let bounds = interval::shade_unclamped(&case.lights, &case.fragment).to_array();
-/// let f32_result = reference::f32::shade_unclamped(&case.lights, &case.fragment);
+/// let lights = Lights {
+///     camera: vec3(0.0, 3.0, 6.0),
+///     point: vec![PointLight {
+///         position: vec3(1.0, 4.0, 2.0),
+///         color: Vec3::splat(0.8),
+///         specular: Vec3::ONE,
+///         attenuation: vec3(1.0, 0.09, 0.032),
+///     }],
+///     ..Lights::default()
+/// };
+/// let fragment = Fragment {
+///     position: Vec3::ZERO,
+///     normal: vec3(0.2, 1.0, 0.1),
+///     material: Material { shininess: 32.0, specular: Vec3::ONE, ..Material::diffuse(vec3(0.7, 0.5, 0.3)) },
+/// };
+/// let bounds = interval::shade_unclamped(&lights, &fragment).to_array();
+/// let f32_result = reference::f32::shade_unclamped(&lights, &fragment);
 /// // The f32 reference is one legal evaluation: it lies inside every channel's interval.
 /// for ch in 0..3 {
 ///     assert!(bounds[ch].contains(f64::from(f32_result[ch])));

@@ -162,17 +162,20 @@ mod tests {
     /// with it. A mutated attenuation formula or cone sign fails here.
     #[test]
     fn hand_computed_expectations_check_the_oracle() {
+        const HAND: [&str; 2] = ["point-attenuated", "spot-smooth-edge"];
+        let mut checked = Vec::new();
         for c in catalogue() {
-            if let ("point-attenuated" | "spot-smooth-edge", Expect::Close(hand)) =
-                (c.name, c.expect)
-            {
+            if let (true, Expect::Close(hand)) = (HAND.contains(&c.name), c.expect) {
                 let o = oracle::shade(&c.case.lights, &c.case.fragment);
                 assert!(
                     (o - hand).abs().max_element() < 1e-6,
                     "{}: oracle {o} against {hand} by hand",
                     c.name
                 );
+                checked.push(c.name);
             }
         }
+        // A renamed case (or one no longer `Close`) must not pass having checked nothing.
+        assert_eq!(checked, HAND, "the hand-computed cases of the catalogue");
     }
 }
