@@ -227,6 +227,77 @@ impl GpuCase {
     }
 }
 
+/// Cases in the conformance kernel's layout: each [`GpuCase`] names its lights by offset
+/// and count into the three light arrays. Plain data, read by every path to a driver
+/// (`phongkit-conform`'s wgpu and raw-OpenGL backends alike).
+///
+/// ```
+/// use glam::Vec3;
+/// use phongkit::layout::Batch;
+/// use phongkit::scene::{Fragment, Lights, Material, PointLight};
+///
+/// let lights = Lights {
+///     point: vec![PointLight { position: Vec3::Y, color: Vec3::ONE, specular: Vec3::ONE, attenuation: Vec3::X }],
+///     ..Lights::default()
+/// };
+/// let f = Fragment { position: Vec3::ZERO, normal: Vec3::Y, material: Material::diffuse(Vec3::ONE) };
+/// // Two cases with lights of their own, then a scene's fragments sharing its lights.
+/// let cases = Batch::from_cases([(&f, &lights), (&f, &lights)]);
+/// assert_eq!((cases.cases.len(), cases.point.len()), (2, 2));
+/// let scene = Batch::from_fragments(&lights, &[f, f, f]);
+/// assert_eq!((scene.cases.len(), scene.point.len()), (3, 1));
+/// ```
+#[derive(Clone, Debug, Default)]
+pub struct Batch {
+    /// One entry per case.
+    pub cases: Vec<GpuCase>,
+    /// Directional lights of all cases.
+    pub directional: Vec<GpuDirectionalLight>,
+    /// Point lights of all cases.
+    pub point: Vec<GpuPointLight>,
+    /// Spot lights of all cases.
+    pub spot: Vec<GpuSpotLight>,
+}
+
+impl Batch {
+    /// Appends `lights` to the light arrays and returns their offsets.
+    pub fn push_lights(&mut self, lights: &Lights) -> [u32; 3] {
+        let offsets = [
+            self.directional.len() as u32,
+            self.point.len() as u32,
+            self.spot.len() as u32,
+        ];
+        self.directional
+            .extend(lights.directional.iter().map(GpuDirectionalLight::from));
+        self.point
+            .extend(lights.point.iter().map(GpuPointLight::from));
+        self.spot.extend(lights.spot.iter().map(GpuSpotLight::from));
+        offsets
+    }
+
+    /// The fragments of a scene as cases that share the scene's lights.
+    pub fn from_fragments(lights: &Lights, fragments: &[Fragment]) -> Batch {
+        let mut batch = Batch::default();
+        let offsets = batch.push_lights(lights);
+        batch.cases = fragments
+            .iter()
+            .map(|f| GpuCase::new(f, lights, offsets))
+            .collect();
+        batch
+    }
+
+    /// Cases of a fragment and lights of its own each: every case's lights go to the
+    /// three arrays in case order.
+    pub fn from_cases<'a>(cases: impl IntoIterator<Item = (&'a Fragment, &'a Lights)>) -> Batch {
+        let mut batch = Batch::default();
+        for (fragment, lights) in cases {
+            let offsets = batch.push_lights(lights);
+            batch.cases.push(GpuCase::new(fragment, lights, offsets));
+        }
+        batch
+    }
+}
+
 /// Mirror of `PhongSceneUniform` of the scene shaders (48 bytes): ambient light, camera
 /// and the runtime light counts.
 #[repr(C)]

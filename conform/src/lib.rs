@@ -9,8 +9,10 @@
 //!
 //! | module | what |
 //! |---|---|
-//! | [`gpu`] | the wgpu glue: devices, the conformance kernel on three paths, the runner, scene kernels |
+//! | [`shaders`], [`backend`] | the conformance kernel's WGSL and GLSL sources; the backends by name |
+//! | [`gpu`] | the wgpu glue: devices, the conformance kernel as wgpu pipelines, scene kernels |
 //! | [`gl`] | raw OpenGL on Mesa (EGL, no window): the committed GLSL includes compiled by the driver itself |
+//! | [`runner`] | a batch on every backend, wgpu and OpenGL alike |
 //! | [`conformance`] | cases, verdicts, reports and their merge; a whole run on a device |
 //! | [`render`] | the ray-cast render pipeline and its CPU mirror (`phongkit render`) |
 //! | [`mod@bench`] | benchmark workloads and the harnesses behind `phongkit bench` and `phongkit stress` |
@@ -19,10 +21,12 @@
 //! | `fuzzing` | the fuzz targets' bodies (feature `fuzzing`) |
 //!
 //! Layers point down only: `cli` uses the others; `conformance`, `render` and `bench`
-//! use [`gpu`] and [`gl`]; [`gpu`] and [`gl`] know each other only through
-//! [`gpu::Batch`]'s plain data and the [`gpu::Backend`] names.
+//! use [`runner`] and [`gpu`]; [`runner`] uses [`gpu`] and [`gl`], which never import each
+//! other: they share [`phongkit::layout::Batch`]'s plain data, [`shaders`] and the
+//! [`backend`] names.
 
 pub mod atomic;
+pub mod backend;
 pub mod bench;
 #[cfg(feature = "cli")]
 pub mod cli;
@@ -32,3 +36,5 @@ pub mod fuzzing;
 pub mod gl;
 pub mod gpu;
 pub mod render;
+pub mod runner;
+pub mod shaders;

@@ -10,7 +10,10 @@ fn every_class_of_bad_command_line_input_exits_2_naming_it() {
     let out = out.to_str().unwrap();
     let missing = dir.join("no/such/dir/out.txt");
     let missing = missing.to_str().unwrap();
-    let lecture = concat!(concat!(env!("CARGO_MANIFEST_DIR"), "/.."), "/docs/scenes/lecture.json");
+    let lecture = concat!(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/.."),
+        "/docs/scenes/lecture.json"
+    );
     let docs = concat!(concat!(env!("CARGO_MANIFEST_DIR"), "/.."), "/docs");
     let scene = |name: &str, text: &str| {
         let path = dir.join(name);

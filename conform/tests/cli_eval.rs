@@ -18,7 +18,11 @@ fn phongkit(args: &[&str], stdin: &str) -> Output {
 }
 
 fn lecture() -> String {
-    concat!(concat!(env!("CARGO_MANIFEST_DIR"), "/.."), "/docs/scenes/lecture.json").to_string()
+    concat!(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/.."),
+        "/docs/scenes/lecture.json"
+    )
+    .to_string()
 }
 
 fn colors(out: &Output) -> Vec<[f64; 3]> {

@@ -4,9 +4,11 @@
 
 use std::process::Command;
 
+use phongkit::layout::Batch;
 use phongkit::scene::{Fragment, Lights, Material, PointLight};
-use phongkit_conform::gpu::{Backend, Batch, Gpu, GpuError, Runner, spirv_from_glsl_include};
-
+use phongkit_conform::backend::Backend;
+use phongkit_conform::gpu::{Gpu, GpuError, spirv_from_glsl_include};
+use phongkit_conform::runner::{RunError, Runner};
 fn one_case() -> Batch {
     let lights = Lights {
         camera: glam::Vec3::Z,
@@ -88,7 +90,9 @@ fn a_broken_wgsl_library_is_a_shader_error_on_each_backend() {
     let broken = phongkit::WGSL.replacen("fn phong_saturate(", "fn phong_saturate(oops ", 1);
     for backend in [Backend::Wgsl, Backend::Spirv] {
         match Runner::with_library(crate::common::gpu(), &[backend], &broken) {
-            Err(GpuError::Shader { backend: b, .. }) => assert_eq!(b, backend.name()),
+            Err(RunError::Gpu(GpuError::Shader { backend: b, .. })) => {
+                assert_eq!(b, backend.name())
+            }
             Err(e) => panic!("{backend:?}: expected a shader error, got {e}"),
             Ok(_) => panic!("{backend:?}: a broken library built"),
         }
@@ -105,7 +109,7 @@ fn a_device_lost_mid_run_is_an_error_not_a_panic() {
     gpu.device.destroy();
     let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| runner.run(&one_case())));
     match result {
-        Ok(Err(GpuError::Run(m))) => assert!(!m.is_empty()),
+        Ok(Err(RunError::Gpu(GpuError::Run(m)))) => assert!(!m.is_empty()),
         Ok(Err(e)) => panic!("expected a run error, got {e}"),
         Ok(Ok(_)) => panic!("a destroyed device returned results"),
         Err(_) => panic!("a destroyed device panicked"),

@@ -106,7 +106,10 @@ fn naga_oil_import_composes_the_library_into_a_valid_shader() {
 #[test]
 fn wgsl_include_matches_its_reference_image() {
     let rgba = wgsl_include::render().unwrap();
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/reference/wgsl_include.png");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/reference/wgsl_include.png"
+    );
     let (w, h, reference_image) = decode_png(&std::fs::read(path).unwrap()).unwrap();
     assert_eq!((w, h), (wgsl_include::SIZE, wgsl_include::SIZE));
     assert_eq!(rgba.len(), reference_image.len());

@@ -21,7 +21,9 @@ const TARGETS: [(&str, Target); 6] = [
 
 /// Every file under `dir/<target>`, sorted.
 fn inputs(dir: &str, target: &str) -> Vec<std::path::PathBuf> {
-    let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/..")).join(dir).join(target);
+    let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+        .join(dir)
+        .join(target);
     let Ok(entries) = std::fs::read_dir(&dir) else {
         return Vec::new();
     };

@@ -89,10 +89,9 @@ fn pasting_each_include_after_version_compiles_on_mesa() {
 fn arb_shading_language_include_on_mesa_passes_the_interval_verdict() {
     use phongkit::reference::interval;
     use phongkit_conform::conformance::cases::random_case;
-    use phongkit_conform::conformance::run::pack;
     let runner = FragmentRunner::with_arb_include().unwrap();
     let cases: Vec<_> = (0..2000).map(|i| random_case(41, i)).collect();
-    let results = runner.run(&pack(&cases)).unwrap();
+    let results = runner.run(&crate::common::batch(&cases)).unwrap();
     for (c, r) in cases.iter().zip(&results) {
         let bounds = interval::shade_unclamped(&c.lights, &c.fragment).to_array();
         for (b, u) in bounds.iter().zip(r.unclamped) {

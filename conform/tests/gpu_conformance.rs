@@ -5,14 +5,14 @@
 use crate::common::tools::phongkit;
 use glam::Vec3;
 use phongkit::reference;
+use phongkit_conform::backend::Backend;
 use phongkit_conform::conformance::Options;
 use phongkit_conform::conformance::cases::{self, Expect};
 use phongkit_conform::conformance::report::Report;
-use phongkit_conform::conformance::run::{self, pack};
+use phongkit_conform::conformance::run;
 use phongkit_conform::conformance::shard::Shard;
 use phongkit_conform::conformance::verdict::{self, Kind, Output, Rule};
-use phongkit_conform::gpu::{Backend, Runner};
-
+use phongkit_conform::runner::Runner;
 fn options(cases: u64, seed: u64) -> Options {
     Options {
         cases,
@@ -79,9 +79,9 @@ fn a_gpu_result_moved_beyond_its_bound_fails() {
     let cat = cases::catalogue();
     let all: Vec<_> = cat.iter().map(|c| c.case.clone()).collect();
     let mut runner = Runner::new(crate::common::gpu(), &Backend::ALL).unwrap();
-    for phongkit_conform::gpu::BackendResults {
+    for phongkit_conform::runner::BackendResults {
         backend, results, ..
-    } in runner.run(&pack(&all)).unwrap()
+    } in runner.run(&crate::common::batch(&all)).unwrap()
     {
         for (c, r) in cat.iter().zip(&results) {
             let oracle = reference::f64::shade_unclamped(&c.case.lights, &c.case.fragment);
@@ -110,7 +110,10 @@ fn a_gpu_result_moved_beyond_its_bound_fails() {
 
 #[test]
 fn eval_on_each_gpu_backend_matches_the_reference() {
-    let scene = concat!(concat!(env!("CARGO_MANIFEST_DIR"), "/.."), "/docs/scenes/lecture.json");
+    let scene = concat!(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/.."),
+        "/docs/scenes/lecture.json"
+    );
     let parse = |out: std::process::Output| -> Vec<[f64; 3]> {
         assert!(
             out.status.success(),
@@ -257,7 +260,7 @@ fn interval_failures(library: &str) -> Vec<(Backend, usize)> {
     )
     .unwrap();
     runner
-        .run(&pack(&cases))
+        .run(&crate::common::batch(&cases))
         .unwrap()
         .into_iter()
         .map(|r| (r.backend, interval_failure_count(&cases, &r.results)))
@@ -294,10 +297,10 @@ fn a_kernel_with_a_missing_normalize_fails_the_interval_verdict() {
 
 /// Failures on the mutation cases of raw-GL results from `run`.
 fn gl_interval_failures(
-    run: impl Fn(&phongkit_conform::gpu::Batch) -> Vec<phongkit::layout::GpuResult>,
+    run: impl Fn(&phongkit::layout::Batch) -> Vec<phongkit::layout::GpuResult>,
 ) -> usize {
     let cases = mutation_cases();
-    interval_failure_count(&cases, &run(&pack(&cases)))
+    interval_failure_count(&cases, &run(&crate::common::batch(&cases)))
 }
 
 /// `include` with phong_point's normal no longer normalised (naga's names for it).

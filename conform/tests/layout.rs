@@ -16,7 +16,7 @@ fn naga_layout(struct_name: &str) -> (Vec<(String, u32)>, u32) {
         format!(
             "{}{}",
             phongkit::WGSL,
-            phongkit_conform::gpu::CONFORMANCE_WGSL
+            phongkit_conform::shaders::CONFORMANCE_WGSL
         )
     };
     let module = naga::front::wgsl::parse_str(&source).unwrap();

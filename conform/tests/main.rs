@@ -6,6 +6,7 @@ mod common;
 
 mod atomic_writes;
 mod bad_input;
+mod caller_device;
 mod cli_eval;
 #[cfg(feature = "naga_oil")]
 mod compose;

@@ -13,7 +13,6 @@ use phongkit::variant::Variant;
 use phongkit_conform::bench::scenes as bench;
 use phongkit_conform::conformance::cases::random_case;
 use phongkit_conform::gpu::SceneKernel;
-
 /// One directional light, no specular: the example of a scene that must not pay.
 const MATTE_SUN: SceneFeatures = SceneFeatures {
     directional: LightCount::Exactly(1),

@@ -6,12 +6,11 @@ use glam::Vec3;
 use phongkit::export::{self, Exported, GlslVersion, Target};
 use phongkit::reference::variants::pow_int;
 use phongkit::variant::{Variant, functions};
+use phongkit_conform::backend::Backend;
 use phongkit_conform::bench::stress;
 use phongkit_conform::conformance::cases::random_case;
-use phongkit_conform::conformance::run::pack;
 use phongkit_conform::conformance::verdict::Rule;
-use phongkit_conform::gpu::{Backend, Runner};
-
+use phongkit_conform::runner::Runner;
 #[test]
 fn every_variant_replaces_library_functions_and_keeps_every_public_name() {
     let base: Vec<&str> = functions(phongkit::WGSL).iter().map(|f| f.name).collect();
@@ -111,7 +110,7 @@ fn f16_tolerance(exponent: f32) -> phongkit_conform::conformance::verdict::Toler
 #[test]
 fn every_variant_on_lavapipe_equals_its_rust_mirror() {
     let cases: Vec<_> = (0..20_000).map(|i| random_case(21, i)).collect();
-    let batch = pack(&cases);
+    let batch = crate::common::batch(&cases);
     for v in Variant::ALL {
         let mut runner =
             Runner::with_library(crate::common::gpu(), &[Backend::Wgsl], &v.wgsl()).unwrap();
@@ -342,7 +341,11 @@ fn f16_saturates_overflowing_terms_and_stays_near_the_oracle() {
     let cases = [case(-Vec3::Y), case(Vec3::X)];
     let mut runner =
         Runner::with_library(crate::common::gpu(), &[Backend::Wgsl], &Variant::F16.wgsl()).unwrap();
-    let gpu = runner.run(&pack(&cases)).unwrap().remove(0).results;
+    let gpu = runner
+        .run(&crate::common::batch(&cases))
+        .unwrap()
+        .remove(0)
+        .results;
     for (c, r) in cases.iter().zip(&gpu) {
         let mirror = Variant::F16.shade_unclamped(&c.lights, &c.fragment);
         assert!(mirror.is_finite(), "mirror {mirror}");

@@ -13,9 +13,11 @@ use std::fmt::Write as _;
 
 use glam::{Vec3, vec3};
 
+use crate::backend::Backend;
 use crate::conformance::cases::{Case, Rng};
-use crate::conformance::run::pack;
-use crate::gpu::{Backend, Gpu, GpuError, Runner};
+use crate::gpu::Gpu;
+use crate::runner::{RunError, Runner};
+use phongkit::layout::Batch;
 use phongkit::scene::{DirectionalLight, Fragment, Lights, Material, PointLight};
 use phongkit::variant::Variant;
 
@@ -245,7 +247,7 @@ pub fn buckets(n: usize) -> Vec<Bucket> {
 }
 
 /// Runs every bucket for every variant, on the CPU and (when `gpu` is given) on it.
-pub fn run(n: usize, gpu: Option<&Gpu>) -> Result<Vec<Row>, GpuError> {
+pub fn run(n: usize, gpu: Option<&Gpu>) -> Result<Vec<Row>, RunError> {
     let buckets = buckets(n);
     let mut runners = Vec::new();
     if let Some(gpu) = gpu {
@@ -256,7 +258,7 @@ pub fn run(n: usize, gpu: Option<&Gpu>) -> Result<Vec<Row>, GpuError> {
     let mut rows = Vec::new();
     for b in &buckets {
         let inputs: Vec<Case> = b.cases.iter().map(|(c, _)| c.clone()).collect();
-        let batch = pack(&inputs);
+        let batch = Batch::from_cases(inputs.iter().map(Case::inputs));
         let mut cells = Vec::new();
         for (i, v) in Variant::ALL.into_iter().enumerate() {
             let (mut cpu, mut gpu_cell) = (Cell::default(), Cell::default());

@@ -8,9 +8,11 @@ use glam::Vec3;
 
 use super::scenes as bench;
 use super::stats::median;
-use crate::conformance::cases::random_case;
-use crate::conformance::run::pack;
-use crate::gpu::{Backend, Gpu, GpuError, Runner, SceneKernel};
+use crate::backend::Backend;
+use crate::conformance::cases::{Case, random_case};
+use crate::gpu::{Gpu, GpuError, SceneKernel};
+use crate::runner::{RunError, Runner};
+use phongkit::layout::Batch;
 use phongkit::reference;
 use phongkit::specialise::SceneFeatures;
 use phongkit::variant::Variant;
@@ -107,7 +109,7 @@ pub fn run(
     cpu_fragments: usize,
     repetitions: usize,
     cases: usize,
-) -> Result<Report, GpuError> {
+) -> Result<Report, RunError> {
     let scene = &bench::scenes()[3];
     let lights_per_fragment = scene.lights.count() as f64;
     let per_million = |t: Duration, n: usize| t.div_f64(n as f64 * lights_per_fragment / 1e6);
@@ -141,7 +143,8 @@ pub fn run(
     let mut times = Vec::new();
     for k in 0..=repetitions {
         let t = Instant::now();
-        phongkit::specialise::shade_batch(&scene.lights, &frags, &mut out)?;
+        phongkit::specialise::shade_batch(&scene.lights, &frags, &mut out)
+            .map_err(GpuError::from)?;
         if k > 0 {
             times.push(t.elapsed());
         }
@@ -181,14 +184,14 @@ pub fn run(
 }
 
 /// The variant's GPU errors against the library's f64 oracle on `n` random cases.
-fn errors(gpu: &Gpu, c: &Config, n: usize) -> Result<(f64, f64, f64, f64), GpuError> {
+fn errors(gpu: &Gpu, c: &Config, n: usize) -> Result<(f64, f64, f64, f64), RunError> {
     let cases = error_cases(n, c.integer_shininess);
     let mut runner = Runner::with_library(gpu, &[Backend::Wgsl], &c.variant.wgsl())?;
     let mut errors = Vec::with_capacity(cases.len() * 3);
     let mut mismatches = 0usize;
     let mut max_own = 0.0f64;
     for chunk in cases.chunks(32_768) {
-        let results = runner.run(&pack(chunk))?;
+        let results = runner.run(&Batch::from_cases(chunk.iter().map(Case::inputs)))?;
         for (case, r) in chunk.iter().zip(&results[0].results) {
             let oracle = reference::f64::shade(&case.lights, &case.fragment).to_array();
             let own = c

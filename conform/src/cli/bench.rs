@@ -97,8 +97,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
         } => {
             super::check_outputs(&[("--report", report.as_deref())])?;
             let sizes = ascending(sizes)?;
-            let internal = |e: crate::gpu::GpuError| CliError::Internal(e.to_string());
-            let gpu = super::lavapipe().map_err(internal)?;
+            let gpu = super::lavapipe().map_err(super::internal)?;
             let measured = bench::run(
                 gpu,
                 &sizes,
@@ -106,7 +105,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
                 *rounds as usize,
                 *repetitions as usize,
             )
-            .map_err(internal)?;
+            .map_err(super::internal)?;
             let adapter = gpu.describe();
             let sizes: Vec<String> = sizes.iter().map(usize::to_string).collect();
             let table = format!(
@@ -142,9 +141,8 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
             plot,
         } => {
             super::check_outputs(&[("--report", report.as_deref()), ("--plot", plot.as_deref())])?;
-            let internal = |e: crate::gpu::GpuError| CliError::Internal(e.to_string());
             let (n, cases) = (*fragments as usize, *cases as usize);
-            let gpu = super::lavapipe().map_err(internal)?;
+            let gpu = super::lavapipe().map_err(super::internal)?;
             let measured = variants::run(
                 gpu,
                 n,
@@ -152,7 +150,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
                 *repetitions as usize,
                 cases,
             )
-            .map_err(internal)?;
+            .map_err(super::internal)?;
             let adapter = gpu.describe();
             let table = format!(
                 "Written by `phongkit bench variants --fragments {n} --cpu-fragments {cpu_fragments} --repetitions {repetitions} --cases {cases}`.\n\n{}",

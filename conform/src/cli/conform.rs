@@ -6,12 +6,11 @@ use std::path::PathBuf;
 use clap::{Args, Subcommand};
 
 use super::CliError;
+use crate::backend::Backend;
 use crate::conformance::report::{MergeError, Report};
 use crate::conformance::shard::Shard;
 use crate::conformance::verdict::{Kind, Rule};
 use crate::conformance::{self, Options};
-use crate::gpu::Backend;
-
 /// A comma-separated list of GPU backends.
 #[derive(Clone, Debug)]
 pub(super) struct BackendList(pub Vec<Backend>);

@@ -3,7 +3,9 @@
 use clap::{Args, ValueEnum};
 
 use super::CliError;
-use crate::gpu::{Backend, Batch, GpuError, Runner};
+use crate::backend::Backend;
+use crate::runner::{RunError, Runner};
+use phongkit::layout::Batch;
 use phongkit::reference;
 use phongkit::scene::{self, Scene};
 
@@ -69,12 +71,12 @@ fn cpu_colors(scene: &Scene, backend: EvalBackend, unclamped: bool) -> Vec<[f64;
 
 /// Shades every fragment with the conformance kernel of `backend`, in batches the device
 /// can hold.
-fn gpu_colors(scene: &Scene, backend: Backend, unclamped: bool) -> Result<Vec<[f64; 3]>, GpuError> {
+fn gpu_colors(scene: &Scene, backend: Backend, unclamped: bool) -> Result<Vec<[f64; 3]>, RunError> {
     let mut runner = Runner::new(super::lavapipe()?, &[backend])?;
     let mut out = Vec::with_capacity(scene.fragments.len());
     for chunk in scene.fragments.chunks(runner.max_cases().max(1)) {
         let batch = Batch::from_fragments(&scene.lights, chunk);
-        for crate::gpu::BackendResults { results, .. } in runner.run(&batch)? {
+        for crate::runner::BackendResults { results, .. } in runner.run(&batch)? {
             out.extend(results.iter().map(|r| {
                 let c = if unclamped { r.unclamped } else { r.clamped };
                 [c[0], c[1], c[2]].map(f64::from)

@@ -16,7 +16,6 @@ use std::sync::OnceLock;
 use clap::{Parser, Subcommand};
 
 use crate::gpu::{Gpu, GpuError};
-
 /// A failed command, sorted by who is to blame.
 #[derive(Debug)]
 pub enum CliError {
@@ -47,6 +46,11 @@ impl fmt::Display for CliError {
             CliError::BrokenPipe => f.write_str("standard output closed"),
         }
     }
+}
+
+/// An internal failure (exit status 1) with `e`'s one-line message.
+pub(crate) fn internal(e: impl fmt::Display) -> CliError {
+    CliError::Internal(e.to_string())
 }
 
 /// Writes `bytes` to standard output and flushes. A closed pipe is

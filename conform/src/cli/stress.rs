@@ -27,9 +27,8 @@ pub const STABLE_LIMIT: f64 = 1e-5;
 pub fn run(args: &StressArgs) -> Result<(), CliError> {
     super::check_outputs(&[("--report", args.report.as_deref())])?;
     let n = args.cases as usize;
-    let internal = |e: crate::gpu::GpuError| CliError::Internal(e.to_string());
-    let gpu = super::lavapipe().map_err(internal)?;
-    let rows = stress::run(n, Some(gpu)).map_err(internal)?;
+    let gpu = super::lavapipe().map_err(super::internal)?;
+    let rows = stress::run(n, Some(gpu)).map_err(super::internal)?;
     let mut text = format!(
         "Written by `phongkit stress --cases {n}`.\n\n{}",
         stress::table(&rows, n, true)

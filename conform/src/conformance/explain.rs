@@ -6,9 +6,12 @@ use glam::Vec3;
 
 use super::cases::{self, Case, Expect, Geometry};
 use super::report::{CPU_BATCH, CaseId, REFERENCE};
-use super::run::{pack, to_output};
+use super::run::to_output;
 use super::verdict::{self, Kind, Output, Rule};
-use crate::gpu::{Backend, Gpu, GpuError, Runner};
+use crate::backend::Backend;
+use crate::gpu::Gpu;
+use crate::runner::{RunError, Runner};
+use phongkit::layout::Batch;
 use phongkit::reference::interval;
 use phongkit::reference::{f32 as r32, f64 as r64};
 use phongkit::scene::LightRef;
@@ -63,7 +66,7 @@ pub fn explain(
     backends: &[Backend],
     kind: Kind,
     rule: Rule,
-) -> Result<Explained, GpuError> {
+) -> Result<Explained, RunError> {
     let mut t = String::new();
     let mut failing = Vec::new();
     let f = &case.fragment;
@@ -133,11 +136,11 @@ pub fn explain(
     ];
     if !backends.is_empty() {
         let mut runner = Runner::new(gpu, backends)?;
-        for crate::gpu::BackendResults {
+        for crate::runner::BackendResults {
             backend: b,
             results,
             ..
-        } in runner.run(&pack(std::slice::from_ref(case)))?
+        } in runner.run(&Batch::from_cases([case.inputs()]))?
         {
             outputs.push((b.name().to_string(), to_output(&results[0])));
         }

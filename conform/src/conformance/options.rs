@@ -3,8 +3,7 @@
 
 use super::shard::Shard;
 use super::verdict::{Kind, Rule};
-use crate::gpu::Backend;
-
+use crate::backend::Backend;
 /// What to run.
 #[derive(Clone, Debug)]
 pub struct Options {

@@ -12,23 +12,11 @@ use super::options::Options;
 use super::report::{BackendStats, CPU_BATCH, CaseId, REFERENCE, Report};
 use super::shard::Shard;
 use super::verdict::{self, Kind, Output, Rule, Tolerance, Verdict};
-use crate::gpu::{Batch, Gpu, GpuError, Runner};
-use phongkit::layout::GpuCase;
+use crate::gpu::Gpu;
+use crate::runner::{RunError, Runner};
+use phongkit::layout::Batch;
 use phongkit::reference;
 use phongkit::reference::interval::{self, Interval};
-
-/// Packs cases for the GPU: each case's lights go to the three arrays in case order.
-pub fn pack(cases: &[Case]) -> Batch {
-    let mut batch = Batch::default();
-    batch.cases.reserve(cases.len());
-    for c in cases {
-        let offsets = batch.push_lights(&c.lights);
-        batch
-            .cases
-            .push(GpuCase::new(&c.fragment, &c.lights, offsets));
-    }
-    batch
-}
 
 /// One batch, ready for the GPU, with the CPU's answers.
 struct Prepared {
@@ -143,7 +131,7 @@ fn prepare(
         oracle: all.oracle,
         reference: all.reference,
         cpu_batch: all.cpu_batch,
-        batch: pack(&cases),
+        batch: Batch::from_cases(cases.iter().map(Case::inputs)),
         reference_time: all.reference_time,
         cpu_batch_time: all.cpu_batch_time,
     }
@@ -191,7 +179,7 @@ pub fn run(
     gpu: &Gpu,
     options: &Options,
     mut progress: impl FnMut(u64),
-) -> Result<Report, GpuError> {
+) -> Result<Report, RunError> {
     let start = Instant::now();
     let mut runner = Runner::new(gpu, &options.backends)?;
     let batch_size = options.batch_size.clamp(1, runner.max_cases()) as u64;
@@ -203,7 +191,7 @@ pub fn run(
         .collect();
     let (tx, rx) = mpsc::sync_channel::<Prepared>(1);
     let (seed, total, rule, kind) = (options.seed, options.cases, options.rule, options.verdict);
-    std::thread::scope(|scope| -> Result<(), GpuError> {
+    std::thread::scope(|scope| -> Result<(), RunError> {
         let shard = options.shard.unwrap_or(Shard::WHOLE);
         scope.spawn(move || {
             if shard.has_catalogue() && tx.send(catalogue_batch(rule, kind)).is_err() {
@@ -262,7 +250,7 @@ impl Prepared {
     }
 }
 
-fn judge_batch(p: &Prepared, gpu: &[crate::gpu::BackendResults], stats: &mut [BackendStats]) {
+fn judge_batch(p: &Prepared, gpu: &[crate::runner::BackendResults], stats: &mut [BackendStats]) {
     let [reference_stats, cpu_batch_stats, gpu_stats @ ..] = stats else {
         unreachable!("run() makes the reference and cpu-batch rows first")
     };
@@ -272,7 +260,7 @@ fn judge_batch(p: &Prepared, gpu: &[crate::gpu::BackendResults], stats: &mut [Ba
     }
     cpu_batch_stats.add_time(p.cpu_batch_time);
     p.judge_outputs(p.cpu_batch.iter().copied(), cpu_batch_stats);
-    for (crate::gpu::BackendResults { results, time, .. }, s) in gpu.iter().zip(gpu_stats) {
+    for (crate::runner::BackendResults { results, time, .. }, s) in gpu.iter().zip(gpu_stats) {
         s.add_time(*time);
         p.judge_outputs(results.iter().map(to_output), s);
     }

@@ -6,7 +6,7 @@
 use glow::HasContext;
 
 use super::{Api, Context, GlError, include_text};
-use crate::gpu::Batch;
+use phongkit::layout::Batch;
 use phongkit::layout::{GpuCase, GpuResult};
 
 /// Workgroup size of the kernel (`local_size_x`).
@@ -16,7 +16,7 @@ const WORKGROUP_SIZE: u32 = 64;
 /// place of its `#include` (OpenGL has no `#include` without an extension) and without
 /// the Vulkan-only `set = 0` qualifiers.
 pub fn kernel_source(include: &str) -> String {
-    crate::gpu::CONFORMANCE_GLSL
+    crate::shaders::CONFORMANCE_GLSL
         .replace(
             "#extension GL_GOOGLE_include_directive : require\n#include \"phong-450.glsl\"\n",
             include,

@@ -1,6 +1,6 @@
 //! Conformance cases shaded in a fragment shader on the GLSL 330 and ES 300 includes,
 //! which have no compute shaders or storage buffers: one pixel per case. The packed
-//! cases and lights ([`crate::gpu::Batch`], the compute kernels' layout) are uploaded as
+//! cases and lights ([`phongkit::layout::Batch`], the compute kernels' layout) are uploaded as
 //! RGBA32F textures, one texel per 16 bytes, and read with `texelFetch`; the shader pastes
 //! the include, rebuilds each case's structs and writes the unclamped and clamped colours
 //! to two RGBA32F colour attachments, which are read back.
@@ -8,7 +8,7 @@
 use glow::HasContext;
 
 use super::{Api, Context, GlError, include_text};
-use crate::gpu::Batch;
+use phongkit::layout::Batch;
 use phongkit::layout::GpuResult;
 
 /// Texels per row of every input texture, and pixels per row of the output.

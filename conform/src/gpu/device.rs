@@ -42,23 +42,32 @@ impl Gpu {
     /// handler stays the caller's. The SPIR-V conformance backend needs
     /// `Features::PASSTHROUGH_SHADERS` (the runner says so when it is missing).
     ///
-    /// ```no_run
-    /// # async fn demo(adapter: wgpu::Adapter) -> Result<(), Box<dyn std::error::Error>> {
-    /// use phongkit::scene::{DirectionalLight, Fragment, Lights, Material};
+    /// ```
+    /// use glam::{Vec3, vec3};
+    /// use phongkit::scene::{Fragment, Lights, Material, PointLight};
     /// use phongkit::specialise::SceneFeatures;
     /// use phongkit_conform::gpu::{Gpu, SceneKernel};
     ///
-    /// // The renderer's own device...
-    /// let (device, queue) = adapter.request_device(&Default::default()).await?;
-    /// // ...runs the scene kernel.
+    /// // The renderer's own instance, adapter, device and queue...
+    /// let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+    /// desc.backends = wgpu::Backends::VULKAN;
+    /// let instance = wgpu::Instance::new(desc);
+    /// let adapter = pollster::block_on(instance.request_adapter(&Default::default())).unwrap();
+    /// let (device, queue) = pollster::block_on(adapter.request_device(&Default::default())).unwrap();
+    /// // ...run a scene kernel.
     /// let gpu = Gpu::from_device(&device, &queue);
-    /// let lights = Lights { directional: vec![DirectionalLight::default()], ..Default::default() };
-    /// let features = SceneFeatures::of_lights(&lights, true);
-    /// let fragments = [Fragment::default()];
-    /// let kernel = SceneKernel::new(&gpu, &features)?;
-    /// let colors = kernel.run(&lights, &Material::default(), &fragments, 1)?.colors;
-    /// assert_eq!(colors.len(), 1);
-    /// # Ok(()) }
+    /// let lights = Lights {
+    ///     camera: vec3(0.0, 0.0, 5.0),
+    ///     point: vec![PointLight { position: vec3(1.0, 2.0, 3.0), color: Vec3::ONE, specular: Vec3::ONE, attenuation: Vec3::X }],
+    ///     ..Lights::default()
+    /// };
+    /// let material = Material::diffuse(vec3(0.2, 0.5, 0.9));
+    /// let fragments = [Fragment { position: Vec3::ZERO, normal: Vec3::Z, material }];
+    /// let features = SceneFeatures::of_lights(&lights, false);
+    /// let kernel = SceneKernel::new(&gpu, &features).unwrap();
+    /// let colors = kernel.run(&lights, &material, &fragments, 1).unwrap().colors;
+    /// let want = phongkit::reference::f32::shade(&lights, &fragments[0]);
+    /// assert!((Vec3::from_slice(&colors[0][..3]) - want).abs().max_element() < 1e-5);
     /// ```
     pub fn from_device(device: &wgpu::Device, queue: &wgpu::Queue) -> Gpu {
         Gpu {

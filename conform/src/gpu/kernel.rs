@@ -1,78 +1,17 @@
-//! The conformance kernel, built along three independent paths to the driver.
+//! The conformance kernel as wgpu pipelines, built along three independent paths to the
+//! driver (the `wgsl`, `spirv` and `glsl` backends).
 
 use std::borrow::Cow;
 
 use super::{Gpu, GpuError};
+use crate::backend::Backend;
+use crate::shaders::{CONFORMANCE_GLSL, CONFORMANCE_WGSL, WORKGROUP_SIZE};
 use phongkit::export::GlslVersion;
-
-/// The WGSL conformance kernel (appended to the library source).
-pub const CONFORMANCE_WGSL: &str = include_str!("conformance.wgsl");
-
-/// The GLSL 450 twin of the kernel, which `#include`s `glsl/phong-450.glsl`.
-pub const CONFORMANCE_GLSL: &str = include_str!("conformance.comp");
 
 /// The committed include the GLSL kernel compiles against.
 const PHONG_450: &str = GlslVersion::Core450.committed_include();
 
 const ENTRY_POINT: &str = "conformance_main";
-
-/// Workgroup size of the kernel (`@workgroup_size(64)`).
-pub(super) const WORKGROUP_SIZE: u32 = 64;
-
-/// A path from the one WGSL source to the driver.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Backend {
-    /// WGSL source, translated by wgpu's own naga.
-    Wgsl,
-    /// naga's SPIR-V backend in phongkit, passed through to the driver untouched.
-    Spirv,
-    /// The exported `glsl/phong-450.glsl` inside a GLSL harness, compiled by
-    /// glslangValidator, passed through.
-    Glsl,
-    /// The same harness with the include pasted in, compiled by Mesa's own GLSL compiler
-    /// in an OpenGL 4.5 core context (raw OpenGL through EGL, [`crate::gl`]).
-    Gl,
-    /// The committed `glsl/phong-330.glsl` in a fragment shader, one pixel per case, in
-    /// an OpenGL 3.3 core context ([`crate::gl::fragment`]).
-    Gl330,
-    /// The committed `glsl/phong-300es.glsl` in a fragment shader, one pixel per case, in
-    /// an OpenGL ES 3.0 context ([`crate::gl::fragment`]).
-    Gl300es,
-}
-
-impl Backend {
-    /// Every backend, in report order.
-    pub const ALL: [Backend; 6] = [
-        Backend::Wgsl,
-        Backend::Spirv,
-        Backend::Glsl,
-        Backend::Gl,
-        Backend::Gl330,
-        Backend::Gl300es,
-    ];
-
-    /// Whether it runs on raw OpenGL ([`crate::gl`]) rather than a wgpu pipeline.
-    pub fn is_gl(self) -> bool {
-        matches!(self, Backend::Gl | Backend::Gl330 | Backend::Gl300es)
-    }
-
-    /// The command-line name.
-    pub fn name(self) -> &'static str {
-        match self {
-            Backend::Wgsl => "wgsl",
-            Backend::Spirv => "spirv",
-            Backend::Glsl => "glsl",
-            Backend::Gl => "gl",
-            Backend::Gl330 => "gl-330",
-            Backend::Gl300es => "gl-300es",
-        }
-    }
-
-    /// Looks a backend up by its command-line name.
-    pub fn from_name(name: &str) -> Option<Backend> {
-        Backend::ALL.into_iter().find(|b| b.name() == name)
-    }
-}
 
 fn shader_error(backend: Backend) -> impl Fn(String) -> GpuError {
     move |message| GpuError::Shader {
@@ -179,7 +118,7 @@ fn compile_glsl_in(dir: &std::path::Path, include: &str) -> Result<Vec<u32>, Gpu
         .collect())
 }
 
-/// The bind group layout every backend's pipeline shares (see `wgsl/conformance.wgsl`).
+/// The bind group layout every backend's pipeline shares (see `src/shaders/conformance.wgsl`).
 pub(super) fn bind_group_layout(gpu: &Gpu) -> wgpu::BindGroupLayout {
     let storage = |binding, read_only| wgpu::BindGroupLayoutEntry {
         binding,

@@ -5,8 +5,14 @@ pub mod tools;
 
 use std::sync::OnceLock;
 
+use phongkit::layout::Batch;
+use phongkit_conform::conformance::cases::Case;
 use phongkit_conform::gpu::Gpu;
 
+/// `cases` in the conformance kernel's layout, each with lights of its own.
+pub fn batch(cases: &[Case]) -> Batch {
+    Batch::from_cases(cases.iter().map(Case::inputs))
+}
 /// The device the GPU tests share: lavapipe, opened once per test binary as the
 /// `phongkit` command opens it (`tests::device` checks that a device a test builds itself
 /// gives the same bits).

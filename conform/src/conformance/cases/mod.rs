@@ -32,6 +32,14 @@ pub struct Case {
     pub fragment: Fragment,
 }
 
+impl Case {
+    /// The fragment and its lights, as [`phongkit::layout::Batch::from_cases`] takes them:
+    /// `Batch::from_cases(cases.iter().map(Case::inputs))`.
+    pub fn inputs(&self) -> (&Fragment, &Lights) {
+        (&self.fragment, &self.lights)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,0 +1,13 @@
+//! The conformance kernel's sources, which every path to a driver builds: the WGSL kernel
+//! (appended to a WGSL library) and its GLSL 450 twin (around the committed
+//! `glsl/phong-450.glsl`). Both read [`phongkit::layout::Batch`]'s buffers.
+
+/// The WGSL conformance kernel (appended to the library source).
+pub const CONFORMANCE_WGSL: &str = include_str!("shaders/conformance.wgsl");
+
+/// The GLSL 450 twin of the kernel, which `#include`s `glsl/phong-450.glsl`.
+pub const CONFORMANCE_GLSL: &str = include_str!("shaders/conformance.comp");
+
+/// The kernel's workgroup size: `@workgroup_size(64)` in the WGSL kernel and
+/// `local_size_x = 64` in the GLSL one (a test reads both).
+pub const WORKGROUP_SIZE: u32 = 64;
