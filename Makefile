@@ -50,7 +50,7 @@ images: setup
 	$(PHONGKIT) render --scene docs/scenes/low-shininess.json --size 320x320 --variant blinn-phong --out docs/render-low-shininess-blinn-phong.png
 
 FUZZ_SECONDS ?= 600
-FUZZ_TARGETS := scene_file reference_eval differential export cli_args interval_ops
+FUZZ_TARGETS := scene_file reference_eval differential export cli_args interval_ops report_merge shards
 
 fuzz:
 	cd fuzz && for t in $(FUZZ_TARGETS); do \

@@ -10,10 +10,13 @@
 //! | [`fn@export`] | bytes as [`SceneFeatures`], a target and a stage | a scene shader that naga re-parses and validates (WGSL), with its header (GLSL, MSL, HLSL) or the SPIR-V magic, or a typed error that is not a broken generated source |
 //! | [`differential`] | bytes mapped into the model's domain | the f32 reference and the f64 oracle inside the interval bounds of [`phongkit::reference::interval`] |
 //! | [`cli_args`] | bytes as a command line (arguments split at NUL bytes) | parsing never panics; a refused command line is one line naming what is wrong |
+//! | [`report_merge`] | bytes as report files (JSON, split at NUL bytes) | `phongkit conform merge` never panics: each file is read or refused naming it, the merge succeeds or is refused on one line naming a file, and every report read prints its table |
+//! | [`shards`] | a case count, a shard count and an index | [`Shard::new`] and a report's `shard` accept exactly 1 <= K <= N; the shards of N cover every case exactly once, in order |
 //! | [`interval_ops`] | raw f32 bit patterns as operands, and points inside them | every interval operation holds the f32 result of the same operation on any points of its operand intervals (correctly rounded `+ - * / sqrt`, libm's `log2`, `exp2` and `pow` where the rules bound them) |
 
 use glam::Vec3;
 
+use crate::conformance::shard::Shard;
 use phongkit::export::{self, ExportError, Exported, Target};
 use phongkit::reference::{self, interval};
 use phongkit::scene::file::{self, Format};
@@ -433,5 +436,68 @@ pub fn interval_ops(data: &[u8]) {
         if x.abs() < 100.0 {
             holds("exp2", exp, x.exp2(), x, 0.0);
         }
+    }
+}
+
+/// `report_merge`: `phongkit conform merge` on any files. The bytes, split at NUL bytes,
+/// are the report files (as `phongkit conform merge` reads them): each parses or is
+/// refused with one line naming it; the ones that parse print their tables and merge, or
+/// are refused with one line naming a file (exit status 2 either way).
+pub fn report_merge(data: &[u8]) {
+    let one_line = |e: &crate::cli::CliError| {
+        let m = e.to_string();
+        assert!(!m.contains('\n') && !m.is_empty(), "not one line: {m:?}");
+        assert_eq!(e.exit_code(), 2, "{m}");
+    };
+    let mut named = Vec::new();
+    for (i, bytes) in data.split(|&b| b == 0).enumerate() {
+        let name = format!("shard-{i}.json");
+        match crate::cli::conform::parse_report(&name, &String::from_utf8_lossy(bytes)) {
+            Ok(report) => {
+                let _ = report.table();
+                named.push((name, report));
+            }
+            Err(e) => {
+                one_line(&e);
+                assert!(e.to_string().contains(&name), "{e}");
+            }
+        }
+    }
+    match crate::cli::conform::merge_named(&named) {
+        Ok(merged) => {
+            let _ = merged.table();
+        }
+        Err(e) => one_line(&e),
+    }
+}
+
+/// `shards`: shard arithmetic on any counts. `Shard::new(K, N)`, `"K/N".parse()` and a
+/// report's `{"index": K, "count": N}` agree on which shards exist (1 <= K <= N); the
+/// ranges of shards 1..=N of a run of T cases tile `0..T` in order.
+pub fn shards(data: &[u8]) {
+    let mut b = Bytes(data);
+    let total = u64::from(b.u32()) << (b.u8() % 33);
+    let count = u64::from(b.u8() % 64);
+    let index = u64::from(b.u8() % 66);
+    let made = Shard::new(index, count);
+    assert_eq!(
+        made.is_ok(),
+        (1..=count).contains(&index),
+        "{index}/{count}"
+    );
+    let parsed = format!("{index}/{count}").parse::<Shard>();
+    assert_eq!(parsed.is_ok(), made.is_ok(), "{index}/{count}");
+    let json = format!(r#"{{"index": {index}, "count": {count}}}"#);
+    let read = serde_json::from_str::<Shard>(&json);
+    assert_eq!(read.is_ok(), made.is_ok(), "{json}");
+    if count > 0 {
+        let mut next = 0;
+        for k in 1..=count {
+            let r = Shard::new(k, count).expect("1 <= k <= count").range(total);
+            assert_eq!(r.start, next, "shard {k}/{count} of {total}");
+            assert!(r.end >= r.start);
+            next = r.end;
+        }
+        assert_eq!(next, total, "{count} shards of {total}");
     }
 }

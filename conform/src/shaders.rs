@@ -11,3 +11,16 @@ pub const CONFORMANCE_GLSL: &str = include_str!("shaders/conformance.comp");
 /// The kernel's workgroup size: `@workgroup_size(64)` in the WGSL kernel and
 /// `local_size_x = 64` in the GLSL one (a test reads both).
 pub const WORKGROUP_SIZE: u32 = 64;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn both_kernels_declare_the_one_workgroup_size() {
+        let wgsl = format!("@workgroup_size({WORKGROUP_SIZE})");
+        let glsl = format!("layout(local_size_x = {WORKGROUP_SIZE}) in;");
+        assert_eq!(CONFORMANCE_WGSL.matches(&wgsl).count(), 1, "{wgsl}");
+        assert_eq!(CONFORMANCE_GLSL.matches(&glsl).count(), 1, "{glsl}");
+    }
+}

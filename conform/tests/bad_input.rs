@@ -271,3 +271,91 @@ fn a_failing_standard_output_never_panics_and_results_files_come_first() {
     let json = std::fs::read_to_string(report).unwrap();
     assert!(json.contains("\"passed\": true"), "{json}");
 }
+
+/// Two shard reports of one small run, through the command as a user makes them.
+fn shard_reports(dir: &std::path::Path) -> [String; 2] {
+    [1, 2].map(|k| {
+        let path = dir.join(format!("shard{k}.json"));
+        let out = phongkit(&[
+            "conform",
+            "--cases",
+            "40",
+            "--backends",
+            "wgsl",
+            "--shard",
+            &format!("{k}/2"),
+            "--report",
+            path.to_str().unwrap(),
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        path.to_str().unwrap().to_string()
+    })
+}
+
+#[test]
+fn merge_refuses_bad_shards_and_names_the_file_never_panicking() {
+    let dir = scratch("merge-bad-shards");
+    let [one, two] = shard_reports(&dir);
+    let text = std::fs::read_to_string(&two).unwrap();
+    // Shard 0 of 2 and shard 3 of 2 (once exit 101, "index out of bounds").
+    for bad in ["0", "3"] {
+        let doctored = text.replacen("\"index\": 2", &format!("\"index\": {bad}"), 1);
+        assert_ne!(doctored, text);
+        let path = dir.join(format!("shard-{bad}.json"));
+        std::fs::write(&path, doctored).unwrap();
+        let out = phongkit(&["conform", "merge", &one, path.to_str().unwrap()]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{stderr}");
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
+        assert!(stderr.contains(&format!("shard-{bad}.json")), "{stderr}");
+        assert!(stderr.contains("1 <= K <= N"), "{stderr}");
+    }
+    // Another run's shard: the error names both files, not "report 2".
+    let other = dir.join("other.json");
+    std::fs::write(&other, text.replacen("\"seed\": 1", "\"seed\": 2", 1)).unwrap();
+    let out = phongkit(&["conform", "merge", &one, other.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("other.json") && stderr.contains("shard1.json"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("report 2"), "{stderr}");
+    // The two shards merge.
+    let out = phongkit(&["conform", "merge", &one, &two]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn a_tolerance_report_without_its_keys_prints_rather_than_panics() {
+    let dir = scratch("merge-tolerance-keys");
+    let [one, _] = shard_reports(&dir);
+    let mut report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&one).unwrap()).unwrap();
+    report["verdict"] = "tolerance".into();
+    report["tolerance"] = serde_json::json!({ "rtol": 0.0004 });
+    report["shard"] = serde_json::Value::Null;
+    let path = dir.join("no-atol.json");
+    std::fs::write(&path, report.to_string()).unwrap();
+    // Once exit 101 in the table (`self.tolerance["atol"]`).
+    let out = phongkit(&["conform", "merge", path.to_str().unwrap()]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("(atol missing)") && stdout.contains("4e-4"),
+        "{stdout}"
+    );
+}

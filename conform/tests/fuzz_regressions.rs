@@ -10,13 +10,15 @@ use phongkit_conform::fuzzing;
 /// A fuzz target's body.
 type Target = fn(&[u8]);
 
-const TARGETS: [(&str, Target); 6] = [
+const TARGETS: [(&str, Target); 8] = [
     ("scene_file", fuzzing::scene_file),
     ("reference_eval", fuzzing::reference_eval),
     ("export", fuzzing::export),
     ("differential", fuzzing::differential),
     ("cli_args", fuzzing::cli_args),
     ("interval_ops", fuzzing::interval_ops),
+    ("report_merge", fuzzing::report_merge),
+    ("shards", fuzzing::shards),
 ];
 
 /// Every file under `dir/<target>`, sorted.

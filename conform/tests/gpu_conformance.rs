@@ -434,3 +434,39 @@ fn applications_choose_their_adapter() {
     let any = Gpu::open(Adapter::Any).unwrap();
     assert!(!any.describe().is_empty());
 }
+
+#[test]
+fn explain_names_the_rows_that_fail_so_conform_case_can_exit_1() {
+    use phongkit_conform::conformance;
+    let (id, case, expect) = conformance::find(1, "point-attenuated").unwrap();
+    let explain = |expect| {
+        conformance::explain(
+            crate::common::gpu(),
+            1,
+            id,
+            &case,
+            expect,
+            &[Backend::Wgsl],
+            Kind::Intervals,
+            Rule::DEFAULT,
+        )
+        .unwrap()
+    };
+    let passing = explain(expect);
+    assert!(passing.failing.is_empty(), "{}", passing.text);
+    // The same case held to a value it does not have: every row fails, by name.
+    let wrong = explain(Expect::Exact(Vec3::splat(0.5)));
+    assert_eq!(
+        wrong.failing,
+        ["reference", "cpu-batch", "wgsl"],
+        "{}",
+        wrong.text
+    );
+    // And the command: a passing case exits 0.
+    let out = phongkit(&["conform", "--case", "point-attenuated"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

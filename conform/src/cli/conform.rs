@@ -99,7 +99,12 @@ fn read_report(path: &std::path::Path) -> Result<Report, CliError> {
     let text = std::fs::File::open(path)
         .and_then(phongkit::scene::file::read_limited)
         .map_err(|e| CliError::Input(format!("{shown}: {e}")))?;
-    serde_json::from_str(&text)
+    parse_report(&shown, &text)
+}
+
+/// A report's JSON `text`, read from the file `shown`; bad input names the file.
+pub(crate) fn parse_report(shown: &str, text: &str) -> Result<Report, CliError> {
+    serde_json::from_str(text)
         .map_err(|e| CliError::Input(format!("{shown}: not a phongkit conform report: {e}")))
 }
 
@@ -125,11 +130,22 @@ fn merge(reports: &[PathBuf], out: Option<&std::path::Path>) -> Result<(), CliEr
     super::check_outputs(&[("--report", out)])?;
     let read = reports
         .iter()
-        .map(|p| read_report(p))
-        .collect::<Result<Vec<_>, _>>()?;
-    let merged = Report::merge(&read).map_err(|e| {
-        // Name the file, not its place in the list.
-        let name = |i: usize| super::one_line(&reports[i - 1].display().to_string());
+        .map(|p| Ok((super::one_line(&p.display().to_string()), read_report(p)?)))
+        .collect::<Result<Vec<_>, CliError>>()?;
+    let merged = merge_named(&read)?;
+    if let Some(path) = out {
+        write_report(&merged, path)?;
+    }
+    super::stdout(merged.table().as_bytes())?;
+    verdict_of(&merged)
+}
+
+/// Merges the reports, each with the name of its file: an error names the file, not its
+/// place in the list.
+pub(crate) fn merge_named(named: &[(String, Report)]) -> Result<Report, CliError> {
+    let reports: Vec<Report> = named.iter().map(|(_, r)| r.clone()).collect();
+    Report::merge(&reports).map_err(|e| {
+        let name = |i: usize| named[i - 1].0.as_str();
         CliError::Input(match e {
             MergeError::Mismatch { report, field } => format!(
                 "merge: {} is of another run than {}: its {field} differs",
@@ -141,12 +157,7 @@ fn merge(reports: &[PathBuf], out: Option<&std::path::Path>) -> Result<(), CliEr
             }
             e => format!("merge: {e}"),
         })
-    })?;
-    if let Some(path) = out {
-        write_report(&merged, path)?;
-    }
-    super::stdout(merged.table().as_bytes())?;
-    verdict_of(&merged)
+    })
 }
 
 fn progress_bar(total: u64) -> Option<indicatif::ProgressBar> {

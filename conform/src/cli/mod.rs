@@ -2,7 +2,7 @@
 //! (0 success, 1 internal failure, 2 bad input). Each subcommand lives in its own module.
 
 mod bench;
-mod conform;
+pub(crate) mod conform;
 mod eval;
 mod export;
 mod plot;

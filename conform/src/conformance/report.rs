@@ -193,9 +193,10 @@ impl BackendStats {
 
     /// Adds the statistics of another share of the same run's cases.
     fn absorb(&mut self, other: &BackendStats) {
-        self.cases += other.cases;
-        self.failures += other.failures;
-        self.unbounded_cases += other.unbounded_cases;
+        // Saturating: a report read from a file may hold any counts and durations.
+        self.cases = self.cases.saturating_add(other.cases);
+        self.failures = self.failures.saturating_add(other.failures);
+        self.unbounded_cases = self.unbounded_cases.saturating_add(other.unbounded_cases);
         self.max_abs_error_vs_oracle = self
             .max_abs_error_vs_oracle
             .max(other.max_abs_error_vs_oracle);
@@ -203,7 +204,7 @@ impl BackendStats {
             .max_abs_error_vs_reference
             .max(other.max_abs_error_vs_reference);
         self.max_ratio = self.max_ratio.max(other.max_ratio);
-        self.busy_seconds += other.busy_seconds;
+        self.busy_seconds = self.busy_seconds.saturating_add(other.busy_seconds);
         for w in &other.worst {
             self.keep(w.clone());
         }

@@ -6,17 +6,14 @@
 use glow::HasContext;
 
 use super::{Api, Context, GlError, include_text};
-use phongkit::layout::Batch;
-use phongkit::layout::{GpuCase, GpuResult};
-
-/// Workgroup size of the kernel (`local_size_x`).
-const WORKGROUP_SIZE: u32 = 64;
+use crate::shaders::{CONFORMANCE_GLSL, WORKGROUP_SIZE};
+use phongkit::layout::{Batch, GpuCase, GpuResult};
 
 /// The OpenGL source of the kernel: the Vulkan GLSL harness with `include` pasted in
 /// place of its `#include` (OpenGL has no `#include` without an extension) and without
 /// the Vulkan-only `set = 0` qualifiers.
 pub fn kernel_source(include: &str) -> String {
-    crate::shaders::CONFORMANCE_GLSL
+    CONFORMANCE_GLSL
         .replace(
             "#extension GL_GOOGLE_include_directive : require\n#include \"phong-450.glsl\"\n",
             include,

@@ -64,13 +64,12 @@ pub fn spirv_from_glsl() -> Result<Vec<u32>, GpuError> {
 /// `phong-450.glsl` (e.g. an edited copy of the committed include). A broken include is a
 /// [`GpuError::Shader`] naming glslangValidator's first error.
 pub fn spirv_from_glsl_include(include: &str) -> Result<Vec<u32>, GpuError> {
-    static RUN: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(0);
-    let run = RUN.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let dir =
-        std::env::temp_dir().join(format!("phongkit-glsl-kernel-{}-{run}", std::process::id()));
-    let result = compile_glsl_in(&dir, include);
-    let _ = std::fs::remove_dir_all(&dir);
-    result
+    // A fresh directory of a random name, created exclusively, removed when dropped.
+    let dir = tempfile::Builder::new()
+        .prefix("phongkit-glsl-kernel-")
+        .tempdir()
+        .map_err(|e| GpuError::Tool(format!("creating a temporary directory: {e}")))?;
+    compile_glsl_in(dir.path(), include)
 }
 
 fn compile_glsl_in(dir: &std::path::Path, include: &str) -> Result<Vec<u32>, GpuError> {
@@ -80,7 +79,7 @@ fn compile_glsl_in(dir: &std::path::Path, include: &str) -> Result<Vec<u32>, Gpu
             dir.display()
         ))
     };
-    std::fs::create_dir_all(dir).map_err(io)?;
+    // `dir` exists: a fresh temporary directory (spirv_from_glsl_include).
     std::fs::write(dir.join("phong-450.glsl"), include).map_err(io)?;
     let src = dir.join("conformance.comp");
     std::fs::write(&src, CONFORMANCE_GLSL).map_err(io)?;
