@@ -1,6 +1,6 @@
 //! Exported GLSL 330 scene shaders on Mesa's own compiler: `export --stage vertex` and
 //! `--stage fragment` link with no unwritten varying, a host binds every block by its
-//! stable name with the bytes of `specialise::light_bindings` and `material_binding`, and
+//! stable name with the bytes of `specialise::light_bindings`, `material_binding` and `transform_binding`, and
 //! the picture equals the f32 reference pixel by pixel.
 
 use glam::{Vec3, vec3};
@@ -8,7 +8,9 @@ use glow::HasContext;
 use phongkit::export::{GlslVersion, scene_glsl};
 use phongkit::reference;
 use phongkit::scene::Fragment;
-use phongkit::specialise::{SceneFeatures, Stage, light_bindings, material_binding};
+use phongkit::specialise::{
+    SceneFeatures, Stage, light_bindings, material_binding, transform_binding,
+};
 use phongkit_conform::bench::scenes;
 use phongkit_conform::gl::{Api, Context};
 
@@ -56,17 +58,14 @@ fn exported_vertex_and_fragment_stages_link_and_render_the_reference_on_mesa() {
     let pixels = unsafe {
         gl.use_program(Some(program));
         // The host helpers' bytes, bound by the stable block names.
-        let identity: [f32; 16] = glam::Mat4::IDENTITY.to_cols_array();
-        let mut blocks: Vec<(&str, u32, Vec<u8>)> = light_bindings(&features, &lights)
+        let blocks: Vec<(&str, u32, Vec<u8>)> = light_bindings(&features, &lights)
             .into_iter()
-            .chain([material_binding(&scene.material)])
+            .chain([
+                material_binding(&scene.material),
+                transform_binding(glam::Mat4::IDENTITY),
+            ])
             .map(|b| (b.block, b.binding, b.bytes))
             .collect();
-        blocks.push((
-            "PhongTransformBlock",
-            11,
-            bytemuck::cast_slice(&identity).to_vec(),
-        ));
         for (name, binding, bytes) in &blocks {
             let index = gl
                 .get_uniform_block_index(program, name)

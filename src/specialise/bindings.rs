@@ -88,6 +88,31 @@ pub fn material_binding(material: &Material) -> BindingData {
     }
 }
 
+/// Binding 11, which the vertex stage reads: the column-major `view_projection` matrix
+/// (64 bytes, `PhongTransformBlock`). Positions and normals arrive in world space: fold the
+/// model matrix in on the host (or transform the vertices first).
+///
+/// ```
+/// use glam::{Mat4, Vec3};
+/// use phongkit::specialise::transform_binding;
+///
+/// // Your camera's matrices (glam's look_at_rh and perspective_rh, say).
+/// let view = Mat4::from_translation(Vec3::new(0.0, -3.0, -6.0));
+/// let projection = Mat4::from_scale(Vec3::new(0.75, 1.0, -0.01));
+/// let b = transform_binding(projection * view);
+/// assert_eq!((b.binding, b.block, b.bytes.len()), (11, "PhongTransformBlock", 64));
+/// // Column-major, as WGSL's mat4x4f and GLSL's mat4 read it: the translation is last.
+/// assert_eq!(&b.bytes[48..52], &0.0f32.to_le_bytes());
+/// assert_eq!(&b.bytes[52..56], &(-3.0f32).to_le_bytes());
+/// ```
+pub fn transform_binding(view_projection: glam::Mat4) -> BindingData {
+    BindingData {
+        binding: 11,
+        block: "PhongTransformBlock",
+        bytes: bytemuck::cast_slice(&view_projection.to_cols_array()).to_vec(),
+    }
+}
+
 /// Bindings 7 and 8 (range culling's storage buffers: the range of each point and spot
 /// light in x), for the light types the features have; none without range culling.
 pub fn range_bindings(

@@ -11,7 +11,9 @@ mod plan;
 pub mod range;
 
 pub use batch::{shade_batch, shade_batch_on};
-pub use bindings::{BindingData, light_bindings, material_binding, range_bindings};
+pub use bindings::{
+    BindingData, light_bindings, material_binding, range_bindings, transform_binding,
+};
 pub use counts::PipelineCounts;
 pub use error::SpecialiseError;
 pub use features::{LightCount, SceneFeatures, SpotEdge, generic_limits};
