@@ -21,7 +21,7 @@ setup:
 	bash scripts/setup-system.sh
 
 run: setup
-	$(CARGO) build --release --quiet --features cli
+	$(CARGO) build --release --quiet -p phongkit-conform
 	$(PHONGKIT) eval --scene docs/scenes/lecture.json
 	$(PHONGKIT) export --all --out-dir glsl
 	$(PHONGKIT) conform --cases 1000000
@@ -34,16 +34,16 @@ test: setup
 	$(CARGO) test --workspace --all-features
 
 bench: setup
-	$(CARGO) build --release --quiet --features cli
+	$(CARGO) build --release --quiet -p phongkit-conform
 	$(PHONGKIT) conform --cases 10000000 --backends wgsl,spirv,glsl --report docs/conform-10m.json
 	$(PHONGKIT) bench specialisation --report docs/bench-specialisation.md
 	$(PHONGKIT) bench variants --report docs/bench-variants.md --plot docs/variants.svg
 	$(PHONGKIT) bench cpu --report docs/bench-cpu.md
 	$(PHONGKIT) stress --report docs/stress.md
-	$(CARGO) bench --bench reference --all-features
+	$(CARGO) bench -p phongkit-conform --bench reference --all-features
 
 images: setup
-	$(CARGO) build --release --quiet --features cli
+	$(CARGO) build --release --quiet -p phongkit-conform
 	$(PHONGKIT) render --scene docs/scenes/exponents.json --size 1080x160 --out docs/render-exponents.png
 	$(PHONGKIT) render --scene docs/scenes/four-lights.json --size 640x480 --out docs/render-four-lights.png --diff docs/render-four-lights-diff.png
 	$(PHONGKIT) render --scene docs/scenes/low-shininess.json --size 320x320 --out docs/render-low-shininess-phong.png

@@ -374,7 +374,7 @@ proptest! {
 
     #[test]
     fn nothing_is_nan_for_any_valid_input(scene in wild_scene()) {
-        prop_assert_eq!(scene.validate(), Ok(()));
+        prop_assert!(scene.validate().is_ok(), "{:?}", scene.validate());
         for f in &scene.fragments {
             let c = r32::shade(&scene.lights, f);
             prop_assert!(!c.is_nan() && c.cmpge(Vec3::ZERO).all() && c.cmple(Vec3::ONE).all(), "f32 {c} for {f:?}");

@@ -71,7 +71,7 @@ impl Bytes<'_> {
 /// A scene error must say where: a field path or a line and column, and a message.
 fn assert_located(e: &SceneError) {
     let (at, message) = match e {
-        SceneError::Io { file, message } => (file, message),
+        SceneError::Io { file, source } => (file, &source.to_string()),
         SceneError::Syntax { at, message } => (at, message),
         SceneError::Invalid { path, problem } => (path, problem),
     };
@@ -261,8 +261,11 @@ pub fn export(data: &[u8]) {
                 "{features:?}: SPIR-V magic"
             );
         }
-        Err(ExportError::Source(m)) => {
-            panic!("{features:?} {stage:?}: phongkit generated WGSL that does not validate: {m}")
+        Err(e @ (ExportError::Parse { .. } | ExportError::Validate { .. })) => {
+            panic!(
+                "{features:?} {stage:?}: phongkit generated WGSL that does not validate: {}",
+                e.pretty()
+            )
         }
         Err(e) => assert!(!e.to_string().is_empty()),
     }

@@ -1,5 +1,5 @@
 #![warn(missing_docs)]
-//! phongkit-conform: the GPU half of [phongkit](phongkit). It runs phongkit's WGSL (or
+//! phongkit-conform: the GPU half of [`phongkit`]. It runs phongkit's WGSL (or
 //! your own shader built on it) on a wgpu device or raw OpenGL and judges every result
 //! against phongkit's reference with interval bounds.
 //!
@@ -38,3 +38,12 @@ pub mod gpu;
 pub mod render;
 pub mod runner;
 pub mod shaders;
+
+// The pages' Rust blocks are doctests (conform/tests/docs.rs runs their other blocks).
+#[cfg(doctest)]
+#[doc = include_str!("../../README.md")]
+struct ReadmeDoctests;
+
+#[cfg(doctest)]
+#[doc = include_str!("../../docs/specialisation.md")]
+struct SpecialisationDoctests;

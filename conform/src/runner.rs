@@ -13,7 +13,7 @@ use crate::gpu::{Gpu, GpuError};
 use phongkit::layout::{Batch, GpuResult};
 
 /// A failed conformance dispatch, from the layer that failed.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[derive(Clone, Debug, thiserror::Error)]
 pub enum RunError {
     /// A wgpu backend (or the device) failed.
     #[error(transparent)]
@@ -91,24 +91,33 @@ impl Runner {
     /// }
     /// ```
     pub fn new(gpu: &Gpu, backends: &[Backend]) -> Result<Runner, RunError> {
-        Runner::with_library(gpu, backends, phongkit::WGSL)
+        Runner::build(gpu, backends, None)
     }
 
     /// Builds the kernel around another WGSL library with the same public functions (a
     /// variant, or a deliberately broken copy in a mutation test). Only the `wgsl` and
-    /// `spirv` backends take it.
+    /// `spirv` backends, which start from WGSL, take it; the others run the committed GLSL
+    /// includes and are refused ([`RunError::CommittedOnly`]).
     pub fn with_library(
         gpu: &Gpu,
         backends: &[Backend],
         library: &str,
     ) -> Result<Runner, RunError> {
+        Runner::build(gpu, backends, Some(library))
+    }
+
+    /// The runner of `backends` on `library`, or on phongkit's own library and committed
+    /// includes (`None`).
+    fn build(gpu: &Gpu, backends: &[Backend], library: Option<&str>) -> Result<Runner, RunError> {
         let wgpu = Dispatcher::new(gpu);
         let pipelines = backends
             .iter()
             .map(|&b| {
-                if b.is_gl() && library != phongkit::WGSL {
+                let from_wgsl = matches!(b, Backend::Wgsl | Backend::Spirv);
+                if library.is_some() && !from_wgsl {
                     return Err(RunError::CommittedOnly(b.name()));
                 }
+                let library = library.unwrap_or(phongkit::WGSL);
                 let gl = |e: GlError| RunError::Gl {
                     backend: b.name(),
                     source: e,

@@ -11,6 +11,7 @@ mod cli_eval;
 #[cfg(feature = "naga_oil")]
 mod compose;
 mod device_faults;
+mod docs;
 mod examples;
 mod export;
 #[cfg(feature = "fuzzing")]

@@ -5,7 +5,7 @@ use crate::common::tools::{phongkit, run_ok, scratch, spirv_val};
 use glam::Vec3;
 use phongkit::export::{self, Exported, GlslVersion, Target};
 use phongkit::reference::variants::pow_int;
-use phongkit::variant::{Variant, functions};
+use phongkit::variant::Variant;
 use phongkit_conform::backend::Backend;
 use phongkit_conform::bench::stress;
 use phongkit_conform::conformance::cases::random_case;
@@ -13,21 +13,28 @@ use phongkit_conform::conformance::verdict::Rule;
 use phongkit_conform::runner::Runner;
 #[test]
 fn every_variant_replaces_library_functions_and_keeps_every_public_name() {
-    let base: Vec<&str> = functions(phongkit::WGSL).iter().map(|f| f.name).collect();
+    // The functions naga finds in a module, by name.
+    let names = |wgsl: &str| -> Vec<String> {
+        let module = naga::front::wgsl::parse_str(wgsl).unwrap();
+        module
+            .functions
+            .iter()
+            .filter_map(|(_, f)| f.name.clone())
+            .collect()
+    };
+    let base = names(phongkit::WGSL);
     for v in Variant::ALL {
-        for f in functions(v.replacements()) {
-            let helper = f
-                .name
-                .starts_with(&format!("phong_{}_", v.name().split('-').next().unwrap()));
+        let text = v.wgsl();
+        for name in names(&text) {
+            let helper =
+                name.starts_with(&format!("phong_{}_", v.name().split('-').next().unwrap()));
             assert!(
-                base.contains(&f.name) || helper,
-                "{}: {} neither replaces a library function nor is a phong_{}_ helper",
+                base.contains(&name) || helper,
+                "{}: {name} neither replaces a library function nor is a phong_{}_ helper",
                 v.name(),
-                f.name,
                 v.name()
             );
         }
-        let text = v.wgsl();
         // Each public function is defined exactly once.
         for name in &base {
             assert_eq!(

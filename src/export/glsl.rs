@@ -101,10 +101,7 @@ fn naga_glsl(variant: Variant, version: GlslVersion) -> Result<String, ExportErr
         entry_point: front::ENTRY_POINT.to_string(),
         multiview: None,
     };
-    let backend_error = |e: glsl::Error| ExportError::Backend {
-        target: version.target_name(),
-        message: e.to_string(),
-    };
+    let backend_error = ExportError::backend::<glsl::Error>(version.target_name());
     let mut out = String::new();
     let mut writer = glsl::Writer::new(
         &mut out,
@@ -114,7 +111,7 @@ fn naga_glsl(variant: Variant, version: GlslVersion) -> Result<String, ExportErr
         &pipeline,
         naga::proc::BoundsCheckPolicies::default(),
     )
-    .map_err(backend_error)?;
+    .map_err(&backend_error)?;
     writer.write().map_err(backend_error)?;
     Ok(out)
 }
@@ -167,9 +164,9 @@ pub fn to_glsl(variant: Variant, version: GlslVersion) -> Result<String, ExportE
     super::check_supported(variant, super::Target::Glsl(version))?;
     let body = strip_shader_parts(&naga_glsl(variant, version)?);
     if body.contains("main(") {
-        return Err(ExportError::Backend {
+        return Err(ExportError::Output {
             target: version.target_name(),
-            message: "naga's output still has an entry point after stripping `void main`".into(),
+            problem: "naga's output still has an entry point after stripping `void main`",
         });
     }
     check_names(version.target_name(), &body)?;

@@ -11,55 +11,116 @@ mod scene;
 mod spirv;
 mod text;
 
-use std::fmt;
+use std::sync::Arc;
 
 use crate::variant::Variant;
 
+pub use front::validate;
 pub use glsl::{GlslVersion, INCLUDE_GUARD, NAGA_VERSION, to_glsl};
 pub use scene::{scene_glsl, scene_module, scene_shader};
 pub use spirv::{disassemble, to_bytes as spirv_bytes, to_spirv};
 pub use text::{to_hlsl, to_msl, to_wgsl};
 
-/// Something the export cannot do.
-#[derive(Debug, Clone, PartialEq)]
+/// Something the export cannot do. naga's errors (and std's) are kept as
+/// [`std::error::Error::source`]; [`ExportError::pretty`] renders naga's diagnostic for a
+/// person.
+#[derive(Debug, Clone, thiserror::Error)]
 pub enum ExportError {
-    /// The WGSL source does not parse or validate.
-    Source(String),
+    /// WGSL that does not parse (`what` names it: the library, a scene shader).
+    #[error("{what} does not parse: {}", .source.message())]
+    Parse {
+        /// Which source.
+        what: &'static str,
+        /// The source, for [`ExportError::pretty`].
+        wgsl: Arc<str>,
+        /// naga's parse error.
+        source: Box<naga::front::wgsl::ParseError>,
+    },
+    /// WGSL that parses but does not validate.
+    #[error("{what} does not validate: {source}")]
+    Validate {
+        /// Which source.
+        what: &'static str,
+        /// The source, for [`ExportError::pretty`].
+        wgsl: Arc<str>,
+        /// naga's validation error, with its spans.
+        source: Box<naga::WithSpan<naga::valid::ValidationError>>,
+    },
     /// A naga backend failed.
+    #[error("{target} backend: {source}")]
     Backend {
         /// Which target.
         target: &'static str,
-        /// What naga said.
-        message: String,
+        /// naga's error.
+        source: Arc<dyn std::error::Error + Send + Sync>,
+    },
+    /// naga's output is not what phongkit ships.
+    #[error("{target} backend: {problem}")]
+    Output {
+        /// Which target.
+        target: &'static str,
+        /// What is wrong with it.
+        problem: &'static str,
     },
     /// naga renamed or dropped a public name of the library.
+    #[error(
+        "{target}: public name `{name}` is not in naga's output verbatim (renamed by the backend?)"
+    )]
     MissingName {
         /// Which target.
         target: &'static str,
         /// The public name that is not in the output verbatim.
         name: &'static str,
     },
-    /// An external tool (spirv-dis) is missing or failed.
+    /// `spirv-dis` could not be run.
+    #[error("cannot run spirv-dis ({source}); install it with `apt-get install spirv-tools`")]
+    ToolMissing {
+        /// Why.
+        source: Arc<std::io::Error>,
+    },
+    /// `spirv-dis` failed, or wrote something other than text.
+    #[error("spirv-dis failed: {0}")]
     Tool(String),
     /// The target cannot express the request (e.g. a compute shader in GLSL 330).
+    #[error("{0}")]
     Unsupported(String),
 }
 
-impl fmt::Display for ExportError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+impl ExportError {
+    /// A backend error of `target`, naga's error kept as its source.
+    pub(crate) fn backend<E: std::error::Error + Send + Sync + 'static>(
+        target: &'static str,
+    ) -> impl Fn(E) -> ExportError {
+        move |source| ExportError::Backend {
+            target,
+            source: Arc::new(source),
+        }
+    }
+
+    /// The error for a person: for WGSL that does not parse or validate, naga's
+    /// diagnostic with the source lines it points at (several lines); otherwise the
+    /// one-line message.
+    ///
+    /// ```
+    /// use phongkit::export::ExportError;
+    /// use phongkit::specialise::{SceneFeatures, Stage, scene_wgsl};
+    ///
+    /// // A parse error, as naga reports it, kept as the error's source.
+    /// let e = phongkit::export::validate("the user's shader", "fn f( {").unwrap_err();
+    /// assert!(matches!(e, ExportError::Parse { .. }));
+    /// assert!(std::error::Error::source(&e).is_some());
+    /// assert!(!e.to_string().contains('\n'));
+    /// assert!(e.pretty().contains("fn f( {"), "{}", e.pretty());
+    /// # let _ = (SceneFeatures::GENERIC, Stage::Compute, scene_wgsl);
+    /// ```
+    pub fn pretty(&self) -> String {
         match self {
-            ExportError::Source(m) => write!(f, "wgsl/phong.wgsl: {m}"),
-            ExportError::Backend { target, message } => write!(f, "{target} backend: {message}"),
-            ExportError::MissingName { target, name } => write!(
-                f,
-                "{target}: public name `{name}` is not in naga's output verbatim (renamed by the backend?)"
-            ),
-            ExportError::Tool(m) | ExportError::Unsupported(m) => f.write_str(m),
+            ExportError::Parse { wgsl, source, .. } => source.emit_to_string(wgsl),
+            ExportError::Validate { wgsl, source, .. } => source.emit_to_string(wgsl),
+            other => other.to_string(),
         }
     }
 }
-
-impl std::error::Error for ExportError {}
 
 /// Every export target, by its command-line name.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -189,14 +250,14 @@ mod tests {
     #[test]
     fn a_renamed_name_is_reported() {
         let text = crate::WGSL.replace("phong_saturate", "phong_saturate_");
-        assert_eq!(
+        assert!(matches!(
             check_names("test", &text),
             Err(ExportError::MissingName {
                 target: "test",
                 name: "phong_saturate"
             })
-        );
-        assert_eq!(check_names("test", crate::WGSL), Ok(()));
+        ));
+        check_names("test", crate::WGSL).unwrap();
     }
 
     #[test]

@@ -7,13 +7,6 @@ use super::{ExportError, Exported, GlslVersion, Target, front};
 use crate::layout::{GpuDirectionalLight, GpuPointLight, GpuSpotLight};
 use crate::specialise::{SceneFeatures, Stage, array_len, scene_wgsl};
 
-fn backend(target: Target) -> impl Fn(String) -> ExportError {
-    move |message| ExportError::Backend {
-        target: target.name(),
-        message,
-    }
-}
-
 /// The largest uniform binding every WebGPU device offers
 /// (`wgpu::Limits::default().max_uniform_buffer_binding_size`), and so the largest light
 /// array a portable scene shader may declare.
@@ -52,14 +45,19 @@ pub fn scene_module(
     stage: Stage,
 ) -> Result<(naga::Module, naga::valid::ModuleInfo), ExportError> {
     check_array_sizes(features)?;
-    let (mut module, _) = front::parse(&scene_wgsl(features, stage))?;
+    let wgsl = scene_wgsl(features, stage);
+    let (mut module, _) = front::parse("the scene shader", &wgsl)?;
     naga::compact::compact(&mut module, naga::compact::KeepUnused::No);
     let info = naga::valid::Validator::new(
         naga::valid::ValidationFlags::all(),
         naga::valid::Capabilities::all(),
     )
     .validate(&module)
-    .map_err(|e| ExportError::Source(format!("compacted scene shader: {e}")))?;
+    .map_err(|e| ExportError::Validate {
+        what: "the compacted scene shader",
+        wgsl: wgsl.as_str().into(),
+        source: Box::new(e),
+    })?;
     Ok((module, info))
 }
 
@@ -132,9 +130,9 @@ pub fn scene_glsl(
 ) -> Result<String, ExportError> {
     match scene_shader(features, Target::Glsl(version), stage)? {
         Exported::Text(text) => Ok(text),
-        Exported::Spirv(_) => Err(ExportError::Backend {
+        Exported::Spirv(_) => Err(ExportError::Output {
             target: Target::Glsl(version).name(),
-            message: "the GLSL backend returned SPIR-V".into(),
+            problem: "the GLSL backend returned SPIR-V",
         }),
     }
 }
@@ -147,7 +145,6 @@ pub fn scene_shader(
 ) -> Result<Exported, ExportError> {
     super::check_supported(features.variant, target)?;
     let (module, info) = scene_module(features, stage)?;
-    let err = backend(target);
     // WGSL keeps the light-count overrides for the pipeline to set; the other backends
     // take none, so there they are their defaults: the runtime counts.
     let processed;
@@ -160,13 +157,13 @@ pub fn scene_shader(
             None,
             &Default::default(),
         )
-        .map_err(|e| err(e.to_string()))?;
+        .map_err(ExportError::backend(target.name()))?;
         (&*processed.0, &*processed.1)
     };
     let text = match target {
         Target::Wgsl => {
             let body = wgsl::write_string(module, info, wgsl::WriterFlags::empty())
-                .map_err(|e| err(e.to_string()))?;
+                .map_err(ExportError::backend(target.name()))?;
             format!("{}{body}", header(features, stage, "//"))
         }
         Target::Glsl(version) => {
@@ -221,7 +218,7 @@ pub fn scene_shader(
                 naga::proc::BoundsCheckPolicies::default(),
             )
             .and_then(|mut w| w.write())
-            .map_err(|e| err(e.to_string()))?;
+            .map_err(ExportError::backend(target.name()))?;
             let out = super::interface::rename(&out, &interface_names(module, &reflection, stage));
             // `#version` must stay the first line; the header follows it.
             let (version_line, rest) = out.split_once('\n').unwrap_or((&out, ""));
@@ -235,7 +232,7 @@ pub fn scene_shader(
             };
             return spv::write_vec(module, info, &options, None)
                 .map(Exported::Spirv)
-                .map_err(|e| err(e.to_string()));
+                .map_err(ExportError::backend(target.name()));
         }
         Target::Msl => {
             let options = msl::Options {
@@ -244,7 +241,7 @@ pub fn scene_shader(
             };
             let (body, _) =
                 msl::write_string(module, info, &options, &msl::PipelineOptions::default())
-                    .map_err(|e| err(e.to_string()))?;
+                    .map_err(ExportError::backend(target.name()))?;
             format!("{}{body}", header(features, stage, "//"))
         }
         Target::Hlsl => {
@@ -255,7 +252,7 @@ pub fn scene_shader(
             let mut body = String::new();
             hlsl::Writer::new(&mut body, &options, &hlsl::PipelineOptions::default())
                 .write(module, info, None)
-                .map_err(|e| err(e.to_string()))?;
+                .map_err(ExportError::backend(target.name()))?;
             format!("{}{body}", header(features, stage, "//"))
         }
     };

@@ -16,10 +16,7 @@ pub fn to_spirv(variant: Variant) -> Result<Vec<u32>, ExportError> {
         flags: spv::WriterFlags::DEBUG,
         ..spv::Options::default()
     };
-    spv::write_vec(&module, &info, &options, None).map_err(|e| ExportError::Backend {
-        target: "spirv",
-        message: e.to_string(),
-    })
+    spv::write_vec(&module, &info, &options, None).map_err(ExportError::backend("spirv"))
 }
 
 /// The module's bytes, little-endian, as a `.spv` file holds them.
@@ -31,10 +28,8 @@ pub fn to_bytes(words: &[u32]) -> Vec<u8> {
 pub fn disassemble(words: &[u32]) -> Result<String, ExportError> {
     use std::io::Write;
     use std::process::{Command, Stdio};
-    let missing = |e: std::io::Error| {
-        ExportError::Tool(format!(
-            "cannot run spirv-dis ({e}); install it with `apt-get install spirv-tools`"
-        ))
+    let missing = |e: std::io::Error| ExportError::ToolMissing {
+        source: std::sync::Arc::new(e),
     };
     let mut child = Command::new("spirv-dis")
         .args(["--raw-id", "-"])
@@ -48,11 +43,10 @@ pub fn disassemble(words: &[u32]) -> Result<String, ExportError> {
     drop(stdin);
     let out = child.wait_with_output().map_err(missing)?;
     if !out.status.success() {
-        return Err(ExportError::Tool(format!(
-            "spirv-dis failed: {}",
-            String::from_utf8_lossy(&out.stderr).trim()
-        )));
+        return Err(ExportError::Tool(
+            String::from_utf8_lossy(&out.stderr).trim().to_string(),
+        ));
     }
     String::from_utf8(out.stdout)
-        .map_err(|e| ExportError::Tool(format!("spirv-dis wrote non-UTF-8 text: {e}")))
+        .map_err(|e| ExportError::Tool(format!("it wrote non-UTF-8 text: {e}")))
 }

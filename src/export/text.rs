@@ -5,15 +5,11 @@ use naga::back::{hlsl, msl, wgsl};
 use super::{ExportError, check_names, front};
 use crate::variant::Variant;
 
-fn backend_error(target: &'static str) -> impl Fn(String) -> ExportError {
-    move |message| ExportError::Backend { target, message }
-}
-
 /// The library (`variant`) as naga writes WGSL back: normalised formatting, comments dropped.
 pub fn to_wgsl(variant: Variant) -> Result<String, ExportError> {
     let (module, info) = front::library(&variant.wgsl())?;
     let text = wgsl::write_string(&module, &info, wgsl::WriterFlags::empty())
-        .map_err(|e| backend_error("wgsl")(e.to_string()))?;
+        .map_err(ExportError::backend("wgsl"))?;
     check_names("wgsl", &text)?;
     Ok(text)
 }
@@ -26,7 +22,7 @@ pub fn to_msl(variant: Variant) -> Result<String, ExportError> {
         ..msl::Options::default()
     };
     let (text, _) = msl::write_string(&module, &info, &options, &msl::PipelineOptions::default())
-        .map_err(|e| backend_error("msl")(e.to_string()))?;
+        .map_err(ExportError::backend("msl"))?;
     check_names("msl", &text)?;
     Ok(text)
 }
@@ -42,7 +38,7 @@ pub fn to_hlsl(variant: Variant) -> Result<String, ExportError> {
     let mut text = String::new();
     hlsl::Writer::new(&mut text, &options, &pipeline)
         .write(&module, &info, None)
-        .map_err(|e| backend_error("hlsl")(e.to_string()))?;
+        .map_err(ExportError::backend("hlsl"))?;
     check_names("hlsl", &text)?;
     Ok(text)
 }

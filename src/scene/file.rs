@@ -198,7 +198,7 @@ struct SceneFile {
 pub fn read(path: &str) -> Result<Scene, SceneError> {
     let io_error = |e: std::io::Error| SceneError::Io {
         file: path.to_string(),
-        message: e.to_string(),
+        source: std::sync::Arc::new(e),
     };
     let (text, format) = if path == "-" {
         (
@@ -247,8 +247,15 @@ pub fn read_limited(reader: impl std::io::Read) -> std::io::Result<String> {
 /// .unwrap();
 /// assert_eq!(scene.fragments[0].material.ambient, scene.fragments[0].material.diffuse);
 /// // Every error names its field, on one line.
-/// let e = parse("[[point_lights]]\nposition = [0, 1, 0]\ncolor = [-1, 0, 0]", Format::Toml);
+/// let e = parse(r#"{"point_lights": [{"position": [0, 1, 0], "color": [-1, 0, 0]}]}"#, Format::Json);
 /// assert!(e.unwrap_err().to_string().starts_with("point_lights[0].color"));
+/// // TOML too, with the `toml` feature.
+/// let toml = parse("[[point_lights]]\nposition = [0, 1, 0]\ncolor = [-1, 0, 0]", Format::Toml);
+/// if cfg!(feature = "toml") {
+///     assert!(toml.unwrap_err().to_string().starts_with("point_lights[0].color"));
+/// } else {
+///     assert!(toml.unwrap_err().to_string().contains("`toml` feature"));
+/// }
 /// ```
 pub fn parse(text: &str, format: Format) -> Result<Scene, SceneError> {
     // A UTF-8 byte-order mark, which some editors write, is accepted in either format.
@@ -288,6 +295,7 @@ fn parse_json(text: &str) -> Result<SceneFile, SceneError> {
     Ok(file)
 }
 
+#[cfg(feature = "toml")]
 fn line_column(text: &str, offset: usize) -> String {
     let before = &text[..offset.min(text.len())];
     let line = before.matches('\n').count() + 1;
@@ -295,6 +303,16 @@ fn line_column(text: &str, offset: usize) -> String {
     format!("line {line}, column {column}")
 }
 
+/// Without the `toml` feature a TOML scene is refused with the way to get it.
+#[cfg(not(feature = "toml"))]
+fn parse_toml(_text: &str) -> Result<SceneFile, SceneError> {
+    Err(SceneError::Syntax {
+        at: "toml".into(),
+        message: "TOML scene files need phongkit's `toml` feature (JSON needs none)".into(),
+    })
+}
+
+#[cfg(feature = "toml")]
 fn parse_toml(text: &str) -> Result<SceneFile, SceneError> {
     let toml_error = |e: &toml::de::Error| {
         let at = e

@@ -1,6 +1,6 @@
 //! The domain of the model: which scene values the evaluators and shaders are defined for.
 
-use std::fmt;
+use std::sync::Arc;
 
 use glam::Vec3;
 
@@ -21,17 +21,20 @@ pub mod limits {
     pub const MAX_ATTENUATION: f32 = 1e6;
 }
 
-/// A scene that cannot be read or lies outside the model's domain.
-#[derive(Debug, Clone, PartialEq)]
+/// A scene that cannot be read or lies outside the model's domain. Every message is one
+/// line (control characters in a path or key are escaped).
+#[derive(Debug, Clone, thiserror::Error)]
 pub enum SceneError {
     /// The file could not be read.
+    #[error("cannot read scene {}: {}", one_line(.file), one_line(&.source.to_string()))]
     Io {
         /// The file.
         file: String,
         /// What the operating system said.
-        message: String,
+        source: Arc<std::io::Error>,
     },
     /// The text is not a scene: bad syntax, an unknown field, a wrong type or length.
+    #[error("{}: {}", one_line(.at), one_line(.message))]
     Syntax {
         /// Where: a field path, or the line and column.
         at: String,
@@ -39,6 +42,7 @@ pub enum SceneError {
         message: String,
     },
     /// A value outside the model's domain.
+    #[error("{}: {}", one_line(.path), one_line(.problem))]
     Invalid {
         /// The field path, e.g. `point_lights[1].attenuation`.
         path: String,
@@ -60,26 +64,6 @@ pub fn one_line(text: &str) -> String {
         })
         .collect()
 }
-
-impl fmt::Display for SceneError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let (a, b) = match self {
-            SceneError::Io { file, message } => {
-                return write!(
-                    f,
-                    "cannot read scene {}: {}",
-                    one_line(file),
-                    one_line(message)
-                );
-            }
-            SceneError::Syntax { at, message } => (at, message),
-            SceneError::Invalid { path, problem } => (path, problem),
-        };
-        write!(f, "{}: {}", one_line(a), one_line(b))
-    }
-}
-
-impl std::error::Error for SceneError {}
 
 fn invalid(path: &str, problem: String) -> SceneError {
     SceneError::Invalid {

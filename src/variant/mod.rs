@@ -159,17 +159,17 @@ impl Variant {
 /// A top-level function of a WGSL text: its name and its byte span, from the comment
 /// lines above it to the newline after its closing brace.
 #[derive(Debug)]
-pub struct WgslFunction<'a> {
+pub(crate) struct WgslFunction<'a> {
     /// The function's name.
-    pub name: &'a str,
+    pub(crate) name: &'a str,
     /// Where its comment block (or `fn`) starts.
-    pub start: usize,
+    pub(crate) start: usize,
     /// One past the newline after its closing brace.
-    pub end: usize,
+    pub(crate) end: usize,
 }
 
 /// The top-level functions of `source` (`fn` at the start of a line), in order.
-pub fn functions(source: &str) -> Vec<WgslFunction<'_>> {
+pub(crate) fn functions(source: &str) -> Vec<WgslFunction<'_>> {
     let mut out = Vec::new();
     let mut line_start = 0;
     let mut comment_start = None;

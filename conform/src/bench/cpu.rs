@@ -222,7 +222,7 @@ pub fn table(m: &Measured) -> String {
         let peak = m.threads as f64 * ghz * 32.0;
         let _ = writeln!(
             t,
-            "\nFraction of peak, 4 point lights: {best:.1} M evaluations/s x {POINT_LIGHT_FLOP} flop (counted in `src/bench/cpu.rs`) = {:.1} GFLOP/s, {:.1}% of {peak:.0} GFLOP/s ({} threads x {ghz:.2} GHz from /proc/cpuinfo x 32 flop per cycle: two 256-bit FMA pipes per core, as Zen 4 and Golden Cove have). The lanes use no FMA (it would change the bits between instruction sets), so 16 flop per cycle, {:.0} GFLOP/s, is the most this code can reach.",
+            "\nFraction of peak, 4 point lights: {best:.1} M evaluations/s x {POINT_LIGHT_FLOP} flop (counted in `conform/src/bench/cpu.rs`) = {:.1} GFLOP/s, {:.1}% of {peak:.0} GFLOP/s ({} threads x {ghz:.2} GHz from /proc/cpuinfo x 32 flop per cycle: two 256-bit FMA pipes per core, as Zen 4 and Golden Cove have). The lanes use no FMA (it would change the bits between instruction sets), so 16 flop per cycle, {:.0} GFLOP/s, is the most this code can reach.",
             best * POINT_LIGHT_FLOP as f64 / 1e3,
             100.0 * best * POINT_LIGHT_FLOP as f64 / 1e3 / peak,
             m.threads,

@@ -212,7 +212,7 @@ pub fn table(m: &Measured, adapter: &str) -> String {
     let mut t = String::new();
     let _ = writeln!(
         t,
-        "GPU: {adapter}; compute pass timed with timestamp queries; per size, {} rounds of {} dispatches of each kernel, the kernels taking turns dispatch by dispatch; the median of the round medians. The first size's time is the fixed cost of a dispatch; ns per fragment-light is the slope between the two largest sizes; the ratios are to the hand-written baseline kernel (src/bench/baseline.wgsl) at each size.\n",
+        "GPU: {adapter}; compute pass timed with timestamp queries; per size, {} rounds of {} dispatches of each kernel, the kernels taking turns dispatch by dispatch; the median of the round medians. The first size's time is the fixed cost of a dispatch; ns per fragment-light is the slope between the two largest sizes; the ratios are to the hand-written baseline kernel (conform/src/bench/baseline.wgsl) at each size.\n",
         m.rounds, m.repetitions
     );
     let sizes: Vec<String> = m.sizes.iter().map(|n| n.to_string()).collect();

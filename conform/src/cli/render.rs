@@ -48,9 +48,9 @@ pub struct RenderArgs {
 /// Bad scenes, sizes and output paths are the user's (exit 2); the rest is ours.
 fn error(e: RenderError) -> CliError {
     match e {
-        RenderError::Scene(_) | RenderError::Size(_) | RenderError::Write(_) => {
-            CliError::Input(e.to_string())
-        }
+        // The library's message without the flag; the command names it.
+        RenderError::Size(m) => CliError::Input(format!("--size: {m}")),
+        RenderError::Scene(_) | RenderError::Write(_) => CliError::Input(e.to_string()),
         RenderError::Gpu(_) | RenderError::Png(_) => CliError::Internal(e.to_string()),
     }
 }

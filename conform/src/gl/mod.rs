@@ -13,8 +13,6 @@ pub mod compute;
 pub mod fragment;
 pub mod include;
 
-use std::fmt;
-
 use glow::HasContext;
 use phongkit::export::GlslVersion;
 
@@ -28,13 +26,16 @@ pub const PACKAGES: &str = "libegl1 libegl-mesa0 libgl1-mesa-dri";
 const PLATFORM_SURFACELESS: khronos_egl::Enum = 0x31DD;
 
 /// A failure of the raw OpenGL path.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum GlError {
     /// libEGL, a surfaceless display, or a context of the asked version is missing.
+    #[error("no OpenGL: {0}; install {PACKAGES}")]
     Missing(String),
     /// An EGL call failed.
+    #[error("EGL: {0}")]
     Egl(String),
     /// A shader did not compile: the stage, the driver's log.
+    #[error("the {stage} shader does not compile: {}", first_line(.log))]
     Compile {
         /// `compute`, `vertex` or `fragment`.
         stage: &'static str,
@@ -42,30 +43,12 @@ pub enum GlError {
         log: String,
     },
     /// A program did not link: the driver's log.
+    #[error("the program does not link: {}", first_line(.0))]
     Link(String),
     /// A GL call reported an error or a result was unreadable.
+    #[error("running on OpenGL: {0}")]
     Run(String),
 }
-
-impl fmt::Display for GlError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            GlError::Missing(m) => write!(f, "no OpenGL: {m}; install {PACKAGES}"),
-            GlError::Egl(m) => write!(f, "EGL: {m}"),
-            GlError::Compile { stage, log } => {
-                write!(
-                    f,
-                    "the {stage} shader does not compile: {}",
-                    first_line(log)
-                )
-            }
-            GlError::Link(log) => write!(f, "the program does not link: {}", first_line(log)),
-            GlError::Run(m) => write!(f, "running on OpenGL: {m}"),
-        }
-    }
-}
-
-impl std::error::Error for GlError {}
 
 /// The first non-empty line of a driver log.
 fn first_line(log: &str) -> &str {

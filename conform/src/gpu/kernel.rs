@@ -153,9 +153,8 @@ pub(super) fn bind_group_layout(gpu: &Gpu) -> wgpu::BindGroupLayout {
         })
 }
 
-/// The compute pipeline of one backend, on `library` (the WGSL Phong functions). The
-/// `glsl` backend always runs the committed `glsl/phong-450.glsl`, so it takes only
-/// phongkit's own library.
+/// The compute pipeline of one wgpu backend: `wgsl` and `spirv` on `library` (the WGSL
+/// Phong functions); `glsl` on the committed `glsl/phong-450.glsl` (`library` unused).
 pub(super) fn pipeline(
     gpu: &Gpu,
     layout: &wgpu::BindGroupLayout,
@@ -165,11 +164,6 @@ pub(super) fn pipeline(
     if backend.is_gl() {
         return Err(shader_error(backend)(
             "the gl backend is raw OpenGL, not a wgpu pipeline".into(),
-        ));
-    }
-    if backend == Backend::Glsl && library != phongkit::WGSL {
-        return Err(shader_error(backend)(
-            "the glsl backend runs the committed glsl/phong-450.glsl, not another library".into(),
         ));
     }
     let device = &gpu.device;

@@ -15,7 +15,7 @@ pub use readback::{read_buffer, read_texture};
 pub use scene::{SceneKernel, TimedColors, scene_bind_group_layout_entries, scene_buffers};
 
 /// A GPU step that failed, naming the step.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, Clone, thiserror::Error)]
 pub enum GpuError {
     /// No Vulkan CPU adapter (lavapipe) was found.
     #[error("no GPU adapter: {0}")]
@@ -43,4 +43,7 @@ pub enum GpuError {
     /// The lights (or the buffers) do not fit the scene shader's features.
     #[error("the scene does not fit the shader: {0}")]
     Scene(#[from] phongkit::specialise::SpecialiseError),
+    /// phongkit's export could not write the scene shader.
+    #[error(transparent)]
+    Export(#[from] phongkit::export::ExportError),
 }

@@ -46,7 +46,7 @@ fn compute_wgsl(features: &SceneFeatures) -> Result<String, GpuError> {
     match export::scene_shader(features, Target::Wgsl, Stage::Compute) {
         Ok(Exported::Text(wgsl)) => Ok(wgsl),
         Ok(Exported::Spirv(_)) => Err(shader_error("the WGSL target returned binary".into())),
-        Err(e) => Err(shader_error(e.to_string())),
+        Err(e) => Err(e.into()),
     }
 }
 

@@ -75,7 +75,7 @@ pub fn render(
         Ok(Exported::Text(text)) => text,
         Ok(Exported::Spirv(_)) => return Err(shader_error("WGSL came back binary".into())),
         Err(export::ExportError::Unsupported(m)) => return Err(GpuError::Limit(m)),
-        Err(e) => return Err(shader_error(e.to_string())),
+        Err(e) => return Err(e.into()),
     };
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {

@@ -11,8 +11,6 @@ pub mod gpu;
 pub mod image;
 pub mod raycast;
 
-use std::fmt;
-
 use glam::Vec3;
 
 use crate::gpu::GpuError;
@@ -31,45 +29,23 @@ pub const MAX_SIDE: u32 = 8192;
 pub const MAX_PIXELS: u64 = 4096 * 4096;
 
 /// A render that could not be made.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 pub enum RenderError {
     /// The scene cannot be rendered (names the field).
-    Scene(SceneError),
+    #[error(transparent)]
+    Scene(#[from] SceneError),
     /// The image size is out of range.
+    #[error("image size: {0}")]
     Size(String),
     /// A GPU step failed.
-    Gpu(GpuError),
+    #[error(transparent)]
+    Gpu(#[from] GpuError),
     /// A PNG could not be encoded or decoded.
+    #[error("{0}")]
     Png(String),
     /// An image file could not be written (names the path).
+    #[error("{0}")]
     Write(String),
-}
-
-impl fmt::Display for RenderError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            RenderError::Scene(e) => write!(f, "{e}"),
-            RenderError::Size(m) => write!(f, "--size: {m}"),
-            RenderError::Gpu(e) => write!(f, "{e}"),
-            RenderError::Png(m) | RenderError::Write(m) => f.write_str(m),
-        }
-    }
-}
-
-impl std::error::Error for RenderError {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match self {
-            RenderError::Scene(e) => Some(e),
-            RenderError::Gpu(e) => Some(e),
-            RenderError::Size(_) | RenderError::Png(_) | RenderError::Write(_) => None,
-        }
-    }
-}
-
-impl From<GpuError> for RenderError {
-    fn from(e: GpuError) -> Self {
-        RenderError::Gpu(e)
-    }
 }
 
 /// The camera's ray basis for a `width` x `height` image: a ray through the pixel centre
@@ -162,11 +138,15 @@ mod tests {
     use super::*;
 
     #[test]
-    fn sizes_parse_and_bad_ones_name_the_argument() {
+    fn sizes_parse_and_bad_ones_say_what_is_wrong_without_a_flag() {
         assert_eq!(parse_size("640x480").unwrap(), (640, 480));
         for bad in ["640", "0x10", "10x0", "axb", "9000x10", "-1x5"] {
             let e = parse_size(bad).unwrap_err().to_string();
-            assert!(e.starts_with("--size:"), "{bad}: {e}");
+            // The library names no flag: `phongkit render` adds `--size`.
+            assert!(
+                e.starts_with("image size:") && !e.contains("--"),
+                "{bad}: {e}"
+            );
         }
     }
 }
