@@ -47,3 +47,7 @@ struct ReadmeDoctests;
 #[cfg(doctest)]
 #[doc = include_str!("../../docs/specialisation.md")]
 struct SpecialisationDoctests;
+
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ConformReadmeDoctests;

@@ -1,4 +1,5 @@
-//! Every command and code block of README.md and docs/*.md, run as written. Each page
+//! Every command and code block of README.md, conform/README.md and docs/*.md, run as
+//! written. Each page
 //! runs in a scratch directory of its own that holds copies of `docs/scenes` and `glsl/`
 //! (so a command that writes `docs/...` or `glsl/` touches only the copies), with this
 //! build's `phongkit` first on `PATH`:
@@ -180,7 +181,8 @@ fn run_page(page: &str) -> usize {
             }
             "rust" => {
                 let lib = include_str!("../src/lib.rs");
-                let included = format!("include_str!(\"../../{page}\")");
+                let from_lib = page.strip_prefix("conform/").map_or(format!("../../{page}"), |p| format!("../{p}"));
+                let included = format!("include_str!(\"{from_lib}\")");
                 assert!(lib.contains(&included), "{at}: {page} is not a doctest");
             }
             "text" => {
@@ -203,7 +205,7 @@ fn run_page(page: &str) -> usize {
 }
 
 fn pages() -> Vec<String> {
-    let mut pages = vec!["README.md".to_string()];
+    let mut pages = vec!["README.md".to_string(), "conform/README.md".to_string()];
     let mut docs: Vec<String> = std::fs::read_dir(Path::new(REPO).join("docs"))
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
