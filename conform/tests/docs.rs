@@ -181,7 +181,9 @@ fn run_page(page: &str) -> usize {
             }
             "rust" => {
                 let lib = include_str!("../src/lib.rs");
-                let from_lib = page.strip_prefix("conform/").map_or(format!("../../{page}"), |p| format!("../{p}"));
+                let from_lib = page
+                    .strip_prefix("conform/")
+                    .map_or(format!("../../{page}"), |p| format!("../{p}"));
                 let included = format!("include_str!(\"{from_lib}\")");
                 assert!(lib.contains(&included), "{at}: {page} is not a doctest");
             }
