@@ -9,13 +9,13 @@
 // - src/reference/mod.rs: the f32 reference and the f64 oracle, one macro body
 //   (conformance on lavapipe, tests/golden.rs, tests/properties.rs);
 // - src/reference/lanes/: the f32 reference eight fragments at a time in SIMD lanes
-//   (bit-identical to the scalar reference: conform/tests/library_fixtures.rs);
+//   (bit-identical to the scalar reference: conform/tests/suite/library_fixtures.rs);
 // - src/reference/interval/: the interval evaluator, each operation under WGSL's
 //   accuracy rules (the interval verdict; fuzz targets differential and interval_ops);
 // - src/reference/variants.rs: the variants' replacement functions
-//   (conform/tests/variants.rs);
+//   (conform/tests/suite/variants.rs);
 // - src/specialise/plan.rs: the CPU side of generated scene shaders
-//   (conform/tests/specialisation.rs).
+//   (conform/tests/suite/specialisation.rs).
 // conform/src/bench/baseline.wgsl is not a copy: a hand-written measuring stick for benchmarks.
 //
 // Conventions: every colour is linear RGB; `*` between colours is per channel.

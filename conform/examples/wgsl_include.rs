@@ -4,7 +4,7 @@
 //! the rest from [`phongkit::WGSL`] (prepended to the shader).
 //!
 //! `cargo run --example wgsl_include --features gpu -- out.png` writes the image; `tests/examples.rs`
-//! renders it too and compares it with `tests/reference/wgsl_include.png`.
+//! renders it too and compares it with `tests/suite/reference/wgsl_include.png`.
 
 use std::borrow::Cow;
 

@@ -39,7 +39,7 @@ pub mod render;
 pub mod runner;
 pub mod shaders;
 
-// The pages' Rust blocks are doctests (conform/tests/docs.rs runs their other blocks).
+// The pages' Rust blocks are doctests (conform/tests/suite/docs.rs runs their other blocks).
 #[cfg(doctest)]
 #[doc = include_str!("../../README.md")]
 struct ReadmeDoctests;

@@ -69,7 +69,7 @@ fn without_a_vulkan_adapter_gpu_commands_exit_1_naming_the_package() {
 
 #[test]
 fn an_edited_glsl_include_that_does_not_compile_names_glslang_and_the_error() {
-    let committed = include_str!("../../glsl/phong-450.glsl");
+    let committed = include_str!("../../../glsl/phong-450.glsl");
     let edited = committed.replacen("vec3 phong_ambient(", "vec3 phong_ambient(float oops, ", 1);
     let e = spirv_from_glsl_include(&edited).unwrap_err();
     let GpuError::Shader { backend, message } = &e else {

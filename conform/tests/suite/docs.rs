@@ -180,7 +180,7 @@ fn run_page(page: &str) -> usize {
                 std::fs::write(dir.join(&b.arg), b.body.join("\n") + "\n").unwrap();
             }
             "rust" => {
-                let lib = include_str!("../src/lib.rs");
+                let lib = include_str!("../../src/lib.rs");
                 let from_lib = page
                     .strip_prefix("conform/")
                     .map_or(format!("../../{page}"), |p| format!("../{p}"));

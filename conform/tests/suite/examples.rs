@@ -8,25 +8,25 @@ use phongkit::scene::{DirectionalLight, Fragment, Lights, Material, PointLight};
 use phongkit_conform::render::image::{decode_png, steps, to_8bit};
 
 #[allow(dead_code)]
-#[path = "../examples/wgsl_include.rs"]
+#[path = "../../examples/wgsl_include.rs"]
 mod wgsl_include;
 
 #[allow(dead_code)]
-#[path = "../examples/glsl_include.rs"]
+#[path = "../../examples/glsl_include.rs"]
 mod glsl_include;
 
 #[cfg(feature = "naga_oil")]
 #[allow(dead_code)]
-#[path = "../../examples/naga_oil_import.rs"]
+#[path = "../../../examples/naga_oil_import.rs"]
 mod naga_oil_import;
 
 #[allow(dead_code)]
-#[path = "../examples/gl_multiple_lights.rs"]
+#[path = "../../examples/gl_multiple_lights.rs"]
 mod gl_multiple_lights;
 
 #[cfg(feature = "wesl")]
 #[allow(dead_code)]
-#[path = "../../examples/wesl_import.rs"]
+#[path = "../../../examples/wesl_import.rs"]
 mod wesl_import;
 
 #[cfg(feature = "wesl")]
@@ -108,7 +108,7 @@ fn wgsl_include_matches_its_reference_image() {
     let rgba = wgsl_include::render().unwrap();
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/tests/reference/wgsl_include.png"
+        "/tests/suite/reference/wgsl_include.png"
     );
     let (w, h, reference_image) = decode_png(&std::fs::read(path).unwrap()).unwrap();
     assert_eq!((w, h), (wgsl_include::SIZE, wgsl_include::SIZE));
