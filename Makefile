@@ -1,6 +1,6 @@
 # phongkit: the two commands a new user needs.
 #   make run   the main job: the lecture's worked examples, the GLSL export, and a
-#              1,000,000-case GPU-vs-CPU conformance run on lavapipe
+#              1,000,000-case GPU-vs-CPU conformance run on lavapipe and one on SwiftShader
 #   make test  formatting, lints and the whole test suite (what CI runs)
 #   make images the pictures in docs/ (phongkit render on lavapipe), checked by tests/render.rs
 #   make fuzz  every fuzz target for FUZZ_SECONDS (default 600) each, on stable via
@@ -25,6 +25,7 @@ run: setup
 	$(PHONGKIT) eval --scene docs/scenes/lecture.json
 	$(PHONGKIT) export --all --out-dir glsl
 	$(PHONGKIT) conform --cases 1000000
+	$(PHONGKIT) conform --cases 1000000 --driver swiftshader --backends wgsl,spirv,glsl
 
 test: setup
 	$(CARGO) fmt --all --check

@@ -5,9 +5,11 @@
 #   spirv-tools          spirv-val, spirv-dis (validates SPIR-V)
 #   libegl1 libegl-mesa0 libgl1-mesa-dri  EGL and llvmpipe's OpenGL, for wgpu's GL backend
 #                        (examples/glsl_include.rs)
+#   chromium             SwiftShader's Vulkan driver (/usr/lib/chromium/libvk_swiftshader.so),
+#                        the second driver of `phongkit --driver swiftshader`
 # Idempotent: does nothing when all are installed. Without root it prints the apt line.
 set -euo pipefail
-packages=(mesa-vulkan-drivers glslang-tools spirv-tools libegl1 libegl-mesa0 libgl1-mesa-dri)
+packages=(mesa-vulkan-drivers glslang-tools spirv-tools libegl1 libegl-mesa0 libgl1-mesa-dri chromium)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")

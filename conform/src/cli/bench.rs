@@ -97,7 +97,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
         } => {
             super::check_outputs(&[("--report", report.as_deref())])?;
             let sizes = ascending(sizes)?;
-            let gpu = super::lavapipe().map_err(super::internal)?;
+            let gpu = super::device().map_err(super::internal)?;
             let measured = bench::run(
                 gpu,
                 &sizes,
@@ -142,7 +142,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
         } => {
             super::check_outputs(&[("--report", report.as_deref()), ("--plot", plot.as_deref())])?;
             let (n, cases) = (*fragments as usize, *cases as usize);
-            let gpu = super::lavapipe().map_err(super::internal)?;
+            let gpu = super::device().map_err(super::internal)?;
             let measured = variants::run(
                 gpu,
                 n,

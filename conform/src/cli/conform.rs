@@ -191,7 +191,7 @@ pub fn run(args: &ConformArgs) -> Result<(), CliError> {
             ))
         })?;
         let out = conformance::explain(
-            super::lavapipe().map_err(|e| CliError::Internal(e.to_string()))?,
+            super::device().map_err(|e| CliError::Internal(e.to_string()))?,
             args.seed,
             id,
             &case,
@@ -229,7 +229,7 @@ pub fn run(args: &ConformArgs) -> Result<(), CliError> {
     };
     let range = shard.range(args.cases);
     let bar = progress_bar(range.end - range.start + catalogue);
-    let gpu = super::lavapipe().map_err(|e| CliError::Internal(e.to_string()))?;
+    let gpu = super::device().map_err(|e| CliError::Internal(e.to_string()))?;
     let report = conformance::run::run(gpu, &options, |done| {
         if let Some(b) = &bar {
             b.set_position(done);

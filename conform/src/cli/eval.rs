@@ -72,7 +72,7 @@ fn cpu_colors(scene: &Scene, backend: EvalBackend, unclamped: bool) -> Vec<[f64;
 /// Shades every fragment with the conformance kernel of `backend`, in batches the device
 /// can hold.
 fn gpu_colors(scene: &Scene, backend: Backend, unclamped: bool) -> Result<Vec<[f64; 3]>, RunError> {
-    let mut runner = Runner::new(super::lavapipe()?, &[backend])?;
+    let mut runner = Runner::new(super::device()?, &[backend])?;
     let mut out = Vec::with_capacity(scene.fragments.len());
     for chunk in scene.fragments.chunks(runner.max_cases().max(1)) {
         let batch = Batch::from_fragments(&scene.lights, chunk);

@@ -15,7 +15,7 @@ use std::sync::OnceLock;
 
 use clap::{Parser, Subcommand};
 
-use crate::gpu::{Gpu, GpuError};
+use crate::gpu::{Driver, Gpu, GpuError};
 /// A failed command, sorted by who is to blame.
 #[derive(Debug)]
 pub enum CliError {
@@ -71,11 +71,15 @@ pub(crate) fn stdout(bytes: &[u8]) -> Result<(), CliError> {
 
 pub(crate) use phongkit::scene::one_line;
 
-/// The device of every GPU subcommand: lavapipe, opened once per process. That is the
-/// command's choice; the crate's entry points take any [`Gpu`].
-pub(crate) fn lavapipe() -> Result<&'static Gpu, GpuError> {
+/// The Vulkan driver of this process's GPU subcommand (`--driver`), set once by [`run`].
+static DRIVER: OnceLock<Driver> = OnceLock::new();
+
+/// The device of every GPU subcommand: the `--driver` adapter (lavapipe by default),
+/// opened once per process. That is the command's choice; the crate's entry points take
+/// any [`Gpu`].
+pub(crate) fn device() -> Result<&'static Gpu, GpuError> {
     static GPU: OnceLock<Result<Gpu, GpuError>> = OnceLock::new();
-    GPU.get_or_init(Gpu::lavapipe)
+    GPU.get_or_init(|| Gpu::cpu(*DRIVER.get().unwrap_or(&Driver::Lavapipe)))
         .as_ref()
         .map_err(Clone::clone)
 }
@@ -122,6 +126,19 @@ pub(crate) fn write_output(
 pub struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// The Vulkan driver of the wgsl, spirv and glsl backends, scene kernels and renders
+    /// (the gl backends are Mesa's OpenGL either way)
+    #[arg(long, global = true, value_enum, default_value_t = DriverArg::Lavapipe)]
+    driver: DriverArg,
+}
+
+/// `--driver`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+enum DriverArg {
+    /// Mesa's lavapipe (package mesa-vulkan-drivers)
+    Lavapipe,
+    /// SwiftShader, as Debian's chromium ships it
+    Swiftshader,
 }
 
 #[derive(Subcommand, Debug)]
@@ -188,6 +205,10 @@ where
         Parsed::Run(cli) => cli,
         Parsed::Print(text) => return stdout(text.as_bytes()),
     };
+    let _ = DRIVER.set(match cli.driver {
+        DriverArg::Lavapipe => Driver::Lavapipe,
+        DriverArg::Swiftshader => Driver::SwiftShader,
+    });
     match cli.command {
         Command::Eval(args) => eval::run(&args),
         Command::Export(args) => export::run(&args),

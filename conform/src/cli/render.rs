@@ -70,7 +70,7 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
     let camera = Camera::new(&scene, width, height).map_err(error)?;
     // A scene beyond the device's limits is the user's to shrink: bad input.
     let gpu = |scene| {
-        super::lavapipe()
+        super::device()
             .and_then(|gpu| crate::render::gpu::render(gpu, scene, &camera, args.variant))
             .map_err(|e| match e {
                 GpuError::Limit(_) => CliError::Input(e.to_string()),

@@ -27,7 +27,7 @@ pub const STABLE_LIMIT: f64 = 1e-5;
 pub fn run(args: &StressArgs) -> Result<(), CliError> {
     super::check_outputs(&[("--report", args.report.as_deref())])?;
     let n = args.cases as usize;
-    let gpu = super::lavapipe().map_err(super::internal)?;
+    let gpu = super::device().map_err(super::internal)?;
     let rows = stress::run(n, Some(gpu)).map_err(super::internal)?;
     let mut text = format!(
         "Written by `phongkit stress --cases {n}`.\n\n{}",

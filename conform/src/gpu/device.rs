@@ -5,6 +5,56 @@ use std::sync::{Arc, Mutex};
 
 use super::GpuError;
 
+/// A Vulkan driver on the CPU, chosen by its adapter's name (never "the first CPU
+/// adapter": with Chromium installed the loader may list SwiftShader before lavapipe).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Driver {
+    /// Mesa's lavapipe (llvmpipe's gallivm JIT), package `mesa-vulkan-drivers`.
+    Lavapipe,
+    /// Google's SwiftShader (the Subzero JIT), as Debian's `chromium` ships it:
+    /// `/usr/lib/chromium/vk_swiftshader_icd.json`, which the Vulkan loader sees once
+    /// `VK_ADD_DRIVER_FILES` names it (the `phongkit` command sets it for
+    /// `--driver swiftshader`).
+    SwiftShader,
+}
+
+impl Driver {
+    /// Every driver, the default first.
+    pub const ALL: [Driver; 2] = [Driver::Lavapipe, Driver::SwiftShader];
+
+    /// Where Debian's `chromium` puts SwiftShader's Vulkan ICD file.
+    pub const SWIFTSHADER_ICD: &str = "/usr/lib/chromium/vk_swiftshader_icd.json";
+
+    /// Its command-line name: `lavapipe` or `swiftshader`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Driver::Lavapipe => "lavapipe",
+            Driver::SwiftShader => "swiftshader",
+        }
+    }
+
+    /// Whether `info` is this driver's adapter.
+    pub fn is(self, info: &wgpu::AdapterInfo) -> bool {
+        info.device_type == wgpu::DeviceType::Cpu
+            && match self {
+                Driver::Lavapipe => info.name.starts_with("llvmpipe"),
+                Driver::SwiftShader => info.name.starts_with("SwiftShader"),
+            }
+    }
+
+    /// How to install it.
+    fn install(self) -> &'static str {
+        match self {
+            Driver::Lavapipe => INSTALL,
+            Driver::SwiftShader => {
+                "install SwiftShader with `apt-get install chromium` (it ships \
+                 /usr/lib/chromium/vk_swiftshader_icd.json) and name that file in \
+                 VK_ADD_DRIVER_FILES (`phongkit --driver swiftshader` does)"
+            }
+        }
+    }
+}
+
 /// Which adapter [`Gpu::open`] opens.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Adapter {
@@ -79,15 +129,22 @@ impl Gpu {
         }
     }
 
-    /// Mesa's lavapipe, chosen deterministically among the Vulkan CPU adapters, with the
-    /// features phongkit's conformance runs use: the device the `phongkit` command opens.
+    /// Mesa's lavapipe, with the features phongkit's conformance runs use: the device the
+    /// `phongkit` command opens by default ([`Gpu::cpu`] of [`Driver::Lavapipe`]).
     ///
     /// ```no_run
     /// let gpu = phongkit_conform::gpu::Gpu::lavapipe().unwrap();
     /// println!("{}", gpu.describe());
     /// ```
     pub fn lavapipe() -> Result<Gpu, GpuError> {
-        pollster::block_on(Gpu::new_lavapipe())
+        Gpu::cpu(Driver::Lavapipe)
+    }
+
+    /// The Vulkan adapter of `driver` (by its name), with the features phongkit's
+    /// conformance runs use. A missing driver is [`GpuError::NoAdapter`] naming the
+    /// package that ships it.
+    pub fn cpu(driver: Driver) -> Result<Gpu, GpuError> {
+        pollster::block_on(Gpu::new_cpu(driver))
     }
 
     /// A device of its own on the adapter `choice` names. [`Adapter::Any`] takes whatever
@@ -137,7 +194,7 @@ impl Gpu {
         Gpu::from_adapter(adapter, features).await
     }
 
-    async fn new_lavapipe() -> Result<Gpu, GpuError> {
+    async fn new_cpu(driver: Driver) -> Result<Gpu, GpuError> {
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
         desc.backends = wgpu::Backends::VULKAN;
         // Debug builds would otherwise ask for validation layers.
@@ -147,7 +204,7 @@ impl Gpu {
             .enumerate_adapters(wgpu::Backends::VULKAN)
             .await
             .into_iter()
-            .filter(|a| a.get_info().device_type == wgpu::DeviceType::Cpu)
+            .filter(|a| driver.is(&a.get_info()))
             .collect();
         // Deterministic: the same adapter every run, whatever order the loader lists them.
         adapters.sort_by_key(|a| {
@@ -164,12 +221,15 @@ impl Gpu {
             {
                 return Err(GpuError::NoAdapter(format!(
                     "no Vulkan device found (a missing or broken Vulkan loader, or no driver); \
-                     install the loader with `apt-get install libvulkan1` and {INSTALL}"
+                     install the loader with `apt-get install libvulkan1` and {}",
+                    driver.install()
                 )));
             }
             None => {
                 return Err(GpuError::NoAdapter(format!(
-                    "no Vulkan CPU adapter (lavapipe) found; {INSTALL}"
+                    "no {} Vulkan adapter found; {}",
+                    driver.name(),
+                    driver.install()
                 )));
             }
         };
@@ -218,12 +278,13 @@ impl Gpu {
         })
     }
 
-    /// One line naming the adapter and driver, e.g. for reports.
+    /// One line naming the adapter and driver (and the driver's version where it gives
+    /// one), e.g. for reports.
     pub fn describe(&self) -> String {
-        format!(
-            "{} ({}, {})",
-            self.info.name, self.info.driver, self.info.driver_info
-        )
+        match self.info.driver_info.as_str() {
+            "" => format!("{} ({})", self.info.name, self.info.driver),
+            version => format!("{} ({}, {version})", self.info.name, self.info.driver),
+        }
     }
 
     /// A buffer holding `contents` (padded to 4 bytes), written through the queue.

@@ -9,7 +9,7 @@ mod kernel;
 mod readback;
 pub(crate) mod scene;
 
-pub use device::{Adapter, Gpu};
+pub use device::{Adapter, Driver, Gpu};
 pub use kernel::spirv_from_glsl_include;
 pub use readback::{read_buffer, read_texture};
 pub use scene::{SceneKernel, TimedColors, scene_bind_group_layout_entries, scene_buffers};

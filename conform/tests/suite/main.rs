@@ -14,6 +14,7 @@ mod cli_eval;
 mod compose;
 mod device_faults;
 mod docs;
+mod drivers;
 mod examples;
 mod export;
 #[cfg(feature = "fuzzing")]
