@@ -225,7 +225,7 @@ fn every_command_in_the_readme_and_docs_runs_as_written() {
     for page in pages() {
         ran += run_page(&page);
     }
-    // The pages hold 23 runnable commands: a test that ran none checked nothing.
+    // The pages hold two dozen runnable commands: a test that ran none checked nothing.
     assert!(ran >= 20, "only {ran} commands ran");
 }
 
