@@ -43,7 +43,7 @@ pub const CPU_BATCH: &str = "cpu-batch";
 /// The statistics of one backend (or of the f32 reference).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct BackendStats {
-    /// Backend name (the key of [`Report::backends`]).
+    /// Backend name (the key of [`super::Report::backends`]).
     #[serde(skip)]
     pub name: String,
     /// Cases judged.
