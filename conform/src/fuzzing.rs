@@ -452,13 +452,14 @@ pub fn report_merge(data: &[u8]) {
         assert!(!m.contains('\n') && !m.is_empty(), "not one line: {m:?}");
         assert_eq!(e.exit_code(), 2, "{m}");
     };
-    let mut named = Vec::new();
+    let (mut names, mut reports) = (Vec::new(), Vec::new());
     for (i, bytes) in data.split(|&b| b == 0).enumerate() {
         let name = format!("shard-{i}.json");
         match crate::cli::conform::parse_report(&name, &String::from_utf8_lossy(bytes)) {
             Ok(report) => {
                 let _ = report.table();
-                named.push((name, report));
+                names.push(name);
+                reports.push(report);
             }
             Err(e) => {
                 one_line(&e);
@@ -466,7 +467,7 @@ pub fn report_merge(data: &[u8]) {
             }
         }
     }
-    match crate::cli::conform::merge_named(&named) {
+    match crate::cli::conform::merge_named(&names, &reports) {
         Ok(merged) => {
             let _ = merged.table();
         }

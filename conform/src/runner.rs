@@ -31,6 +31,16 @@ pub enum RunError {
     CommittedOnly(&'static str),
 }
 
+impl RunError {
+    /// The error of the raw-OpenGL backend `backend`, OpenGL's error kept as its source.
+    fn gl(backend: Backend) -> impl Fn(GlError) -> RunError {
+        move |source| RunError::Gl {
+            backend: backend.name(),
+            source,
+        }
+    }
+}
+
 /// The conformance kernel on a set of backends, with its buffers.
 pub struct Runner {
     wgpu: Dispatcher,
@@ -73,7 +83,7 @@ impl Runner {
     /// ```
     /// use phongkit::layout::Batch;
     /// use phongkit_conform::backend::Backend;
-    /// use phongkit_conform::conformance::cases::random_case;
+    /// use phongkit_conform::conformance::cases::{Case, random_case};
     /// use phongkit_conform::gpu::Gpu;
     /// use phongkit_conform::runner::Runner;
     /// use phongkit::reference::interval;
@@ -81,7 +91,7 @@ impl Runner {
     /// let cases: Vec<_> = (0..64).map(|i| random_case(7, i)).collect();
     /// let gpu = Gpu::lavapipe().unwrap(); // or your own: Gpu::from_device(&device, &queue)
     /// let mut runner = Runner::new(&gpu, &[Backend::Wgsl, Backend::Spirv]).unwrap();
-    /// for backend in runner.run(&Batch::from_cases(cases.iter().map(|c| (&c.fragment, &c.lights)))).unwrap() {
+    /// for backend in runner.run(&Batch::from_cases(cases.iter().map(Case::inputs))).unwrap() {
     ///     for (case, r) in cases.iter().zip(&backend.results) {
     ///         let bounds = interval::shade_unclamped(&case.lights, &case.fragment).to_array();
     ///         for ch in 0..3 {
@@ -118,10 +128,7 @@ impl Runner {
                     return Err(RunError::CommittedOnly(b.name()));
                 }
                 let library = library.unwrap_or(phongkit::WGSL);
-                let gl = |e: GlError| RunError::Gl {
-                    backend: b.name(),
-                    source: e,
-                };
+                let gl = RunError::gl(b);
                 let p = match b {
                     Backend::Gl => Pipeline::Gl(Box::new(ComputeRunner::new().map_err(gl)?)),
                     Backend::Gl330 => Pipeline::GlFragment(Box::new(
@@ -180,10 +187,7 @@ impl Runner {
         let mut out = Vec::with_capacity(pipelines.len());
         for (backend, pipeline) in pipelines.iter() {
             let start = Instant::now();
-            let gl = |e: GlError| RunError::Gl {
-                backend: backend.name(),
-                source: e,
-            };
+            let gl = RunError::gl(*backend);
             let results = match pipeline {
                 Pipeline::Wgpu(p) => {
                     let u = uploaded.get_or_insert_with(|| wgpu.upload(batch));

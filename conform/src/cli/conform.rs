@@ -128,11 +128,15 @@ fn verdict_of(report: &Report) -> Result<(), CliError> {
 
 fn merge(reports: &[PathBuf], out: Option<&std::path::Path>) -> Result<(), CliError> {
     super::check_outputs(&[("--report", out)])?;
+    let names: Vec<String> = reports
+        .iter()
+        .map(|p| super::one_line(&p.display().to_string()))
+        .collect();
     let read = reports
         .iter()
-        .map(|p| Ok((super::one_line(&p.display().to_string()), read_report(p)?)))
+        .map(|p| read_report(p))
         .collect::<Result<Vec<_>, CliError>>()?;
-    let merged = merge_named(&read)?;
+    let merged = merge_named(&names, &read)?;
     if let Some(path) = out {
         write_report(&merged, path)?;
     }
@@ -140,12 +144,11 @@ fn merge(reports: &[PathBuf], out: Option<&std::path::Path>) -> Result<(), CliEr
     verdict_of(&merged)
 }
 
-/// Merges the reports, each with the name of its file: an error names the file, not its
-/// place in the list.
-pub(crate) fn merge_named(named: &[(String, Report)]) -> Result<Report, CliError> {
-    let reports: Vec<Report> = named.iter().map(|(_, r)| r.clone()).collect();
-    Report::merge(&reports).map_err(|e| {
-        let name = |i: usize| named[i - 1].0.as_str();
+/// Merges `reports`, read from the files `names` (one each): an error names the file, not
+/// its place in the list.
+pub(crate) fn merge_named(names: &[String], reports: &[Report]) -> Result<Report, CliError> {
+    Report::merge(reports).map_err(|e| {
+        let name = |i: usize| names[i - 1].as_str();
         CliError::Input(match e {
             MergeError::Mismatch { report, field } => format!(
                 "merge: {} is of another run than {}: its {field} differs",

@@ -19,9 +19,6 @@ pub enum Driver {
 }
 
 impl Driver {
-    /// Every driver, the default first.
-    pub const ALL: [Driver; 2] = [Driver::Lavapipe, Driver::SwiftShader];
-
     /// Where Debian's `chromium` puts SwiftShader's Vulkan ICD file.
     pub const SWIFTSHADER_ICD: &str = "/usr/lib/chromium/vk_swiftshader_icd.json";
 

@@ -166,6 +166,15 @@ pub(super) fn pipeline(
             "the gl backend is raw OpenGL, not a wgpu pipeline".into(),
         ));
     }
+    let passthrough = wgpu::Features::PASSTHROUGH_SHADERS;
+    if backend != Backend::Wgsl && !gpu.device.features().contains(passthrough) {
+        // A caller's device (Gpu::from_device) may lack it; wgpu would not say why.
+        return Err(shader_error(backend)(
+            "the device lacks Features::PASSTHROUGH_SHADERS, which the SPIR-V backends \
+             need: request it when creating the device"
+                .into(),
+        ));
+    }
     let device = &gpu.device;
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let module = match backend {

@@ -13,14 +13,18 @@ use phongkit_conform::runner::Runner;
 use crate::common::tools::phongkit;
 
 /// A renderer's device: its own instance and Vulkan adapter (lavapipe on these machines),
-/// with passthrough shaders for the SPIR-V backends.
-fn renderer_device() -> (wgpu::Device, wgpu::Queue) {
+/// with passthrough shaders for the SPIR-V backends when `passthrough`.
+fn renderer_device(passthrough: bool) -> (wgpu::Device, wgpu::Queue) {
     let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
     desc.backends = wgpu::Backends::VULKAN;
     let instance = wgpu::Instance::new(desc);
     let adapter = pollster::block_on(instance.request_adapter(&Default::default()))
         .expect("a Vulkan adapter: run `bash scripts/setup-system.sh`");
-    let features = adapter.features() & wgpu::Features::PASSTHROUGH_SHADERS;
+    let features = if passthrough {
+        adapter.features() & wgpu::Features::PASSTHROUGH_SHADERS
+    } else {
+        wgpu::Features::empty()
+    };
     pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
         label: Some("a renderer's device"),
         required_features: features,
@@ -31,7 +35,7 @@ fn renderer_device() -> (wgpu::Device, wgpu::Queue) {
 
 #[test]
 fn a_callers_device_gives_the_commands_bits() {
-    let (device, queue) = renderer_device();
+    let (device, queue) = renderer_device(true);
     let gpu = Gpu::from_device(&device, &queue);
 
     // The conformance runner, against `phongkit eval --backend B` of the same scene.
@@ -80,4 +84,21 @@ fn a_callers_device_gives_the_commands_bits() {
     let bits =
         |c: &Vec<[f32; 4]>| -> Vec<u32> { c.iter().flatten().map(|x| x.to_bits()).collect() };
     assert_eq!(bits(&mine), bits(&shared));
+}
+
+#[test]
+fn a_device_without_passthrough_runs_wgsl_and_refuses_the_spirv_backends_by_name() {
+    let (device, queue) = renderer_device(false);
+    let gpu = Gpu::from_device(&device, &queue);
+    Runner::new(&gpu, &[Backend::Wgsl]).unwrap();
+    for backend in [Backend::Spirv, Backend::Glsl] {
+        let e = Runner::new(&gpu, &[backend])
+            .err()
+            .expect("refused")
+            .to_string();
+        assert!(
+            e.contains("PASSTHROUGH_SHADERS") && e.contains(backend.name()),
+            "{e}"
+        );
+    }
 }
