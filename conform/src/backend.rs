@@ -1,6 +1,6 @@
 //! The conformance backends: the paths from phongkit's one WGSL source to a driver, by
 //! name. Plain names: [`crate::gpu`] builds the wgpu ones and [`crate::gl`] the raw-OpenGL
-//! ones; [`crate::runner`] dispatches a batch to each.
+//! ones, and [`crate::browser`] the Tint one; [`crate::runner`] dispatches a batch to each.
 
 /// A path from the one WGSL source to the driver.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -21,18 +21,33 @@ pub enum Backend {
     /// The committed `glsl/phong-300es.glsl` in a fragment shader, one pixel per case, in
     /// an OpenGL ES 3.0 context ([`crate::gl::fragment`]).
     Gl300es,
+    /// The WGSL source compiled by Tint (Dawn) in headless Chromium, on the browser's
+    /// WebGPU (SwiftShader's Vulkan there; [`crate::browser`]).
+    Browser,
 }
 
 impl Backend {
     /// Every backend, in report order.
-    pub const ALL: [Backend; 6] = [
+    pub const ALL: [Backend; 7] = [
         Backend::Wgsl,
         Backend::Spirv,
         Backend::Glsl,
         Backend::Gl,
         Backend::Gl330,
         Backend::Gl300es,
+        Backend::Browser,
     ];
+
+    /// Whether it is a wgpu pipeline on the run's device ([`crate::gpu`]).
+    pub fn is_wgpu(self) -> bool {
+        matches!(self, Backend::Wgsl | Backend::Spirv | Backend::Glsl)
+    }
+
+    /// Whether it starts from a WGSL library (and so can run another one: a variant, a
+    /// mutant) rather than the committed GLSL includes.
+    pub fn is_from_wgsl(self) -> bool {
+        matches!(self, Backend::Wgsl | Backend::Spirv | Backend::Browser)
+    }
 
     /// Whether it runs on raw OpenGL ([`crate::gl`]) rather than a wgpu pipeline.
     pub fn is_gl(self) -> bool {
@@ -48,6 +63,7 @@ impl Backend {
             Backend::Gl => "gl",
             Backend::Gl330 => "gl-330",
             Backend::Gl300es => "gl-300es",
+            Backend::Browser => "browser",
         }
     }
 

@@ -28,6 +28,7 @@
 pub mod atomic;
 pub mod backend;
 pub mod bench;
+pub mod browser;
 #[cfg(feature = "cli")]
 pub mod cli;
 pub mod conformance;

@@ -1,10 +1,12 @@
 //! A conformance batch on a set of backends: uploaded once to the wgpu buffers
-//! ([`crate::gpu`]) when a wgpu backend runs, and handed to the raw-OpenGL runners
-//! ([`crate::gl`]) as it is. This is the one module that knows both.
+//! ([`crate::gpu`]) when a wgpu backend runs, and handed as it is to the raw-OpenGL
+//! runners ([`crate::gl`]) and to the browser page ([`crate::browser`]). This is the one
+//! module that knows them all.
 
 use std::time::{Duration, Instant};
 
 use crate::backend::Backend;
+use crate::browser::{Browser, BrowserError, Kernel};
 use crate::gl::GlError;
 use crate::gl::compute::ComputeRunner;
 use crate::gl::fragment::{FragmentRunner, Version};
@@ -26,6 +28,9 @@ pub enum RunError {
         /// What OpenGL said.
         source: GlError,
     },
+    /// The browser backend failed (Chromium, its page or Tint).
+    #[error("the browser backend: {0}")]
+    Browser(#[from] BrowserError),
     /// A backend that runs the committed GLSL includes was asked for another library.
     #[error("the {0} backend runs the committed glsl/ includes, not another library")]
     CommittedOnly(&'static str),
@@ -52,15 +57,18 @@ enum Pipeline {
     Wgpu(wgpu::ComputePipeline),
     Gl(Box<ComputeRunner>),
     GlFragment(Box<FragmentRunner>),
+    Browser(Box<(Browser, Kernel)>),
 }
 
 impl Pipeline {
-    /// The OpenGL context's description and case limit, for the raw-GL backends.
+    /// The OpenGL context's or the browser's description and case limit, for the
+    /// backends that do not run on the run's wgpu device.
     fn gl(&self) -> Option<(String, usize)> {
         match self {
             Pipeline::Wgpu(_) => None,
             Pipeline::Gl(r) => Some((r.describe(), r.max_cases())),
             Pipeline::GlFragment(r) => Some((r.describe(), r.max_cases())),
+            Pipeline::Browser(b) => Some((b.0.describe(), b.0.max_cases())),
         }
     }
 }
@@ -78,7 +86,7 @@ pub struct BackendResults {
 
 impl Runner {
     /// Builds the kernel for each of `backends` on `gpu` (the gl backends open their own
-    /// OpenGL context).
+    /// OpenGL context, the browser backend its own headless Chromium).
     ///
     /// ```
     /// use phongkit::layout::Batch;
@@ -105,9 +113,9 @@ impl Runner {
     }
 
     /// Builds the kernel around another WGSL library with the same public functions (a
-    /// variant, or a deliberately broken copy in a mutation test). Only the `wgsl` and
-    /// `spirv` backends, which start from WGSL, take it; the others run the committed GLSL
-    /// includes and are refused ([`RunError::CommittedOnly`]).
+    /// variant, or a deliberately broken copy in a mutation test). Only the `wgsl`,
+    /// `spirv` and `browser` backends, which start from WGSL, take it; the others run the
+    /// committed GLSL includes and are refused ([`RunError::CommittedOnly`]).
     pub fn with_library(
         gpu: &Gpu,
         backends: &[Backend],
@@ -123,8 +131,7 @@ impl Runner {
         let pipelines = backends
             .iter()
             .map(|&b| {
-                let from_wgsl = matches!(b, Backend::Wgsl | Backend::Spirv);
-                if library.is_some() && !from_wgsl {
+                if library.is_some() && !b.is_from_wgsl() {
                     return Err(RunError::CommittedOnly(b.name()));
                 }
                 let library = library.unwrap_or(phongkit::WGSL);
@@ -137,6 +144,11 @@ impl Runner {
                     Backend::Gl300es => Pipeline::GlFragment(Box::new(
                         FragmentRunner::new(Version::Es300).map_err(gl)?,
                     )),
+                    Backend::Browser => {
+                        let mut browser = Browser::start()?;
+                        let kernel = browser.kernel(library)?;
+                        Pipeline::Browser(Box::new((browser, kernel)))
+                    }
                     Backend::Wgsl | Backend::Spirv | Backend::Glsl => {
                         Pipeline::Wgpu(wgpu.pipeline(b, library)?)
                     }
@@ -185,7 +197,7 @@ impl Runner {
         let Runner { wgpu, pipelines } = self;
         let mut uploaded = None;
         let mut out = Vec::with_capacity(pipelines.len());
-        for (backend, pipeline) in pipelines.iter() {
+        for (backend, pipeline) in pipelines.iter_mut() {
             let start = Instant::now();
             let gl = RunError::gl(*backend);
             let results = match pipeline {
@@ -195,6 +207,10 @@ impl Runner {
                 }
                 Pipeline::Gl(r) => r.run(batch).map_err(gl)?,
                 Pipeline::GlFragment(r) => r.run(batch).map_err(gl)?,
+                Pipeline::Browser(b) => {
+                    let (browser, kernel) = &mut **b;
+                    browser.run(kernel, batch)?
+                }
             };
             out.push(BackendResults {
                 backend: *backend,

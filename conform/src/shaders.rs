@@ -5,6 +5,11 @@
 /// The WGSL conformance kernel (appended to the library source).
 pub const CONFORMANCE_WGSL: &str = include_str!("shaders/conformance.wgsl");
 
+/// Library + kernel: the WGSL the `wgsl`, `spirv` and `browser` backends start from.
+pub fn kernel_wgsl(library: &str) -> String {
+    format!("{library}\n{CONFORMANCE_WGSL}")
+}
+
 /// The GLSL 450 twin of the kernel, which `#include`s `glsl/phong-450.glsl`.
 pub const CONFORMANCE_GLSL: &str = include_str!("shaders/conformance.comp");
 

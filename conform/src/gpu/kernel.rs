@@ -5,7 +5,7 @@ use std::borrow::Cow;
 
 use super::{Gpu, GpuError};
 use crate::backend::Backend;
-use crate::shaders::{CONFORMANCE_GLSL, CONFORMANCE_WGSL, WORKGROUP_SIZE};
+use crate::shaders::{CONFORMANCE_GLSL, WORKGROUP_SIZE, kernel_wgsl};
 use phongkit::export::GlslVersion;
 
 /// The committed include the GLSL kernel compiles against.
@@ -18,11 +18,6 @@ fn shader_error(backend: Backend) -> impl Fn(String) -> GpuError {
         backend: backend.name(),
         message,
     }
-}
-
-/// Library + kernel, the WGSL the `wgsl` and `spirv` backends start from.
-fn kernel_wgsl(library: &str) -> String {
-    format!("{library}\n{CONFORMANCE_WGSL}")
 }
 
 /// naga's SPIR-V of the WGSL kernel on `library` (the WGSL source of the Phong functions).
@@ -161,10 +156,11 @@ pub(super) fn pipeline(
     backend: Backend,
     library: &str,
 ) -> Result<wgpu::ComputePipeline, GpuError> {
-    if backend.is_gl() {
-        return Err(shader_error(backend)(
-            "the gl backend is raw OpenGL, not a wgpu pipeline".into(),
-        ));
+    if !backend.is_wgpu() {
+        return Err(shader_error(backend)(format!(
+            "the {} backend is not a wgpu pipeline",
+            backend.name()
+        )));
     }
     let passthrough = wgpu::Features::PASSTHROUGH_SHADERS;
     if backend != Backend::Wgsl && !gpu.device.features().contains(passthrough) {
@@ -182,7 +178,7 @@ pub(super) fn pipeline(
             label: Some("conformance-wgsl"),
             source: wgpu::ShaderSource::Wgsl(Cow::Owned(kernel_wgsl(library))),
         }),
-        Backend::Spirv | Backend::Glsl | Backend::Gl | Backend::Gl330 | Backend::Gl300es => {
+        _ => {
             let words = if backend == Backend::Spirv {
                 spirv_from_wgsl(library)?
             } else {

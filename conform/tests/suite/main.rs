@@ -8,6 +8,7 @@ mod common;
 
 mod atomic_writes;
 mod bad_input;
+mod browser;
 mod caller_device;
 mod cli_eval;
 #[cfg(feature = "naga_oil")]
