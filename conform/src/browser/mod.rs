@@ -52,7 +52,7 @@ pub enum BrowserError {
     #[error("the browser could not start: {0}")]
     Start(String),
     /// Chromium exited (crashed) while phongkit waited for it.
-    #[error("{why} while {doing}; its last output: {log}")]
+    #[error("{why} before it could {doing}; its last output: {log}")]
     Exited {
         /// How it exited.
         why: String,
@@ -150,17 +150,56 @@ impl std::fmt::Display for Message {
     }
 }
 
-/// A WGSL module to compile on Tint.
+/// A WGSL module to compile on Tint, with the pipelines to build from it (Tint's back
+/// end runs per pipeline, so a module alone is checked by its front end only).
 #[derive(Clone, Debug)]
 pub struct Module {
     /// Its name in messages.
     pub name: String,
     /// The WGSL.
     pub code: String,
-    /// Compute entry points to build pipelines for (Tint's back end runs per pipeline).
-    pub compute: Vec<String>,
-    /// Pipeline-overridable constants for those pipelines.
-    pub constants: BTreeMap<String, f64>,
+    /// The pipelines to create.
+    pub pipelines: Vec<Pipeline>,
+}
+
+/// A pipeline of a [`Module`] (`layout: 'auto'`).
+#[derive(Clone, Debug, serde::Serialize)]
+#[serde(tag = "kind", rename_all = "camelCase")]
+pub enum Pipeline {
+    /// A compute pipeline on `entry`, with pipeline-overridable `constants`.
+    Compute {
+        /// The entry point.
+        entry: String,
+        /// `GPUProgrammableStage.constants`.
+        constants: BTreeMap<String, f64>,
+    },
+    /// A render pipeline: the module's `fragment` entry point (with `constants`, to an
+    /// `rgba16float` target) fed by `vertex` in `vertex_code` (`None`: this module). With
+    /// `vertex_inputs`, the vertex stage reads phongkit's vertex layout: position and
+    /// normal, `float32x3` at locations 0 and 1.
+    #[serde(rename_all = "camelCase")]
+    Render {
+        /// The vertex stage's module, if not this one.
+        vertex_code: Option<String>,
+        /// The vertex entry point.
+        vertex: String,
+        /// Whether the vertex stage reads position and normal.
+        vertex_inputs: bool,
+        /// The fragment entry point.
+        fragment: String,
+        /// The fragment stage's pipeline-overridable constants.
+        constants: BTreeMap<String, f64>,
+    },
+}
+
+impl Pipeline {
+    /// A compute pipeline on `entry` with the overrides at their defaults.
+    pub fn compute(entry: &str) -> Pipeline {
+        Pipeline::Compute {
+            entry: entry.to_string(),
+            constants: BTreeMap::new(),
+        }
+    }
 }
 
 /// What Tint said about a [`Module`].
@@ -348,9 +387,8 @@ impl Browser {
         }
     }
 
-    /// Compiles `module` on Tint: `createShaderModule`, `getCompilationInfo`, and a compute
-    /// pipeline for each of its `compute` entry points. Tint's refusals are in the
-    /// result, not an error.
+    /// Compiles `module` on Tint: `createShaderModule`, `getCompilationInfo`, and each of
+    /// its pipelines. Tint's refusals are in the result, not an error.
     pub fn compile(&mut self, module: &Module) -> Result<Compiled, BrowserError> {
         self.compile_job(module, None)
     }
@@ -364,8 +402,7 @@ impl Browser {
             "kind": "compile",
             "name": module.name,
             "code": module.code,
-            "compute": module.compute,
-            "constants": module.constants,
+            "pipelines": module.pipelines,
             "kernel": kernel,
         });
         let limit = self.timeout;
@@ -387,8 +424,7 @@ impl Browser {
         let module = Module {
             name: "the conformance kernel".into(),
             code: crate::shaders::kernel_wgsl(library),
-            compute: vec!["conformance_main".into()],
-            constants: BTreeMap::new(),
+            pipelines: vec![Pipeline::compute("conformance_main")],
         };
         let compiled = self.compile_job(&module, Some(id))?;
         let errors = compiled.all_errors();

@@ -1,6 +1,6 @@
 // phongkit's browser backend page (conform/src/browser/page.js), served by `phongkit` on
-// 127.0.0.1. It takes jobs from GET /job: "compile" (a WGSL module on Tint: its
-// compilation messages and pipeline errors) and "run" (the conformance kernel on a batch
+// 127.0.0.1. It takes jobs from GET /job: "compile" (a WGSL module on Tint and the
+// pipelines built from it: its compilation messages and pipeline errors) and "run" (the conformance kernel on a batch
 // from GET /job/ID/data); it posts each job's answer to /job/ID/result, or its failure to
 // /job/ID/error. The batch layout is phongkit::layout::Batch's, the kernel's bindings are
 // those of conform/src/shaders/conformance.wgsl.
@@ -43,23 +43,50 @@ async function open() {
   return { device, hello };
 }
 
-// createShaderModule, getCompilationInfo, and a compute pipeline per entry point.
+// phongkit's vertex layout for the scene shaders' vertex stage: position, normal.
+const VERTEX_BUFFERS = [{
+  arrayStride: 24,
+  attributes: [
+    { shaderLocation: 0, offset: 0, format: 'float32x3' },
+    { shaderLocation: 1, offset: 12, format: 'float32x3' },
+  ],
+}];
+
+async function messagesOf(module) {
+  const info = await module.getCompilationInfo();
+  return info.messages.map((m) => ({ type: m.type, line: m.lineNum, column: m.linePos, message: m.message }));
+}
+
+// createShaderModule, getCompilationInfo, and each pipeline the job asks for.
 async function compile(device, job, kernels) {
   const errors = [];
   device.pushErrorScope('validation');
   const module = device.createShaderModule({ code: job.code, label: job.name });
-  const info = await module.getCompilationInfo();
-  const messages = info.messages.map((m) => ({ type: m.type, line: m.lineNum, column: m.linePos, message: m.message }));
-  for (const entryPoint of job.compute) {
+  const messages = await messagesOf(module);
+  for (const p of job.pipelines) {
     try {
-      const pipeline = await device.createComputePipelineAsync({
-        label: `${job.name}: ${entryPoint}`,
-        layout: 'auto',
-        compute: { module, entryPoint, constants: job.constants },
-      });
-      if (job.kernel !== null) kernels.set(job.kernel, pipeline);
+      if (p.kind === 'compute') {
+        const pipeline = await device.createComputePipelineAsync({
+          label: `${job.name}: ${p.entry}`,
+          layout: 'auto',
+          compute: { module, entryPoint: p.entry, constants: p.constants },
+        });
+        if (job.kernel !== null) kernels.set(job.kernel, pipeline);
+      } else {
+        let vertexModule = module;
+        if (p.vertexCode !== null) {
+          vertexModule = device.createShaderModule({ code: p.vertexCode, label: `${job.name} (vertex)` });
+          messages.push(...(await messagesOf(vertexModule)));
+        }
+        await device.createRenderPipelineAsync({
+          label: `${job.name}: ${p.vertex} + ${p.fragment}`,
+          layout: 'auto',
+          vertex: { module: vertexModule, entryPoint: p.vertex, buffers: p.vertexInputs ? VERTEX_BUFFERS : [] },
+          fragment: { module, entryPoint: p.fragment, constants: p.constants, targets: [{ format: 'rgba16float' }] },
+        });
+      }
     } catch (e) {
-      errors.push(`${entryPoint}: ${message(e)}`);
+      errors.push(`${p.entry || p.fragment}: ${message(e)}`);
     }
   }
   const scope = await device.popErrorScope();

@@ -55,7 +55,8 @@ pub struct ConformArgs {
     seed: u64,
     /// GPU backends, comma-separated: wgsl, spirv and glsl on lavapipe (Vulkan); gl
     /// (compute, the 450 include), gl-330 and gl-300es (fragment shaders, one pixel per
-    /// case) on Mesa's OpenGL, the includes compiled by Mesa's own GLSL compiler.
+    /// case) on Mesa's OpenGL, the includes compiled by Mesa's own GLSL compiler;
+    /// browser (the WGSL compiled by Tint in headless Chromium, on its WebGPU).
     #[arg(long, default_value = "wgsl,spirv,glsl,gl,gl-330,gl-300es", value_parser = parse_backends)]
     backends: BackendList,
     /// Write the report as JSON to this file.
@@ -202,8 +203,7 @@ pub fn run(args: &ConformArgs) -> Result<(), CliError> {
             &backends,
             verdict,
             rule,
-        )
-        .map_err(|e| CliError::Internal(e.to_string()))?;
+        )?;
         super::stdout(out.text.as_bytes())?;
         // Like a whole run: a failing row is a failing command, for scripts and bisects.
         return if out.failing.is_empty() {
@@ -237,8 +237,7 @@ pub fn run(args: &ConformArgs) -> Result<(), CliError> {
         if let Some(b) = &bar {
             b.set_position(done);
         }
-    })
-    .map_err(|e| CliError::Internal(e.to_string()))?;
+    })?;
     if let Some(b) = bar {
         b.finish_and_clear();
     }

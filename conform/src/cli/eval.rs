@@ -24,6 +24,8 @@ pub enum EvalBackend {
     Glsl,
     /// The exported GLSL 450 include, compiled by Mesa's GLSL compiler (raw OpenGL 4.5).
     Gl,
+    /// The WGSL kernel compiled by Tint in headless Chromium (WebGPU on SwiftShader).
+    Browser,
 }
 
 impl EvalBackend {
@@ -34,6 +36,7 @@ impl EvalBackend {
             EvalBackend::Spirv => Some(Backend::Spirv),
             EvalBackend::Glsl => Some(Backend::Glsl),
             EvalBackend::Gl => Some(Backend::Gl),
+            EvalBackend::Browser => Some(Backend::Browser),
         }
     }
 }
@@ -106,8 +109,7 @@ fn to_json(colors: Vec<[f64; 3]>, backend: EvalBackend) -> Result<String, serde_
 pub fn run(args: &EvalArgs) -> Result<(), CliError> {
     let scene = scene::file::read(&args.scene).map_err(|e| CliError::Input(e.to_string()))?;
     let colors = match args.backend.gpu() {
-        Some(gpu) => gpu_colors(&scene, gpu, args.unclamped)
-            .map_err(|e| CliError::Internal(e.to_string()))?,
+        Some(gpu) => gpu_colors(&scene, gpu, args.unclamped)?,
         None => cpu_colors(&scene, args.backend, args.unclamped),
     };
     let json = to_json(colors, args.backend)

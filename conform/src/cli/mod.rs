@@ -23,6 +23,9 @@ pub enum CliError {
     Input(String),
     /// Anything else: exit status 1.
     Internal(String),
+    /// SIGINT or SIGTERM stopped a run (its browser was killed and waited for): exit
+    /// status 130, as a shell reports a process stopped by Ctrl-C.
+    Interrupted,
     /// Standard output was closed by its reader (`phongkit conform | head`): the process
     /// ends quietly with the status a shell gives a process killed by SIGPIPE (141).
     BrokenPipe,
@@ -34,6 +37,7 @@ impl CliError {
         match self {
             CliError::Input(_) => 2,
             CliError::Internal(_) => 1,
+            CliError::Interrupted => 130,
             CliError::BrokenPipe => 141,
         }
     }
@@ -43,7 +47,20 @@ impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             CliError::Input(m) | CliError::Internal(m) => f.write_str(m),
+            CliError::Interrupted => f.write_str("interrupted; the browser was stopped"),
             CliError::BrokenPipe => f.write_str("standard output closed"),
+        }
+    }
+}
+
+impl From<crate::runner::RunError> for CliError {
+    /// A failed run is internal (exit status 1), unless a signal stopped it.
+    fn from(e: crate::runner::RunError) -> CliError {
+        match e {
+            crate::runner::RunError::Browser(crate::browser::BrowserError::Interrupted) => {
+                CliError::Interrupted
+            }
+            e => internal(e),
         }
     }
 }

@@ -18,7 +18,7 @@ mod glsl_include;
 #[cfg(feature = "naga_oil")]
 #[allow(dead_code)]
 #[path = "../../../examples/naga_oil_import.rs"]
-mod naga_oil_import;
+pub(crate) mod naga_oil_import;
 
 #[allow(dead_code)]
 #[path = "../../examples/gl_multiple_lights.rs"]
@@ -27,7 +27,7 @@ mod gl_multiple_lights;
 #[cfg(feature = "wesl")]
 #[allow(dead_code)]
 #[path = "../../../examples/wesl_import.rs"]
-mod wesl_import;
+pub(crate) mod wesl_import;
 
 #[cfg(feature = "wesl")]
 #[test]

@@ -255,7 +255,7 @@ fn interval_failures(library: &str) -> Vec<(Backend, usize)> {
     let cases = mutation_cases();
     let mut runner = Runner::with_library(
         crate::common::gpu(),
-        &[Backend::Wgsl, Backend::Spirv],
+        &[Backend::Wgsl, Backend::Spirv, Backend::Browser],
         library,
     )
     .unwrap();
