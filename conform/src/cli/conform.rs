@@ -223,6 +223,7 @@ pub fn run(args: &ConformArgs) -> Result<(), CliError> {
         rule,
         batch_size: args.batch_size as usize,
         shard: args.shard,
+        reference: Options::REFERENCE,
     };
     let shard = args.shard.unwrap_or(Shard::WHOLE);
     let catalogue = if shard.has_catalogue() {

@@ -106,9 +106,10 @@ pub fn explain(
         }
         let _ = writeln!(t, "  contribution f32 {c32} f64 {c64}");
     }
-    let oracle = r64::shade_unclamped(l, f);
     let tol = rule.tolerance(f.material.shininess);
     let bounds = interval::shade_unclamped(l, f).to_array();
+    let twin = r64::shade_unclamped(l, f);
+    let oracle = super::oracle::shade_unclamped(l, f);
     for (ch, b) in bounds.iter().enumerate() {
         let _ = writeln!(
             t,
@@ -127,8 +128,12 @@ pub fn explain(
     );
     let _ = writeln!(
         t,
-        "oracle    unclamped {oracle} clamped {}",
+        "oracle    unclamped {oracle} clamped {} (docs/model.md in f64: conformance::oracle)",
         r64::saturate(oracle)
+    );
+    let _ = writeln!(
+        t,
+        "f64 twin  unclamped {twin} (the reference's body in f64)"
     );
     let mut outputs = vec![
         (REFERENCE.to_string(), reference),

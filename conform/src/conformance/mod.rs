@@ -4,10 +4,11 @@
 pub mod cases;
 mod explain;
 mod options;
+pub mod oracle;
 pub mod report;
 pub mod run;
 pub mod shard;
 pub mod verdict;
 
 pub use explain::{explain, find};
-pub use options::Options;
+pub use options::{Evaluator, Options};

@@ -8,20 +8,21 @@ use std::time::{Duration, Instant};
 use glam::{DVec3, Vec3};
 
 use super::cases::{self, Case, Expect};
-use super::options::Options;
+use super::options::{Evaluator, Options};
+use super::oracle;
 use super::report::{BackendStats, CPU_BATCH, CaseId, REFERENCE, Report};
 use super::shard::Shard;
 use super::verdict::{self, Kind, Output, Rule, Tolerance, Verdict};
 use crate::gpu::Gpu;
 use crate::runner::{RunError, Runner};
 use phongkit::layout::Batch;
-use phongkit::reference;
 use phongkit::reference::interval::{self, Interval};
 
 /// One batch, ready for the GPU, with the CPU's answers.
 struct Prepared {
     ids: Vec<CaseId>,
     tolerance: Vec<Tolerance>,
+    kind: Kind,
     /// The interval of each unclamped channel (empty for the tolerance verdict).
     bounds: Vec<[Interval; 3]>,
     expect: Vec<Expect>,
@@ -66,12 +67,12 @@ struct Answers {
 }
 
 /// The CPU's answers for `cases`. The interval evaluator is the most expensive part of a
-/// run (about 25x the f64 oracle).
-fn answers(cases: &[Case], rule: Rule, kind: Kind) -> Answers {
+/// run (about 25x the oracle).
+fn answers(cases: &[Case], job: Job) -> Answers {
     let start = Instant::now();
     let reference = cases
         .iter()
-        .map(|c| Output::of_unclamped(reference::f32::shade_unclamped(&c.lights, &c.fragment)))
+        .map(|c| Output::of_unclamped((job.reference)(&c.lights, &c.fragment)))
         .collect();
     let reference_time = start.elapsed();
     let start = Instant::now();
@@ -80,7 +81,7 @@ fn answers(cases: &[Case], rule: Rule, kind: Kind) -> Answers {
         .map(|c| Output::of_cpu_batch(&c.lights, &c.fragment))
         .collect();
     let cpu_batch_time = start.elapsed();
-    let bounds = match kind {
+    let bounds = match job.kind {
         Kind::Intervals => cases
             .iter()
             .map(|c| interval::shade_unclamped(&c.lights, &c.fragment).to_array())
@@ -90,12 +91,12 @@ fn answers(cases: &[Case], rule: Rule, kind: Kind) -> Answers {
     Answers {
         tolerance: cases
             .iter()
-            .map(|c| rule.tolerance(c.fragment.material.shininess))
+            .map(|c| job.rule.tolerance(c.fragment.material.shininess))
             .collect(),
         bounds,
         oracle: cases
             .iter()
-            .map(|c| reference::f64::shade_unclamped(&c.lights, &c.fragment))
+            .map(|c| oracle::shade_unclamped(&c.lights, &c.fragment))
             .collect(),
         reference,
         reference_time,
@@ -105,15 +106,9 @@ fn answers(cases: &[Case], rule: Rule, kind: Kind) -> Answers {
 }
 
 /// Evaluates `cases` on every core and packs them for the GPU.
-fn prepare(
-    ids: Vec<CaseId>,
-    cases: Vec<Case>,
-    expect: Vec<Expect>,
-    rule: Rule,
-    kind: Kind,
-) -> Prepared {
+fn prepare(ids: Vec<CaseId>, cases: Vec<Case>, expect: Vec<Expect>, job: Job) -> Prepared {
     let mut all = Answers::default();
-    for part in on_every_core(&cases, |part| answers(part, rule, kind)) {
+    for part in on_every_core(&cases, |part| answers(part, job)) {
         all.tolerance.extend(part.tolerance);
         all.bounds.extend(part.bounds);
         all.oracle.extend(part.oracle);
@@ -125,6 +120,7 @@ fn prepare(
     }
     Prepared {
         ids,
+        kind: job.kind,
         tolerance: all.tolerance,
         bounds: all.bounds,
         expect,
@@ -137,21 +133,23 @@ fn prepare(
     }
 }
 
+/// How every batch of a run is judged.
+#[derive(Clone, Copy)]
+struct Job {
+    rule: Rule,
+    kind: Kind,
+    reference: Evaluator,
+}
+
 /// The catalogue as one batch.
-fn catalogue_batch(rule: Rule, kind: Kind) -> Prepared {
+fn catalogue_batch(job: Job) -> Prepared {
     let cat = cases::catalogue();
     let ids = cat.iter().map(|c| CaseId::Catalogue(c.name)).collect();
     let expect = cat.iter().map(|c| c.expect).collect();
-    prepare(
-        ids,
-        cat.into_iter().map(|c| c.case).collect(),
-        expect,
-        rule,
-        kind,
-    )
+    prepare(ids, cat.into_iter().map(|c| c.case).collect(), expect, job)
 }
 
-fn random_batch(seed: u64, range: std::ops::Range<u64>, rule: Rule, kind: Kind) -> Prepared {
+fn random_batch(seed: u64, range: std::ops::Range<u64>, job: Job) -> Prepared {
     let indices: Vec<u64> = range.collect();
     let cases: Vec<Case> = on_every_core(&indices, |part| {
         part.iter()
@@ -161,7 +159,7 @@ fn random_batch(seed: u64, range: std::ops::Range<u64>, rule: Rule, kind: Kind) 
     .concat();
     let ids = indices.into_iter().map(CaseId::Random).collect();
     let expect = vec![Expect::Oracle; cases.len()];
-    prepare(ids, cases, expect, rule, kind)
+    prepare(ids, cases, expect, job)
 }
 
 /// A GPU result as an [`Output`].
@@ -190,18 +188,23 @@ pub fn run(
         .map(BackendStats::new)
         .collect();
     let (tx, rx) = mpsc::sync_channel::<Prepared>(1);
-    let (seed, total, rule, kind) = (options.seed, options.cases, options.rule, options.verdict);
+    let (seed, total) = (options.seed, options.cases);
+    let job = Job {
+        rule: options.rule,
+        kind: options.verdict,
+        reference: options.reference,
+    };
     std::thread::scope(|scope| -> Result<(), RunError> {
         let shard = options.shard.unwrap_or(Shard::WHOLE);
         scope.spawn(move || {
-            if shard.has_catalogue() && tx.send(catalogue_batch(rule, kind)).is_err() {
+            if shard.has_catalogue() && tx.send(catalogue_batch(job)).is_err() {
                 return;
             }
             let cases = shard.range(total);
             let mut next = cases.start;
             while next < cases.end {
                 let end = (next + batch_size).min(cases.end);
-                if tx.send(random_batch(seed, next..end, rule, kind)).is_err() {
+                if tx.send(random_batch(seed, next..end, job)).is_err() {
                     return;
                 }
                 next = end;
@@ -243,9 +246,9 @@ impl Prepared {
     /// The verdict on output `got` for case `i`.
     fn judge(&self, i: usize, got: Output) -> Verdict {
         let (oracle, expect, tol) = (self.oracle[i], self.expect[i], self.tolerance[i]);
-        match self.bounds.get(i) {
-            Some(&bounds) => verdict::judge_intervals(got, bounds, oracle, expect, tol),
-            None => verdict::judge(got, oracle, expect, tol),
+        match self.kind {
+            Kind::Intervals => verdict::judge_intervals(got, self.bounds[i], oracle, expect, tol),
+            Kind::Tolerance => verdict::judge(got, oracle, expect, tol),
         }
     }
 }

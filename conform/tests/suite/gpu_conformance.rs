@@ -22,6 +22,7 @@ fn options(cases: u64, seed: u64) -> Options {
         rule: Rule::DEFAULT,
         batch_size: Options::DEFAULT_BATCH,
         shard: None,
+        reference: Options::REFERENCE,
     }
 }
 

@@ -25,6 +25,7 @@ mod gl_scene;
 mod gpu_conformance;
 mod layout;
 mod library_fixtures;
+mod oracle;
 mod render;
 mod specialisation;
 mod variants;

@@ -43,9 +43,24 @@ pub struct Report {
     pub seconds: f64,
     /// Peak resident memory of the process in MiB (Linux `VmHWM`), when known.
     pub peak_memory_mib: Option<f64>,
+    /// What both verdicts measure against ([`ORACLE`]).
+    #[serde(default)]
+    pub oracle: String,
+    /// The rows that share code with the oracle, and what they share ([`SHARES_ORACLE`]):
+    /// a bug there could pass both the row and the oracle.
+    #[serde(default)]
+    pub shares_code_with_oracle: BTreeMap<String, String>,
     /// Per backend (and `reference`, the f32 CPU evaluator).
     pub backends: BTreeMap<String, BackendStats>,
 }
+
+/// The oracle of every run ([`crate::conformance::oracle`]).
+pub const ORACLE: &str = "docs/model.md in f64 (phongkit_conform::conformance::oracle)";
+
+/// The rows that share code with [`ORACLE`], and what they share: none. The `reference`
+/// row shares its body with phongkit's f64 twin, which no verdict uses; `cpu-batch`
+/// shares `safe_normalize` with the `reference` row; the GPU rows run the WGSL.
+pub const SHARES_ORACLE: [(&str, &str); 0] = [];
 
 impl Report {
     pub(super) fn new(
@@ -71,6 +86,11 @@ impl Report {
             ]),
             seconds: elapsed.as_secs_f64(),
             peak_memory_mib: peak_memory_mib(),
+            oracle: ORACLE.to_string(),
+            shares_code_with_oracle: SHARES_ORACLE
+                .iter()
+                .map(|&(row, what)| (row.to_string(), what.to_string()))
+                .collect(),
             backends: stats.into_iter().map(|s| (s.name.clone(), s)).collect(),
         }
     }

@@ -38,6 +38,23 @@ impl Report {
             self.adapter,
             self.verdict.name()
         );
+        if !self.oracle.is_empty() {
+            let shared: Vec<String> = self
+                .shares_code_with_oracle
+                .iter()
+                .map(|(row, what)| format!("{row} ({what})"))
+                .collect();
+            let shared = if shared.is_empty() {
+                "none".to_string()
+            } else {
+                shared.join(", ")
+            };
+            let _ = writeln!(
+                t,
+                "oracle: {}; rows sharing its code: {shared}",
+                self.oracle
+            );
+        }
         let _ = writeln!(
             t,
             "{:<10} {:>10} {:>14} {:>14} {:>10} {:>10} {:>9} {:>12}",
