@@ -346,3 +346,79 @@ fn ctrl_c_stops_chromium_and_removes_its_profile() {
     assert_eq!(group_members(chromium), Vec::<u32>::new());
     assert!(!profile.parent().unwrap().exists(), "{}", profile.display());
 }
+
+/// What naga (wgpu's front end) says of `code`: `None` when it accepts it.
+fn naga_refusal(code: &str) -> Option<String> {
+    let module = match naga::front::wgsl::parse_str(code) {
+        Ok(m) => m,
+        Err(e) => return Some(e.emit_to_string(code)),
+    };
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::all(),
+    )
+    .validate(&module)
+    .err()
+    .map(|e| e.emit_to_string(code))
+}
+
+/// Where naga (wgpu's front end) and Tint disagree, as docs/conformance.md lists it:
+/// uniformity analysis (naga accepts a barrier or a derivative in non-uniform control
+/// flow, Tint refuses) and unreachable code (Tint warns, naga is silent). Both refuse
+/// const-evaluated errors alike. phongkit's shaders avoid all of these (Tint compiles
+/// them without a message, above).
+#[test]
+fn naga_and_tint_differ_on_uniformity_and_unreachable_code() {
+    let mut b = browser();
+    let probes = [
+        (
+            "a barrier in non-uniform control flow",
+            "@group(0) @binding(0) var<storage, read_write> data: array<u32>;\n@compute @workgroup_size(64) fn main(@builtin(local_invocation_index) i: u32) {\n  if (data[i] > 0u) { workgroupBarrier(); }\n}\n",
+            false,
+            Some("error: 'workgroupBarrier' must only be called from uniform control flow"),
+        ),
+        (
+            "a derivative in non-uniform control flow",
+            "@fragment fn main(@location(0) x: f32) -> @location(0) vec4f {\n  var d = 0.0;\n  if (x > 0.5) { d = dpdx(x); }\n  return vec4f(d);\n}\n",
+            false,
+            Some("error: 'dpdx' must only be called from uniform control flow"),
+        ),
+        (
+            "code after a return",
+            "@compute @workgroup_size(1) fn main() { return; let x = 1; }\n",
+            false,
+            Some("warning: code is unreachable"),
+        ),
+        (
+            "a const division by zero",
+            "@compute @workgroup_size(1) fn main() { let x = 1.0 / 0.0; }\n",
+            true,
+            Some("error: '1.0 / 0.0' cannot be represented as 'abstract-float'"),
+        ),
+        (
+            "an unused parameter",
+            "fn f(a: f32) -> f32 { return 1.0; }\n@compute @workgroup_size(1) fn main() { _ = f(1.0); }\n",
+            false,
+            None,
+        ),
+    ];
+    for (name, code, naga_refuses, tint_says) in probes {
+        assert_eq!(naga_refusal(code).is_some(), naga_refuses, "naga on {name}");
+        let module = Module {
+            name: name.into(),
+            code: code.into(),
+            pipelines: vec![],
+        };
+        let tint = b.compile(&module).unwrap();
+        let first = tint
+            .messages
+            .first()
+            .map(|m| format!("{}: {}", m.kind, m.message));
+        assert_eq!(
+            first.as_deref(),
+            tint_says,
+            "Tint on {name}: {:?}",
+            tint.messages
+        );
+    }
+}

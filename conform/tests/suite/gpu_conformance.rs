@@ -1,5 +1,5 @@
-//! The conformance suite on lavapipe and Mesa's OpenGL: every catalogue case and 100,000
-//! random cases on the wgsl, spirv, glsl and gl backends. A missing driver fails these
+//! The conformance suite on lavapipe, Mesa's OpenGL and Tint in Chromium: every catalogue
+//! case and 100,000 random cases on every backend. A missing driver fails these
 //! tests; nothing skips.
 
 use crate::common::tools::phongkit;
@@ -34,8 +34,8 @@ fn catalogue_and_100k_random_cases_pass_on_every_backend() {
     assert!(report.passed, "{}", report.table());
     assert_eq!(
         report.backends.len(),
-        8,
-        "reference, cpu-batch, three Vulkan and three OpenGL backends"
+        9,
+        "reference, cpu-batch, three Vulkan, three OpenGL and the browser backends"
     );
     for (name, s) in &report.backends {
         assert_eq!(s.cases, 100_000 + catalogue, "{name}");
