@@ -1,11 +1,13 @@
 # phongkit: the two commands a new user needs.
 #   make run   the main job: the lecture's worked examples, the GLSL export, and a
 #              1,000,000-case GPU-vs-CPU conformance run on lavapipe and one on SwiftShader
+#              with Tint in headless Chromium (the browser backend)
 #   make test  formatting, lints and the whole test suite (what CI runs)
 #   make images the pictures in docs/ (phongkit render on lavapipe), checked by tests/render.rs
 #   make fuzz  every fuzz target for FUZZ_SECONDS (default 600) each, on stable via
 #              RUSTC_BOOTSTRAP=1 (needs `cargo install cargo-fuzz`)
-#   make bench the conformance throughput target (10M cases), the specialisation and
+#   make bench the conformance throughput target (10M cases; and 10M on SwiftShader and
+#              Tint), the specialisation and
 #              variant benchmarks, the stress suite, and the CPU micro-benchmarks
 
 CARGO ?= cargo
@@ -25,7 +27,7 @@ run: setup
 	$(PHONGKIT) eval --scene docs/scenes/lecture.json
 	$(PHONGKIT) export --all --out-dir glsl
 	$(PHONGKIT) conform --cases 1000000
-	$(PHONGKIT) conform --cases 1000000 --driver swiftshader --backends wgsl,spirv,glsl
+	$(PHONGKIT) conform --cases 1000000 --driver swiftshader --backends wgsl,spirv,glsl,browser
 
 test: setup
 	$(CARGO) fmt --all --check
@@ -37,6 +39,7 @@ test: setup
 bench: setup
 	$(CARGO) build --release --quiet -p phongkit-conform
 	$(PHONGKIT) conform --cases 10000000 --backends wgsl,spirv,glsl --report docs/conform-10m.json
+	$(PHONGKIT) conform --cases 10000000 --driver swiftshader --backends wgsl,spirv,glsl,browser --report docs/conform-10m-swiftshader-browser.json
 	$(PHONGKIT) bench specialisation --report docs/bench-specialisation.md
 	$(PHONGKIT) bench variants --report docs/bench-variants.md --plot docs/variants.svg
 	$(PHONGKIT) bench cpu --report docs/bench-cpu.md
