@@ -31,11 +31,8 @@ fn browser_results_lie_in_the_intervals() {
         .unwrap();
     for (case, r) in cases.iter().zip(&results) {
         let bounds = interval::shade_unclamped(&case.lights, &case.fragment).to_array();
-        for ch in 0..3 {
-            assert!(
-                bounds[ch].contains(f64::from(r.unclamped[ch])),
-                "{case:?} {r:?}"
-            );
+        for (b, &u) in bounds.iter().zip(&r.unclamped) {
+            assert!(b.contains(f64::from(u)), "{case:?} {r:?}");
         }
     }
     eprintln!("{}", b.describe());
