@@ -30,6 +30,7 @@ run: setup
 	$(PHONGKIT) conform --cases 1000000 --driver swiftshader --backends wgsl,spirv,glsl,browser
 
 test: setup
+	npm ci --prefix web/test --no-audit --no-fund --silent
 	$(CARGO) fmt --all --check
 	$(CARGO) clippy --workspace --all-targets --all-features --quiet -- -D warnings
 	$(CARGO) clippy -p phongkit --all-targets --no-default-features --quiet -- -D warnings

@@ -6,10 +6,14 @@
 #   libegl1 libegl-mesa0 libgl1-mesa-dri  EGL and llvmpipe's OpenGL, for wgpu's GL backend
 #                        (examples/glsl_include.rs)
 #   chromium             SwiftShader's Vulkan driver (/usr/lib/chromium/libvk_swiftshader.so),
-#                        the second driver of `phongkit --driver swiftshader`
+#                        the second driver of `phongkit --driver swiftshader`, and the
+#                        headless browser of the `browser` backend (Tint) and the web tests
+#   nodejs npm           only when the machine has no `npm`: the npm package's tests
+#                        (`npm ci --prefix web/test`, from the committed package-lock.json)
 # Idempotent: does nothing when all are installed. Without root it prints the apt line.
 set -euo pipefail
 packages=(mesa-vulkan-drivers glslang-tools spirv-tools libegl1 libegl-mesa0 libgl1-mesa-dri chromium)
+command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")

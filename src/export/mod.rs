@@ -7,6 +7,7 @@
 mod front;
 mod glsl;
 pub mod interface;
+pub mod npm;
 mod scene;
 mod spirv;
 mod text;

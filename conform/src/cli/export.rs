@@ -24,7 +24,7 @@ fn parse_target(name: &str) -> Result<Target, String> {
 /// Arguments of `phongkit export`.
 #[derive(Args, Debug)]
 #[command(allow_negative_numbers = true)]
-#[command(group(clap::ArgGroup::new("what").required(true).args(["target", "all"])))]
+#[command(group(clap::ArgGroup::new("what").required(true).args(["target", "all", "npm"])))]
 pub struct ExportArgs {
     /// Target: wgsl, glsl-330, glsl-450, glsl-300es, glsl-310es, spirv, msl, hlsl.
     #[arg(long, value_parser = parse_target)]
@@ -59,6 +59,10 @@ pub struct ExportArgs {
     /// contribution below half an 8-bit step; ranges bound at binding 7 and 8).
     #[arg(long)]
     light_range: bool,
+    /// Write the generated parts of the npm package (package.json, index.js and its
+    /// types, the WGSL and GLSL files, the WESL bundle) into this directory: `web`.
+    #[arg(long, conflicts_with_all = ["target", "all", "variant"])]
+    npm: Option<PathBuf>,
     /// Library variant: precise (default), stable, fast, blinn-phong, pow-int. With --all
     /// the files are named phong-VARIANT-330.glsl and so on.
     #[arg(long, value_parser = parse_variant, default_value = "precise")]
@@ -109,6 +113,18 @@ fn internal(e: export::ExportError) -> CliError {
 
 /// Runs `phongkit export`.
 pub fn run(args: &ExportArgs) -> Result<(), CliError> {
+    if let Some(dir) = &args.npm {
+        // As --out-dir: each file atomically, the set not.
+        for file in export::npm::files().map_err(internal)? {
+            let path = dir.join(&file.path);
+            if let Some(parent) = path.parent() {
+                std::fs::create_dir_all(parent)
+                    .map_err(|e| super::output_error("--npm", parent, e))?;
+            }
+            super::write_output("--npm", &path, file.contents.as_bytes())?;
+        }
+        return Ok(());
+    }
     if let Some(dir) = &args.out_dir {
         // Created when missing. Each file is replaced atomically on its own; the set is
         // not (a killed run can leave some files new and the others old).

@@ -29,3 +29,4 @@ mod oracle;
 mod render;
 mod specialisation;
 mod variants;
+mod web;
