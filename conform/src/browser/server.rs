@@ -13,6 +13,10 @@ use std::time::{Duration, Instant};
 /// The page and its script.
 const PAGE_HTML: &str = include_str!("page.html");
 const PAGE_JS: &str = include_str!("page.js");
+/// The WebGPU code the page (and the live demo) runs.
+pub(super) const WEBGPU_JS: &str = include_str!("webgpu.js");
+
+const JS: &str = "text/javascript; charset=utf-8";
 
 /// How long `GET /job` waits for a job before it answers `idle` (the page asks again).
 const LONG_POLL: Duration = Duration::from_secs(5);
@@ -228,12 +232,8 @@ fn handle(
             "text/html; charset=utf-8",
             PAGE_HTML.as_bytes(),
         ),
-        ("GET", ["page.js"]) => respond(
-            &stream,
-            "200 OK",
-            "text/javascript; charset=utf-8",
-            PAGE_JS.as_bytes(),
-        ),
+        ("GET", ["page.js"]) => respond(&stream, "200 OK", JS, PAGE_JS.as_bytes()),
+        ("GET", ["webgpu.js"]) => respond(&stream, "200 OK", JS, WEBGPU_JS.as_bytes()),
         ("POST", ["hello"]) => {
             state().hello = Some(text(body));
             wake.notify_all();
