@@ -16,6 +16,8 @@
 //! | [`conformance`] | cases, verdicts, reports and their merge; a whole run on a device |
 //! | [`render`] | the ray-cast render pipeline and its CPU mirror (`phongkit render`) |
 //! | [`mod@bench`] | benchmark workloads and the harnesses behind `phongkit bench` and `phongkit stress` |
+//! | [`browser`] | the `browser` backend: Tint in headless Chromium, served from 127.0.0.1 |
+//! | [`demo`] | the live demo's assets (`web/demo`) |
 //! | [`atomic`] | output files written atomically |
 //! | `cli` | the `phongkit` command as a function (feature `cli`, on by default) |
 //! | `fuzzing` | the fuzz targets' bodies (feature `fuzzing`) |
@@ -32,6 +34,7 @@ pub mod browser;
 #[cfg(feature = "cli")]
 pub mod cli;
 pub mod conformance;
+pub mod demo;
 #[cfg(feature = "fuzzing")]
 pub mod fuzzing;
 pub mod gl;

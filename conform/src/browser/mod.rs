@@ -33,6 +33,7 @@ use serde::Deserialize;
 
 pub use chromium::CHROMIUM_ENV;
 use chromium::Chromium;
+pub use server::WEBGPU_JS;
 use server::{Job, Reply, Server};
 
 /// The environment variable that sets the base time limit, in seconds, of the browser's
@@ -257,7 +258,7 @@ impl Browser {
     /// its WebGPU adapter.
     pub fn start() -> Result<Browser, BrowserError> {
         let guard = interrupt::Guard::new();
-        let server = Server::start()
+        let server = Server::start(None)
             .map_err(|e| BrowserError::Start(format!("a server on 127.0.0.1: {e}")))?;
         let chromium = Chromium::start(&server.url())?;
         let mut browser = Browser {
@@ -286,6 +287,41 @@ impl Browser {
             (None, None) => return Err(BrowserError::Protocol("a hello with no adapter".into())),
         }
         Ok(browser)
+    }
+
+    /// Starts Chromium on `page` (a path with its query, `index.html?test`) of a static
+    /// site served from `root` on 127.0.0.1, for a page that tests itself: it posts what
+    /// it finds to `/report/NAME`, which [`Browser::report`] waits for. There is no
+    /// backend page, so [`Browser::compile`] and [`Browser::run`] get no answer.
+    pub fn open_site(root: &std::path::Path, page: &str) -> Result<Browser, BrowserError> {
+        let guard = interrupt::Guard::new();
+        let server = Server::start(Some(root.to_path_buf()))
+            .map_err(|e| BrowserError::Start(format!("a server on 127.0.0.1: {e}")))?;
+        let chromium =
+            Chromium::start(&format!("{}{}", server.url(), page.trim_start_matches('/')))?;
+        Ok(Browser {
+            chromium,
+            server,
+            _guard: guard,
+            info: PageInfo {
+                adapter: BTreeMap::new(),
+                features: Vec::new(),
+                limits: Limits {
+                    max_storage_buffer_binding_size: 0,
+                    max_compute_workgroups_per_dimension: 0,
+                },
+                user_agent: String::new(),
+                browser_version: String::new(),
+            },
+            next_job: 0,
+            timeout: base_timeout(),
+        })
+    }
+
+    /// Waits (up to the base time limit) for the page to post the report `name`.
+    pub fn report(&mut self, name: &str) -> Result<Vec<u8>, BrowserError> {
+        let limit = self.timeout;
+        self.wait(&format!("report {name}"), limit, Server::report(name))
     }
 
     /// The page's adapter, features and limits.

@@ -5,6 +5,7 @@
 use std::collections::HashMap;
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::{TcpListener, TcpStream};
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
 use std::thread::JoinHandle;
@@ -13,8 +14,8 @@ use std::time::{Duration, Instant};
 /// The page and its script.
 const PAGE_HTML: &str = include_str!("page.html");
 const PAGE_JS: &str = include_str!("page.js");
-/// The WebGPU code the page (and the live demo) runs.
-pub(super) const WEBGPU_JS: &str = include_str!("webgpu.js");
+/// The WebGPU code the page (and the live demo) runs: `conform/src/browser/webgpu.js`.
+pub const WEBGPU_JS: &str = include_str!("webgpu.js");
 
 const JS: &str = "text/javascript; charset=utf-8";
 
@@ -52,6 +53,8 @@ pub(super) struct State {
     hello: Option<String>,
     /// `POST /event`: device lost, uncaptured errors.
     events: Vec<String>,
+    /// `POST /report/NAME`: what a page of a served directory reports (its tests).
+    reports: HashMap<String, Vec<u8>>,
 }
 
 /// The server thread and what it shares with the caller.
@@ -63,8 +66,9 @@ pub(super) struct Server {
 }
 
 impl Server {
-    /// Binds 127.0.0.1 on a port the system picks and starts serving.
-    pub fn start() -> std::io::Result<Server> {
+    /// Binds 127.0.0.1 on a port the system picks and starts serving phongkit's page, and
+    /// the files under `root` (a static page and its assets) where given.
+    pub fn start(root: Option<PathBuf>) -> std::io::Result<Server> {
         let listener = TcpListener::bind(("127.0.0.1", 0))?;
         let port = listener.local_addr()?.port();
         listener.set_nonblocking(true)?;
@@ -74,7 +78,7 @@ impl Server {
             let (shared, stop) = (shared.clone(), stop.clone());
             std::thread::Builder::new()
                 .name("phongkit-browser-server".into())
-                .spawn(move || serve(&listener, &shared, &stop))?
+                .spawn(move || serve(&listener, &shared, &stop, root.as_deref()))?
         };
         Ok(Server {
             port,
@@ -138,6 +142,11 @@ impl Server {
         }
     }
 
+    /// The report `name` a page posted, once it has.
+    pub fn report(name: &str) -> impl FnMut(&mut State) -> Option<Vec<u8>> + '_ {
+        move |state| state.reports.remove(name)
+    }
+
     /// The events (device lost, uncaptured errors) the page has posted so far.
     pub fn events(&self) -> Vec<String> {
         std::mem::take(&mut self.lock().events)
@@ -155,13 +164,18 @@ impl Drop for Server {
 }
 
 /// Accepts connections until `stop`, one at a time (the page makes one request at a time).
-fn serve(listener: &TcpListener, shared: &(Mutex<State>, Condvar), stop: &AtomicBool) {
+fn serve(
+    listener: &TcpListener,
+    shared: &(Mutex<State>, Condvar),
+    stop: &AtomicBool,
+    root: Option<&Path>,
+) {
     while !stop.load(Ordering::SeqCst) {
         match listener.accept() {
             Ok((stream, peer)) if peer.ip().is_loopback() => {
                 // A request that fails (the page went away mid-request) is the page's
                 // problem: the caller sees the missing reply as a timeout or a crash.
-                let _ = handle(stream, shared, stop);
+                let _ = handle(stream, shared, stop, root);
             }
             Ok(_) => {}
             Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {
@@ -211,10 +225,40 @@ fn respond(mut stream: &TcpStream, status: &str, kind: &str, body: &[u8]) -> std
     stream.flush()
 }
 
+/// The file under `root` that `path` names (its query dropped), if it is one: no `..`,
+/// no hidden names.
+fn static_file(root: &Path, path: &str) -> Option<(PathBuf, &'static str)> {
+    let path = path.split(['?', '#']).next().unwrap_or_default();
+    let relative = path.trim_start_matches('/');
+    let relative = if relative.is_empty() {
+        "index.html"
+    } else {
+        relative
+    };
+    if relative
+        .split('/')
+        .any(|s| s.is_empty() || s.starts_with('.'))
+    {
+        return None;
+    }
+    let file = root.join(relative);
+    let kind = match file.extension().and_then(|e| e.to_str()) {
+        Some("html") => "text/html; charset=utf-8",
+        Some("js" | "mjs") => JS,
+        Some("json") => "application/json",
+        Some("css") => "text/css",
+        Some("png") => "image/png",
+        Some("wgsl" | "txt") => "text/plain; charset=utf-8",
+        _ => "application/octet-stream",
+    };
+    file.is_file().then_some((file, kind))
+}
+
 fn handle(
     stream: TcpStream,
     shared: &(Mutex<State>, Condvar),
     stop: &AtomicBool,
+    root: Option<&Path>,
 ) -> std::io::Result<()> {
     stream.set_nonblocking(false)?;
     stream.set_read_timeout(Some(IO_TIMEOUT))?;
@@ -287,6 +331,15 @@ fn handle(
             wake.notify_all();
             ok(&stream)
         }
+        ("POST", ["report", name]) => {
+            state().reports.insert(name.to_string(), body);
+            wake.notify_all();
+            ok(&stream)
+        }
+        ("GET", _) => match root.and_then(|root| static_file(root, &path)) {
+            Some((file, kind)) => respond(&stream, "200 OK", kind, &std::fs::read(file)?),
+            None => respond(&stream, "404 Not Found", "text/plain", b"not found"),
+        },
         _ => respond(&stream, "404 Not Found", "text/plain", b"not found"),
     }
 }

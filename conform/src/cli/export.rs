@@ -24,7 +24,7 @@ fn parse_target(name: &str) -> Result<Target, String> {
 /// Arguments of `phongkit export`.
 #[derive(Args, Debug)]
 #[command(allow_negative_numbers = true)]
-#[command(group(clap::ArgGroup::new("what").required(true).args(["target", "all", "npm"])))]
+#[command(group(clap::ArgGroup::new("what").required(true).args(["target", "all", "npm", "demo"])))]
 pub struct ExportArgs {
     /// Target: wgsl, glsl-330, glsl-450, glsl-300es, glsl-310es, spirv, msl, hlsl.
     #[arg(long, value_parser = parse_target)]
@@ -63,6 +63,13 @@ pub struct ExportArgs {
     /// types, the WGSL and GLSL files, the WESL bundle) into this directory: `web`.
     #[arg(long, conflicts_with_all = ["target", "all", "variant"])]
     npm: Option<PathBuf>,
+    /// Write the live demo's assets (webgpu.js and assets/: render shaders, the scenes'
+    /// bind groups, the check's cases and intervals) into this directory: `web/demo`.
+    #[arg(long, conflicts_with_all = ["target", "all", "variant", "npm"])]
+    demo: Option<PathBuf>,
+    /// With --demo: the scene files (every *.json with objects in this directory).
+    #[arg(long, requires = "demo", default_value = "docs/scenes")]
+    scenes: PathBuf,
     /// Library variant: precise (default), stable, fast, blinn-phong, pow-int. With --all
     /// the files are named phong-VARIANT-330.glsl and so on.
     #[arg(long, value_parser = parse_variant, default_value = "precise")]
@@ -111,19 +118,62 @@ fn internal(e: export::ExportError) -> CliError {
     }
 }
 
+/// Writes `files` (path under `dir`, bytes) into `dir`, creating directories: each file
+/// atomically, the set not (as `--out-dir`).
+fn write_all(
+    flag: &str,
+    dir: &Path,
+    files: impl Iterator<Item = (String, Vec<u8>)>,
+) -> Result<(), CliError> {
+    for (relative, bytes) in files {
+        let path = dir.join(relative);
+        if let Some(parent) = path.parent() {
+            std::fs::create_dir_all(parent).map_err(|e| super::output_error(flag, parent, e))?;
+        }
+        super::write_output(flag, &path, &bytes)?;
+    }
+    Ok(())
+}
+
+/// The renderable scenes of `dir` (its `*.json` files with objects), by file stem.
+fn demo_scenes(dir: &Path) -> Result<Vec<(String, phongkit::scene::Scene)>, CliError> {
+    let bad = |e: &dyn std::fmt::Display| super::output_error("--scenes", dir, e);
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| bad(&e))?
+        .filter_map(|e| Some(e.ok()?.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    paths.sort();
+    let mut out = Vec::new();
+    for path in paths {
+        let scene = phongkit::scene::file::read(&path.to_string_lossy())
+            .map_err(|e| CliError::Input(e.to_string()))?;
+        if !scene.objects.is_empty() {
+            let name = path
+                .file_stem()
+                .unwrap_or_default()
+                .to_string_lossy()
+                .into_owned();
+            out.push((name, scene));
+        }
+    }
+    Ok(out)
+}
+
 /// Runs `phongkit export`.
 pub fn run(args: &ExportArgs) -> Result<(), CliError> {
+    if let Some(dir) = &args.demo {
+        let scenes = demo_scenes(&args.scenes)?;
+        let assets = crate::demo::assets(&scenes).map_err(super::internal)?;
+        return write_all("--demo", dir, assets.into_iter().map(|a| (a.path, a.bytes)));
+    }
     if let Some(dir) = &args.npm {
-        // As --out-dir: each file atomically, the set not.
-        for file in export::npm::files().map_err(internal)? {
-            let path = dir.join(&file.path);
-            if let Some(parent) = path.parent() {
-                std::fs::create_dir_all(parent)
-                    .map_err(|e| super::output_error("--npm", parent, e))?;
-            }
-            super::write_output("--npm", &path, file.contents.as_bytes())?;
-        }
-        return Ok(());
+        let files = export::npm::files().map_err(internal)?;
+        return write_all(
+            "--npm",
+            dir,
+            files.into_iter().map(|f| (f.path, f.contents.into_bytes())),
+        );
     }
     if let Some(dir) = &args.out_dir {
         // Created when missing. Each file is replaced atomically on its own; the set is

@@ -157,3 +157,110 @@ fn the_packed_package_installs_and_serves_node_wesl_tint_and_typescript() {
         &[tsc.to_str().unwrap(), "-p", "tsconfig.json"],
     );
 }
+
+/// The demo's page and script with freshly generated assets, in a directory of its own.
+fn demo_site() -> (PathBuf, Vec<(String, phongkit::scene::Scene)>) {
+    let dir = scratch("web-demo");
+    for f in ["index.html", "demo.js"] {
+        std::fs::copy(repo().join("web/demo").join(f), dir.join(f)).unwrap();
+    }
+    let scenes: Vec<(String, phongkit::scene::Scene)> =
+        ["exponents", "four-lights", "low-shininess"]
+            .iter()
+            .map(|n| {
+                let path = repo().join(format!("docs/scenes/{n}.json"));
+                (
+                    n.to_string(),
+                    phongkit::scene::file::read(path.to_str().unwrap()).unwrap(),
+                )
+            })
+            .collect();
+    for a in phongkit_conform::demo::assets(&scenes).unwrap() {
+        let path = dir.join(&a.path);
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(path, a.bytes).unwrap();
+    }
+    (dir, scenes)
+}
+
+/// 8-bit RGBA of the page's f32 pixels, as phongkit quantises.
+fn to_rgba8(floats: &[u8]) -> Vec<u8> {
+    let floats: Vec<f32> = bytemuck::pod_collect_to_vec(floats);
+    floats
+        .chunks_exact(4)
+        .flat_map(|p| {
+            [p[0], p[1], p[2]]
+                .map(phongkit_conform::render::image::to_8bit)
+                .into_iter()
+                .chain([255])
+        })
+        .collect()
+}
+
+/// The 8-bit steps between two RGBA8 images: (share of pixels within one step, largest).
+fn steps(a: &[u8], b: &[u8]) -> (f64, u8) {
+    assert_eq!(a.len(), b.len());
+    let per_pixel: Vec<u8> = a
+        .chunks_exact(4)
+        .zip(b.chunks_exact(4))
+        .map(|(p, q)| (0..3).map(|c| p[c].abs_diff(q[c])).max().unwrap())
+        .collect();
+    let within = per_pixel.iter().filter(|&&s| s <= 1).count() as f64 / per_pixel.len() as f64;
+    (within, per_pixel.into_iter().max().unwrap_or(0))
+}
+
+#[test]
+fn the_demo_page_renders_like_phongkit_render_switches_variants_and_checks_the_browser() {
+    use phongkit_conform::render::{Camera, raycast};
+    let (dir, scenes) = demo_site();
+    let mut b = Browser::open_site(&dir, "index.html?test").unwrap();
+    let scene = &scenes.iter().find(|(n, _)| n == "four-lights").unwrap().1;
+    let (w, h) = phongkit_conform::demo::size("four-lights");
+    let camera = Camera::new(scene, w, h).unwrap();
+    let cpu = |v: Variant| raycast::render(scene, &camera, v).to_rgba8();
+
+    let precise = to_rgba8(&b.report("pixels-precise").unwrap());
+    let (within, max) = steps(&precise, &cpu(Variant::Precise));
+    assert!(
+        within >= 0.999 && max <= 4,
+        "precise: {within} within one step, max {max}"
+    );
+    let blinn = to_rgba8(&b.report("pixels-blinn-phong").unwrap());
+    let (within, max) = steps(&blinn, &cpu(Variant::BlinnPhong));
+    assert!(
+        within >= 0.999 && max <= 4,
+        "blinn-phong: {within} within one step, max {max}"
+    );
+    let (_, changed) = steps(&precise, &blinn);
+    assert!(
+        changed > 4,
+        "the variant switch changed the pixels by {changed} steps at most"
+    );
+    let overflow = b.report("pixels-overflow").unwrap();
+    let floats: Vec<f32> = bytemuck::pod_collect_to_vec(&overflow);
+    assert!(
+        floats.iter().any(|&c| c > 1.0),
+        "the HDR shader leaves overflowing channels above 1"
+    );
+
+    let check: serde_json::Value = serde_json::from_slice(&b.report("check").unwrap()).unwrap();
+    assert_eq!(check["cases"], 10_000, "{check}");
+    assert_eq!(check["failures"], 0, "{check}");
+    eprintln!("demo, check this browser: {check}");
+    let errors: serde_json::Value = serde_json::from_slice(&b.report("errors").unwrap()).unwrap();
+    assert_eq!(errors, serde_json::json!([]), "the page logged errors");
+
+    // The README's picture is this page's own read-back (headless canvases are blank).
+    let png = phongkit_conform::render::image::encode_png(w, h, &precise).unwrap();
+    std::fs::write(dir.join("web-demo.png"), &png).unwrap();
+    let committed = std::fs::read(repo().join("docs/web-demo.png")).unwrap_or_default();
+    let committed =
+        phongkit_conform::render::image::decode_png(&committed).map(|(_, _, rgba)| rgba);
+    assert!(
+        committed
+            .as_ref()
+            .is_ok_and(|c| c.len() == precise.len() && steps(c, &precise).1 <= 1),
+        "docs/web-demo.png is stale: copy {}",
+        dir.join("web-demo.png").display()
+    );
+}
