@@ -8,6 +8,7 @@
 //! | `assets/SCENE.bin`, `assets/SCENE.json` | a scene's bind group: each binding's bytes, and where the sliders' fields sit in them |
 //! | `assets/check.bin`, `assets/check.json` | [`CHECK_CASES`] conformance cases in the kernel's layout and their intervals (f32, widened outward) |
 //! | `assets/conformance.wgsl` | the conformance kernel on the library |
+//! | `assets/three-VARIANT.wgsl` | the render shader as plain functions for three.js's `wgslFn` (`three.html`): no bindings, no entry points, `phongkit_render_pixel(pixel)` for the fragment |
 //!
 //! ```
 //! let scene = phongkit::scene::file::read("../docs/scenes/four-lights.json").unwrap();
@@ -85,6 +86,47 @@ fn render_shader(variant: Variant, clamped: bool) -> Result<String, DemoError> {
         Exported::Text(t) => Ok(t),
         Exported::Spirv(_) => unreachable!("WGSL is text"),
     }
+}
+
+/// The render shader of `variant` as plain functions for three.js's `wgslFn`: the bind
+/// group's variables dropped (the page declares them as `const`s with the scene's values),
+/// the vertex entry point dropped, and the fragment entry point as
+/// `fn phongkit_render_pixel(pixel: vec2<f32>) -> vec4<f32>`.
+fn three_shader(variant: Variant) -> Result<String, DemoError> {
+    let wgsl = render_shader(variant, true)?;
+    let mut out = String::from(
+        "// phongkit's render shader as functions for three.js's wgslFn (web/demo/three.html):\n\
+         // phong_scene, phong_*_lights, render_params and render_objects are the page's consts.\n",
+    );
+    let (mut dropped, mut entry) = (0, false);
+    let mut lines = wgsl.lines();
+    while let Some(line) = lines.next() {
+        if line.starts_with("@group(0) @binding(") {
+            lines.next(); // the `var` line
+            dropped += 1;
+        } else if line.starts_with("@vertex") {
+            for l in lines.by_ref() {
+                if l == "}" {
+                    break;
+                }
+            }
+        } else if line.starts_with("@fragment") {
+        } else if line.starts_with("fn render_fragment_main(") {
+            out.push_str("fn phongkit_render_pixel(pixel: vec2<f32>) -> vec4<f32> {\n");
+            entry = true;
+        } else {
+            out.push_str(&line.replace("render_ray(pixel.xy)", "render_ray(pixel)"));
+            out.push('\n');
+        }
+    }
+    let unsupported =
+        |what: &str| export::ExportError::Unsupported(format!("the three.js shader: {what}"));
+    if dropped != 6 || !entry || out.contains("pixel.xy") {
+        return Err(
+            unsupported("the render shader's shape changed (bindings, entry points)").into(),
+        );
+    }
+    Ok(out)
 }
 
 /// The resource bindings of `wgsl` and whether each is a uniform buffer.
@@ -245,6 +287,10 @@ pub fn assets(scenes: &[(String, Scene)]) -> Result<Vec<Asset>, DemoError> {
                 bytes: wgsl.into_bytes(),
             });
         }
+        out.push(Asset {
+            path: format!("assets/three-{}.wgsl", v.name()),
+            bytes: three_shader(v)?.into_bytes(),
+        });
     }
     let bindings = bindings.unwrap_or_default();
     for (name, scene) in scenes {

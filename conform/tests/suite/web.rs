@@ -161,7 +161,7 @@ fn the_packed_package_installs_and_serves_node_wesl_tint_and_typescript() {
 /// The demo's page and script with freshly generated assets, in a directory of its own.
 fn demo_site() -> (PathBuf, Vec<(String, phongkit::scene::Scene)>) {
     let dir = scratch("web-demo");
-    for f in ["index.html", "demo.js"] {
+    for f in ["index.html", "demo.js", "three.html", "three-example.js"] {
         std::fs::copy(repo().join("web/demo").join(f), dir.join(f)).unwrap();
     }
     let scenes: Vec<(String, phongkit::scene::Scene)> =
@@ -225,12 +225,14 @@ fn the_demo_page_renders_like_phongkit_render_switches_variants_and_checks_the_b
         within >= 0.999 && max <= 4,
         "precise: {within} within one step, max {max}"
     );
+    eprintln!("demo, precise: {within} of the pixels within one 8-bit step of the CPU, max {max}");
     let blinn = to_rgba8(&b.report("pixels-blinn-phong").unwrap());
     let (within, max) = steps(&blinn, &cpu(Variant::BlinnPhong));
     assert!(
         within >= 0.999 && max <= 4,
         "blinn-phong: {within} within one step, max {max}"
     );
+    eprintln!("demo, blinn-phong: {within} within one step, max {max}");
     let (_, changed) = steps(&precise, &blinn);
     assert!(
         changed > 4,
@@ -262,5 +264,36 @@ fn the_demo_page_renders_like_phongkit_render_switches_variants_and_checks_the_b
             .is_ok_and(|c| c.len() == precise.len() && steps(c, &precise).1 <= 1),
         "docs/web-demo.png is stale: copy {}",
         dir.join("web-demo.png").display()
+    );
+}
+
+#[test]
+fn three_js_renders_the_four_lights_scene_with_phongkits_wgsl_like_phongkit_render() {
+    use phongkit_conform::render::{Camera, raycast};
+    let three = tools().join("three");
+    assert!(
+        three.join("build/three.webgpu.js").is_file(),
+        "run `npm ci --prefix web/test`"
+    );
+    let (dir, scenes) = demo_site();
+    std::os::unix::fs::symlink(&three, dir.join("three")).unwrap();
+    let mut b = Browser::open_site(&dir, "three.html?test").unwrap();
+    let pixels = b.report("three-pixels");
+    let errors = b
+        .report("three-errors")
+        .map(|e| String::from_utf8_lossy(&e).into_owned());
+    let pixels = pixels.unwrap_or_else(|e| panic!("{e}; the page: {errors:?}"));
+    assert_eq!(errors.unwrap(), "[]");
+    let scene = &scenes.iter().find(|(n, _)| n == "four-lights").unwrap().1;
+    let (w, h) = phongkit_conform::demo::size("four-lights");
+    let cpu =
+        raycast::render(scene, &Camera::new(scene, w, h).unwrap(), Variant::Precise).to_rgba8();
+    let (within, max) = steps(&to_rgba8(&pixels), &cpu);
+    eprintln!(
+        "three.js: {within} of the pixels within one 8-bit step of phongkit render, max {max}"
+    );
+    assert!(
+        within >= 0.999 && max <= 4,
+        "three.js: {within} within one step, max {max}"
     );
 }
