@@ -4,6 +4,7 @@
 #              with Tint in headless Chromium (the browser backend)
 #   make test  formatting, lints and the whole test suite (what CI runs)
 #   make images the pictures in docs/ (phongkit render on lavapipe), checked by tests/render.rs
+#   make demo  the live demo's assets, served on http://127.0.0.1:8000/ (docs/web.md)
 #   make fuzz  every fuzz target for FUZZ_SECONDS (default 600) each, on stable via
 #              RUSTC_BOOTSTRAP=1 (needs `cargo install cargo-fuzz`)
 #   make bench the conformance throughput target (10M cases; and 10M on SwiftShader and
@@ -17,7 +18,7 @@ PHONGKIT := target/release/phongkit
 export NODEVICE_SELECT := 1
 export MESA_SHADER_CACHE_DISABLE := true
 
-.PHONY: setup run test bench images fuzz
+.PHONY: setup run test bench images fuzz demo
 
 setup:
 	bash scripts/setup-system.sh
@@ -53,6 +54,12 @@ images: setup
 	$(PHONGKIT) render --scene docs/scenes/four-lights.json --size 640x480 --out docs/render-four-lights.png --diff docs/render-four-lights-diff.png
 	$(PHONGKIT) render --scene docs/scenes/low-shininess.json --size 320x320 --out docs/render-low-shininess-phong.png
 	$(PHONGKIT) render --scene docs/scenes/low-shininess.json --size 320x320 --variant blinn-phong --out docs/render-low-shininess-blinn-phong.png
+
+# The live demo (docs/web.md): its assets, then a server on 127.0.0.1 until Ctrl-C.
+demo:
+	$(CARGO) build --release --quiet -p phongkit-conform
+	$(PHONGKIT) export --demo web/demo
+	python3 -m http.server --bind 127.0.0.1 --directory web/demo 8000
 
 FUZZ_SECONDS ?= 600
 FUZZ_TARGETS := scene_file reference_eval differential export cli_args interval_ops report_merge shards
