@@ -2,13 +2,14 @@
 //! against the scalar f32 reference looped over the same fragments on the same threads
 //! (the baseline), and against the batch evaluator's lanes with libm's `powf` and without
 //! AVX2 (how it shaded before `pow` ran in the lanes), at several fragment counts, with
-//! the fraction of the machine's peak it reaches.
+//! the fraction of the machine's peak it reaches, measured in the same run ([`peak`]).
 
 use std::fmt::Write as _;
 use std::time::{Duration, Instant};
 
 use glam::Vec3;
 
+use super::peak::{self, Peak};
 use super::scenes::{BenchScene, fragments, patch_size, scenes};
 use super::stats::{markdown_table, median, per_fragment_light_ns};
 use phongkit::reference::lanes::{self, Isa, Pow};
@@ -102,6 +103,25 @@ pub struct Measured {
     pub kernels: Vec<Kernel>,
     /// The 4-point and 8-mixed scenes.
     pub scenes: Vec<SceneRow>,
+    /// The measured peaks on the same threads ([`peak`]): kernel, instruction set,
+    /// GFLOP/s (`None` where the CPU lacks the instructions).
+    pub peaks: Vec<(Peak, Isa, Option<f64>)>,
+}
+
+/// Iterations of each peak kernel per thread (about 0.1-0.3 s on 2-core machines).
+const PEAK_ITERATIONS: u64 = 50_000_000;
+
+/// The peaks that bound the kernels of [`kernels`]: multiply + add on the baseline and
+/// on the detected instruction set (the lanes' mix), FMA on AVX2.
+fn peaks(threads: usize) -> Vec<(Peak, Isa, Option<f64>)> {
+    let mut out = vec![(Peak::MulAdd, Isa::Baseline)];
+    if Isa::detected() == Isa::Avx2 {
+        out.push((Peak::MulAdd, Isa::Avx2));
+        out.push((Peak::Fma, Isa::Avx2));
+    }
+    out.into_iter()
+        .map(|(p, isa)| (p, isa, peak::gflops(p, isa, threads, PEAK_ITERATIONS)))
+        .collect()
 }
 
 /// Runs the 4-point and 8-mixed scenes: at each of `sizes` fragments, `rounds` rounds in
@@ -151,6 +171,7 @@ pub fn run(sizes: &[usize], rounds: usize, repetitions: usize) -> Measured {
         threads: batch::threads(),
         kernels,
         scenes: rows,
+        peaks: peaks(batch::threads()),
     }
 }
 
@@ -213,20 +234,46 @@ pub fn table(m: &Measured) -> String {
         }
     }
     t.push_str(&markdown_table(&header, &rows));
-    if let (Some(ghz), Some(four)) = (clock_ghz(), m.scenes.iter().find(|s| s.name == "4 point")) {
+    if let Some(four) = m.scenes.iter().find(|s| s.name == "4 point") {
         let best = four
             .times
             .last()
             .map(|t| rate(t, four.lights))
             .unwrap_or(f64::NAN);
-        let peak = m.threads as f64 * ghz * 32.0;
+        let achieved = best * POINT_LIGHT_FLOP as f64 / 1e3;
         let _ = writeln!(
             t,
-            "\nFraction of peak, 4 point lights: {best:.1} M evaluations/s x {POINT_LIGHT_FLOP} flop (counted in `conform/src/bench/cpu.rs`) = {:.1} GFLOP/s, {:.1}% of {peak:.0} GFLOP/s ({} threads x {ghz:.2} GHz from /proc/cpuinfo x 32 flop per cycle: two 256-bit FMA pipes per core, as Zen 4 and Golden Cove have). The lanes use no FMA (it would change the bits between instruction sets), so 16 flop per cycle, {:.0} GFLOP/s, is the most this code can reach.",
-            best * POINT_LIGHT_FLOP as f64 / 1e3,
-            100.0 * best * POINT_LIGHT_FLOP as f64 / 1e3 / peak,
+            "\nMeasured peaks on the same {} threads (`conform/src/bench/peak.rs`: independent chains of 128- or 256-bit operations in registers, the best of 3 runs; nominal clock {} from /proc/cpuinfo, which turbo exceeds):\n",
             m.threads,
-            peak / 2.0
+            clock_ghz().map_or("unknown".to_string(), |g| format!("{g:.2} GHz"))
+        );
+        let mut rows = Vec::new();
+        for (p, isa, g) in &m.peaks {
+            let fraction = g.map_or("n/a".to_string(), |g| {
+                format!("{:.1}%", 100.0 * achieved / g)
+            });
+            let per_cycle = match (g, clock_ghz()) {
+                (Some(g), Some(ghz)) => format!("{:.1}", g / ghz / m.threads as f64),
+                _ => "n/a".into(),
+            };
+            rows.push(vec![
+                format!("{}, {}", p.name(), isa.name()),
+                g.map_or("not on this CPU".into(), |g| format!("{g:.1}")),
+                per_cycle,
+                fraction,
+            ]);
+        }
+        let header = [
+            "peak kernel",
+            "GFLOP/s",
+            "flop per cycle per thread",
+            "4 point lights (lanes, lane pow, best ISA) of it",
+        ]
+        .map(String::from);
+        t.push_str(&markdown_table(&header, &rows));
+        let _ = writeln!(
+            t,
+            "\nFraction of peak, 4 point lights: {best:.1} M evaluations/s x {POINT_LIGHT_FLOP} flop (counted in `conform/src/bench/cpu.rs`) = {achieved:.1} GFLOP/s. The lanes use no FMA (it would change the bits between instruction sets), so the multiply + add peak of their instruction set is the one they can reach."
         );
     }
     t

@@ -1,0 +1,169 @@
+//! The machine's floating-point peak, measured (for `phongkit bench cpu`'s fraction of
+//! peak) rather than assumed from a flop-per-cycle figure: throughput kernels on the
+//! batch evaluator's threads and instruction set. Each runs independent dependency
+//! chains (enough to hide the latency of two pipes) over registers only:
+//!
+//! - [`Peak::MulAdd`]: separate multiplies and adds, half each, as the lanes run (they use
+//!   no FMA, so their results are the same bits on every instruction set); its peak is
+//!   what the lanes could reach;
+//! - [`Peak::Fma`]: fused multiply-adds (two flop each), the machine's nominal peak.
+//!
+//! ```
+//! use phongkit::reference::lanes::Isa;
+//! use phongkit_conform::bench::peak::{Peak, gflops};
+//!
+//! let g = gflops(Peak::MulAdd, Isa::Baseline, 1, 2_000_000).unwrap();
+//! assert!(g > 0.1, "{g}");
+//! ```
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use phongkit::reference::lanes::Isa;
+
+/// A peak kernel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Peak {
+    /// Separate multiplies and adds (the no-FMA lanes' instruction mix).
+    MulAdd,
+    /// Fused multiply-adds.
+    Fma,
+}
+
+impl Peak {
+    /// Its name in tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Peak::MulAdd => "multiply + add",
+            Peak::Fma => "FMA",
+        }
+    }
+}
+
+/// Chains per operation kind: latency 3-5 cycles times 2 pipes, within 16 registers.
+const CHAINS: usize = 6;
+/// FMA chains (one operation kind, so more of them).
+const FMA_CHAINS: usize = 10;
+
+/// Flop of one iteration of `peak` on `isa`'s vectors.
+fn flop_per_iteration(peak: Peak, isa: Isa) -> u64 {
+    let lanes = match isa {
+        Isa::Baseline => 4,
+        Isa::Avx2 => 8,
+    };
+    match peak {
+        Peak::MulAdd => (2 * CHAINS * lanes) as u64,
+        Peak::Fma => (2 * FMA_CHAINS * lanes) as u64,
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod x86 {
+    use super::{CHAINS, FMA_CHAINS};
+    use std::arch::x86_64::*;
+
+    /// SAFETY: SSE2 is part of x86-64.
+    pub fn mul_add_sse2(iterations: u64, m: f32, a: f32) -> f32 {
+        unsafe {
+            let (vm, va) = (_mm_set1_ps(m), _mm_set1_ps(a));
+            let mut x = [_mm_set1_ps(1.0); CHAINS];
+            let mut y = [_mm_set1_ps(0.0); CHAINS];
+            for _ in 0..iterations {
+                for k in 0..CHAINS {
+                    x[k] = _mm_mul_ps(x[k], vm);
+                    y[k] = _mm_add_ps(y[k], va);
+                }
+            }
+            let mut s = _mm_setzero_ps();
+            for k in 0..CHAINS {
+                s = _mm_add_ps(s, _mm_add_ps(x[k], y[k]));
+            }
+            _mm_cvtss_f32(s)
+        }
+    }
+
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[target_feature(enable = "avx2")]
+    pub unsafe fn mul_add_avx2(iterations: u64, m: f32, a: f32) -> f32 {
+        let (vm, va) = (_mm256_set1_ps(m), _mm256_set1_ps(a));
+        let mut x = [_mm256_set1_ps(1.0); CHAINS];
+        let mut y = [_mm256_set1_ps(0.0); CHAINS];
+        for _ in 0..iterations {
+            for k in 0..CHAINS {
+                x[k] = _mm256_mul_ps(x[k], vm);
+                y[k] = _mm256_add_ps(y[k], va);
+            }
+        }
+        let mut s = _mm256_setzero_ps();
+        for k in 0..CHAINS {
+            s = _mm256_add_ps(s, _mm256_add_ps(x[k], y[k]));
+        }
+        _mm256_cvtss_f32(s)
+    }
+
+    /// # Safety
+    /// The CPU must have AVX2 and FMA.
+    #[target_feature(enable = "avx2,fma")]
+    pub unsafe fn fma_avx2(iterations: u64, m: f32, a: f32) -> f32 {
+        let (vm, va) = (_mm256_set1_ps(m), _mm256_set1_ps(a));
+        let mut x = [_mm256_set1_ps(1.0); FMA_CHAINS];
+        for _ in 0..iterations {
+            for v in x.iter_mut() {
+                *v = _mm256_fmadd_ps(*v, vm, va);
+            }
+        }
+        let mut s = _mm256_setzero_ps();
+        for v in x {
+            s = _mm256_add_ps(s, v);
+        }
+        _mm256_cvtss_f32(s)
+    }
+}
+
+/// One thread's run of `peak` on `isa`, `iterations` times; `None` where this CPU or
+/// build lacks it (FMA needs AVX2 and FMA).
+fn kernel(peak: Peak, isa: Isa, iterations: u64) -> Option<f32> {
+    // Values that stay normal: x shrinks by 6e-8 a step, y grows by 1e-7.
+    let (m, a) = (black_box(0.99999994_f32), black_box(1e-7_f32));
+    #[cfg(target_arch = "x86_64")]
+    {
+        let avx2 = std::arch::is_x86_feature_detected!("avx2");
+        let fma = avx2 && std::arch::is_x86_feature_detected!("fma");
+        match (peak, isa) {
+            (Peak::MulAdd, Isa::Baseline) => Some(x86::mul_add_sse2(iterations, m, a)),
+            // SAFETY: AVX2 (and FMA) detected above.
+            (Peak::MulAdd, Isa::Avx2) if avx2 => {
+                Some(unsafe { x86::mul_add_avx2(iterations, m, a) })
+            }
+            (Peak::Fma, Isa::Avx2) if fma => Some(unsafe { x86::fma_avx2(iterations, m, a) }),
+            _ => None,
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let _ = (peak, isa, iterations, m, a);
+        None
+    }
+}
+
+/// GFLOP/s of `peak` on `isa` with `threads` threads running at once, `iterations` each:
+/// the best of three runs. `None` where this CPU lacks the instructions.
+pub fn gflops(peak: Peak, isa: Isa, threads: usize, iterations: u64) -> Option<f64> {
+    kernel(peak, isa, 1)?;
+    let mut best: f64 = 0.0;
+    for _ in 0..3 {
+        let start = Instant::now();
+        std::thread::scope(|s| {
+            let runs: Vec<_> = (0..threads.max(1))
+                .map(|_| s.spawn(move || black_box(kernel(peak, isa, black_box(iterations)))))
+                .collect();
+            for r in runs {
+                let _ = r.join();
+            }
+        });
+        let flop = flop_per_iteration(peak, isa) as f64 * iterations as f64 * threads.max(1) as f64;
+        best = best.max(flop / start.elapsed().as_secs_f64() / 1e9);
+    }
+    Some(best)
+}
