@@ -11,7 +11,7 @@ use glam::Vec3;
 
 use super::peak::{self, Peak};
 use super::scenes::{BenchScene, fragments, patch_size, scenes};
-use super::stats::{markdown_table, median, per_fragment_light_ns};
+use super::stats::{clock_ghz, cpuinfo, markdown_table, median, per_fragment_light_ns};
 use phongkit::reference::lanes::{self, Isa, Pow};
 use phongkit::specialise::batch;
 
@@ -175,21 +175,10 @@ pub fn run(sizes: &[usize], rounds: usize, repetitions: usize) -> Measured {
     }
 }
 
-/// A field of this machine's `/proc/cpuinfo` (its first core), if it has one.
-fn cpuinfo(field: &str) -> Option<String> {
-    let info = std::fs::read_to_string("/proc/cpuinfo").ok()?;
-    let line = info.lines().find(|l| l.starts_with(field))?;
-    Some(line.split(':').nth(1)?.trim().to_string())
-}
-
-/// This machine's clock in GHz as `/proc/cpuinfo` reports it, if it does.
-pub fn clock_ghz() -> Option<f64> {
-    Some(cpuinfo("cpu MHz")?.parse::<f64>().ok()? / 1e3)
-}
-
 /// The Markdown table of `m`, and the batch evaluator's fraction of peak.
 pub fn table(m: &Measured) -> String {
     let mut t = String::new();
+    let _ = writeln!(t, "{}\n", super::stats::machine());
     let _ = writeln!(
         t,
         "CPU: {}, {} threads, the batch evaluator's lanes on {}; per size, {} alternating rounds of {} runs of each kernel, the median of the round medians. M evaluations/s is fragment-light evaluations at the largest size; ns per fragment-light is the slope between the two largest sizes; ratios are speed-ups over the lanes with libm pow on the baseline instructions (the batch evaluator before pow ran in the lanes).\n",

@@ -51,6 +51,8 @@ pub struct KernelRow {
     pub kernel: &'static str,
     /// Median GPU time of one dispatch at each size.
     pub times: Vec<Duration>,
+    /// At each size, the median of each round (the kernels took turns in every round).
+    pub rounds: Vec<Vec<Duration>>,
     /// Largest |this - specialised| over the GPU colours at the largest size.
     pub difference: f32,
 }
@@ -158,6 +160,7 @@ pub fn run(
             kernel.run(&scene.lights, &scene.material, &warm_up, 1)?;
         }
         let mut times = vec![Vec::new(); kernels.len()];
+        let mut per_round = vec![Vec::new(); kernels.len()];
         let mut colors = vec![Vec::new(); kernels.len()];
         for &n in sizes {
             let frags = fragments(n, patch_size(&scene), scene.material);
@@ -178,7 +181,8 @@ pub fn run(
                 }
             }
             for (k, m) in round_medians.into_iter().enumerate() {
-                times[k].push(median(m));
+                times[k].push(median(m.clone()));
+                per_round[k].push(m);
             }
         }
         rows.push(SceneRow {
@@ -187,10 +191,12 @@ pub fn run(
             kernels: KERNELS
                 .iter()
                 .zip(times)
+                .zip(per_round)
                 .zip(&colors)
-                .map(|((&kernel, times), c)| KernelRow {
+                .map(|(((&kernel, times), rounds), c)| KernelRow {
                     kernel,
                     times,
+                    rounds,
                     difference: max_difference(c, &colors[1]),
                 })
                 .collect(),
@@ -212,30 +218,44 @@ pub fn table(m: &Measured, adapter: &str) -> String {
     let mut t = String::new();
     let _ = writeln!(
         t,
-        "GPU: {adapter}; compute pass timed with timestamp queries; per size, {} rounds of {} dispatches of each kernel, the kernels taking turns dispatch by dispatch; the median of the round medians. The first size's time is the fixed cost of a dispatch; ns per fragment-light is the slope between the two largest sizes; the ratios are to the hand-written baseline kernel (conform/src/bench/baseline.wgsl) at each size.\n",
-        m.rounds, m.repetitions
+        "{}\n\nGPU: {adapter}; compute pass timed with timestamp queries; per size, {} rounds of {} dispatches of each kernel, the kernels taking turns dispatch by dispatch; the median of the round medians. The fixed cost of a dispatch is the intercept of the least-squares line of time against fragments over the sizes (weighted by 1 / time^2: relative residuals); ns per fragment-light is the slope between the two largest sizes; the ratios are to the hand-written baseline kernel (conform/src/bench/baseline.wgsl) at each size, measured round by round side by side: the median ratio and, in brackets, its spread over the rounds (min..max). Absolute times hold for this machine only.\n",
+        super::stats::machine(),
+        m.rounds,
+        m.repetitions
     );
     let sizes: Vec<String> = m.sizes.iter().map(|n| n.to_string()).collect();
     let mut header = vec!["scene".to_string(), "kernel".to_string()];
     header.extend(sizes.iter().map(|s| format!("ms at {s}")));
+    header.push("fixed cost (intercept), ms".into());
     header.push("ns per fragment-light".into());
     header.push(format!("ratio to baseline ({})", sizes.join(" / ")));
     header.push("max abs difference to specialised".into());
     let mut rows = Vec::new();
     for s in &m.scenes {
-        let base = &s.kernels[0].times;
+        let base = &s.kernels[0].rounds;
         for k in &s.kernels {
             let ratios: Vec<String> = k
-                .times
+                .rounds
                 .iter()
                 .zip(base)
-                .map(|(a, b)| format!("{:.2}", a.as_secs_f64() / b.as_secs_f64().max(1e-12)))
+                .map(|(rounds, base)| {
+                    let r: Vec<f64> = rounds
+                        .iter()
+                        .zip(base)
+                        .map(|(a, b)| a.as_secs_f64() / b.as_secs_f64().max(1e-12))
+                        .collect();
+                    super::stats::ratio_spread(&r)
+                })
                 .collect();
             let mut row = vec![
                 format!("{} ({} lights)", s.name, s.lights),
                 k.kernel.to_string(),
             ];
             row.extend(k.times.iter().map(|&d| format!("{:.3}", ms(d))));
+            row.push(format!(
+                "{:.3}",
+                super::stats::intercept(&m.sizes, &k.times) * 1e3
+            ));
             row.push(format!(
                 "{:.2}",
                 per_fragment_light_ns(&m.sizes, &k.times, s.lights)

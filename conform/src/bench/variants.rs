@@ -230,7 +230,8 @@ pub fn table(report: &Report, adapter: &str, fragments: usize, cases: usize) -> 
     let mut t = String::new();
     let _ = writeln!(
         t,
-        "GPU: {adapter}, the 8-mixed scene (8 lights) on {fragments} fragments, timestamp queries, median; CPU: the f32 mirror on one thread. Errors: the GPU's clamped output on {cases} random cases against the library's f64 oracle.\n"
+        "{}\n\nGPU: {adapter}, the 8-mixed scene (8 lights) on {fragments} fragments, timestamp queries, median; CPU: the f32 mirror on one thread. Errors: the GPU's clamped output on {cases} random cases against the library's f64 oracle.\n",
+        super::stats::machine()
     );
     let header = [
         "variant",

@@ -30,7 +30,9 @@ pub fn run(args: &StressArgs) -> Result<(), CliError> {
     let gpu = super::device().map_err(super::internal)?;
     let rows = stress::run(n, Some(gpu)).map_err(super::internal)?;
     let mut text = format!(
-        "Written by `phongkit stress --cases {n}`.\n\n{}",
+        "Written by `phongkit stress --cases {n}`.\n\n{}\nGPU: {}.\n\n{}",
+        crate::bench::stats::machine(),
+        gpu.describe(),
         stress::table(&rows, n, true)
     );
     text.push('\n');
