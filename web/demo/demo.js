@@ -5,6 +5,7 @@
 // With `?test` the page tests itself and posts what it finds to /report/NAME
 // (conform/tests/suite/web.rs serves it).
 import { compile, message, open, runKernel } from './webgpu.js';
+import { packScene, parseSceneFile } from './scene-file.js';
 
 const VARIANTS = ['precise', 'stable', 'fast', 'blinn-phong', 'pow-int'];
 const $ = (id) => document.getElementById(id);
@@ -170,13 +171,29 @@ function outputs() {
   $('spot-inner-out').textContent = `${$('spot-inner').value} deg`;
 }
 
-async function loadScene(name) {
-  const json = await (await fetchOk(`assets/${name}.json`)).json();
-  const bytes = await (await fetchOk(`assets/${name}.bin`)).arrayBuffer();
+function useScene(json, bytes) {
   state.scene = json;
   state.bytes = bytes;
   state.floats = new Float32Array(bytes);
   syncControls();
+}
+
+async function loadScene(name) {
+  const json = await (await fetchOk(`assets/${name}.json`)).json();
+  useScene(json, await (await fetchOk(`assets/${name}.bin`)).arrayBuffer());
+}
+
+// A scene file of the visitor's own; a bad one names its field here and keeps the scene.
+function loadSceneText(text, name) {
+  try {
+    const { json, bytes } = packScene(parseSceneFile(text), name, 640, 480);
+    $('drop-error').textContent = '';
+    useScene(json, bytes);
+    return true;
+  } catch (e) {
+    $('drop-error').textContent = `${name}: ${message(e)}`;
+    return false;
+  }
 }
 
 function wire() {
@@ -201,6 +218,12 @@ function wire() {
   };
   $('spot-outer').oninput = spotAngle('cos_outer', 'spot-outer');
   $('spot-inner').oninput = spotAngle('cos_inner', 'spot-inner');
+  const dropped = async (file) => {
+    if (file && loadSceneText(await file.text(), file.name)) await redraw();
+  };
+  $('file').onchange = () => dropped($('file').files[0]);
+  $('drop').ondragover = (e) => e.preventDefault();
+  $('drop').ondrop = (e) => { e.preventDefault(); dropped(e.dataTransfer.files[0]); };
   $('check').onclick = async () => {
     try { await check(); } catch (e) { showError(message(e)); }
   };
@@ -263,6 +286,14 @@ async function selfTest() {
   let outcome;
   try { outcome = await check(); } catch (e) { outcome = { error: message(e) }; }
   await report('check', JSON.stringify(outcome));
+  // A dropped scene file (the test serves docs/scenes/four-lights.json as dropped.json).
+  const text = await (await fetchOk('dropped.json')).text();
+  if (loadSceneText(text, 'dropped.json')) {
+    await report('pixels-dropped', new Uint8Array((await redraw()).buffer), 'application/octet-stream');
+  }
+  const bad = JSON.stringify({ ...JSON.parse(text), point_lights: [{ position: [0, 1, 0], color: [1, -1, 1] }] });
+  loadSceneText(bad, 'bad.json');
+  await report('dropped-error', $('drop-error').textContent, 'text/plain');
   await report('errors', JSON.stringify(errors));
 }
 

@@ -161,9 +161,21 @@ fn the_packed_package_installs_and_serves_node_wesl_tint_and_typescript() {
 /// The demo's page and script with freshly generated assets, in a directory of its own.
 fn demo_site() -> (PathBuf, Vec<(String, phongkit::scene::Scene)>) {
     let dir = scratch("web-demo");
-    for f in ["index.html", "demo.js", "three.html", "three-example.js"] {
+    for f in [
+        "index.html",
+        "demo.js",
+        "scene-file.js",
+        "three.html",
+        "three-example.js",
+    ] {
         std::fs::copy(repo().join("web/demo").join(f), dir.join(f)).unwrap();
     }
+    // The scene file the page's test drops on itself.
+    std::fs::copy(
+        repo().join("docs/scenes/four-lights.json"),
+        dir.join("dropped.json"),
+    )
+    .unwrap();
     let scenes: Vec<(String, phongkit::scene::Scene)> =
         ["exponents", "four-lights", "low-shininess"]
             .iter()
@@ -246,6 +258,22 @@ fn the_demo_page_renders_like_phongkit_render_switches_variants_and_checks_the_b
     );
 
     let check: serde_json::Value = serde_json::from_slice(&b.report("check").unwrap()).unwrap();
+    // four-lights.json dropped on the page, parsed and packed in JavaScript: the same
+    // picture as phongkit's own packing.
+    let dropped = b.report("pixels-dropped");
+    let dropped =
+        to_rgba8(&dropped.unwrap_or_else(|e| panic!("{e}: {:?}", b.report("dropped-error"))));
+    let (within, max) = steps(&dropped, &cpu(Variant::Precise));
+    eprintln!("demo, a dropped scene file: {within} within one step, max {max}");
+    assert!(
+        within >= 0.999 && max <= 4,
+        "dropped: {within} within one step, max {max}"
+    );
+    let bad = String::from_utf8(b.report("dropped-error").unwrap()).unwrap();
+    assert!(
+        bad.contains("point_lights[0].color: components must lie in"),
+        "{bad}"
+    );
     assert_eq!(check["cases"], 10_000, "{check}");
     assert_eq!(check["failures"], 0, "{check}");
     eprintln!("demo, check this browser: {check}");
