@@ -95,25 +95,36 @@ export async function compile(device, job, kernels) {
 // The conformance kernel `pipeline` on `n` cases: `data` holds the batch's four arrays
 // (cases, directional, point and spot lights: phongkit::layout::Batch), `sizes` their
 // byte lengths. Resolves to the results' bytes (phongkit::layout::GpuResult per case).
+// The buffers of each device, by role, kept from batch to batch (grown when a batch needs
+// more): a new buffer per batch cost a zero-fill and an allocation in the GPU process.
+const pools = new WeakMap();
+
+function pooled(device, role, size, usage) {
+  if (!pools.has(device)) pools.set(device, new Map());
+  const pool = pools.get(device);
+  const need = Math.max(256, Math.ceil(size / 256) * 256);
+  const old = pool.get(role);
+  if (old && old.size >= need) return old;
+  if (old) old.destroy();
+  const b = device.createBuffer({ size: Math.max(need, old ? old.size * 2 : 0), usage, label: role });
+  pool.set(role, b);
+  return b;
+}
+
 export async function runKernel(device, pipeline, data, sizes, n) {
-  const created = [];
-  const buffer = (size, usage) => {
-    const b = device.createBuffer({ size: Math.max(256, Math.ceil(size / 16) * 16), usage });
-    created.push(b);
-    return b;
-  };
   const storage = GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST;
-  const params = buffer(16, GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST);
+  const params = pooled(device, 'params', 16, GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST);
   device.queue.writeBuffer(params, 0, new Uint32Array([n, 0, 0, 0]));
   let offset = 0;
-  const inputs = sizes.map((size) => {
-    const b = buffer(size, storage);
+  const inputs = sizes.map((size, k) => {
+    const b = pooled(device, `input ${k}`, size, storage);
     if (size > 0) device.queue.writeBuffer(b, 0, data, offset, size);
     offset += size;
     return b;
   });
-  const results = buffer(n * RESULT_BYTES, GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC);
-  const readback = buffer(n * RESULT_BYTES, GPUBufferUsage.MAP_READ | GPUBufferUsage.COPY_DST);
+  const bytes = n * RESULT_BYTES;
+  const results = pooled(device, 'results', bytes, GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC);
+  const readback = pooled(device, 'readback', bytes, GPUBufferUsage.MAP_READ | GPUBufferUsage.COPY_DST);
   device.pushErrorScope('validation');
   const bindGroup = device.createBindGroup({
     layout: pipeline.getBindGroupLayout(0),
@@ -125,13 +136,12 @@ export async function runKernel(device, pipeline, data, sizes, n) {
   pass.setBindGroup(0, bindGroup);
   pass.dispatchWorkgroups(Math.ceil(n / WORKGROUP_SIZE));
   pass.end();
-  encoder.copyBufferToBuffer(results, 0, readback, 0, n * RESULT_BYTES);
+  encoder.copyBufferToBuffer(results, 0, readback, 0, bytes);
   device.queue.submit([encoder.finish()]);
   const scope = await device.popErrorScope();
   if (scope) throw new Error(scope.message);
-  await readback.mapAsync(GPUMapMode.READ);
-  const bytes = readback.getMappedRange(0, n * RESULT_BYTES).slice(0);
+  await readback.mapAsync(GPUMapMode.READ, 0, bytes);
+  const out = readback.getMappedRange(0, bytes).slice(0);
   readback.unmap();
-  for (const b of created) b.destroy();
-  return bytes;
+  return out;
 }
