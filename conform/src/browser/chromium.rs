@@ -43,6 +43,8 @@ pub(super) struct Chromium {
     child: Child,
     program: String,
     dir: Option<tempfile::TempDir>,
+    /// Whether [`Chromium::stop`] ran: its process group id may be reused afterwards.
+    stopped: bool,
 }
 
 impl Chromium {
@@ -83,6 +85,7 @@ impl Chromium {
             child,
             program,
             dir: Some(dir),
+            stopped: false,
         })
     }
 
@@ -118,14 +121,20 @@ impl Chromium {
     /// Kills the process group, waits for the browser and for every helper in the group,
     /// and removes the temporary directory. Idempotent.
     pub fn stop(&mut self) {
+        if std::mem::replace(&mut self.stopped, true) {
+            return;
+        }
         let group = self.child.id() as libc::pid_t;
+        // SAFETY: kill(2) on our own child's process group; no memory is involved.
         let alive = || unsafe { libc::kill(-group, 0) } == 0;
         // SIGTERM first, so Chromium closes its profile; SIGKILL after a second.
+        // SAFETY: as above.
         unsafe { libc::kill(-group, libc::SIGTERM) };
         let deadline = Instant::now() + Duration::from_secs(1);
         while Instant::now() < deadline && self.child.try_wait().ok().flatten().is_none() {
             std::thread::sleep(Duration::from_millis(10));
         }
+        // SAFETY: as above.
         unsafe { libc::kill(-group, libc::SIGKILL) };
         let _ = self.child.wait();
         // The helpers are not our children (the system reaps them): wait until the

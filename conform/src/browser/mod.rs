@@ -93,7 +93,7 @@ pub enum BrowserError {
 }
 
 /// The limits of the page's WebGPU device (the adapter's own).
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Default, Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub struct Limits {
     /// `maxStorageBufferBindingSize`.
@@ -103,7 +103,7 @@ pub struct Limits {
 }
 
 /// What the page says about its WebGPU adapter.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Default, Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub struct PageInfo {
     /// `GPUAdapterInfo`: vendor, architecture, device and description, as given.
@@ -254,30 +254,27 @@ fn base_timeout() -> Duration {
 }
 
 impl Browser {
-    /// Starts Chromium ([`CHROMIUM_ENV`], default `chromium`) on the page and waits for
-    /// its WebGPU adapter.
-    pub fn start() -> Result<Browser, BrowserError> {
+    /// The server (phongkit's page, or the files under `root`) and Chromium on `page`.
+    fn launch(root: Option<&std::path::Path>, page: &str) -> Result<Browser, BrowserError> {
         let guard = interrupt::Guard::new();
-        let server = Server::start(None)
+        let server = Server::start(root.map(std::path::Path::to_path_buf))
             .map_err(|e| BrowserError::Start(format!("a server on 127.0.0.1: {e}")))?;
-        let chromium = Chromium::start(&server.url())?;
-        let mut browser = Browser {
+        let chromium =
+            Chromium::start(&format!("{}{}", server.url(), page.trim_start_matches('/')))?;
+        Ok(Browser {
             chromium,
             server,
             _guard: guard,
-            info: PageInfo {
-                adapter: BTreeMap::new(),
-                features: Vec::new(),
-                limits: Limits {
-                    max_storage_buffer_binding_size: 0,
-                    max_compute_workgroups_per_dimension: 0,
-                },
-                user_agent: String::new(),
-                browser_version: String::new(),
-            },
+            info: PageInfo::default(),
             next_job: 0,
             timeout: base_timeout(),
-        };
+        })
+    }
+
+    /// Starts Chromium ([`CHROMIUM_ENV`], default `chromium`) on the page and waits for
+    /// its WebGPU adapter.
+    pub fn start() -> Result<Browser, BrowserError> {
+        let mut browser = Browser::launch(None, "")?;
         let hello = browser.wait("load the page", browser.timeout, Server::hello)?;
         let hello: Hello = serde_json::from_str(&hello)
             .map_err(|e| BrowserError::Protocol(format!("a hello that does not parse: {e}")))?;
@@ -294,28 +291,7 @@ impl Browser {
     /// it finds to `/report/NAME`, which [`Browser::report`] waits for. There is no
     /// backend page, so [`Browser::compile`] and [`Browser::run`] get no answer.
     pub fn open_site(root: &std::path::Path, page: &str) -> Result<Browser, BrowserError> {
-        let guard = interrupt::Guard::new();
-        let server = Server::start(Some(root.to_path_buf()))
-            .map_err(|e| BrowserError::Start(format!("a server on 127.0.0.1: {e}")))?;
-        let chromium =
-            Chromium::start(&format!("{}{}", server.url(), page.trim_start_matches('/')))?;
-        Ok(Browser {
-            chromium,
-            server,
-            _guard: guard,
-            info: PageInfo {
-                adapter: BTreeMap::new(),
-                features: Vec::new(),
-                limits: Limits {
-                    max_storage_buffer_binding_size: 0,
-                    max_compute_workgroups_per_dimension: 0,
-                },
-                user_agent: String::new(),
-                browser_version: String::new(),
-            },
-            next_job: 0,
-            timeout: base_timeout(),
-        })
+        Browser::launch(Some(root), page)
     }
 
     /// Waits (up to the base time limit) for the page to post the report `name`.
