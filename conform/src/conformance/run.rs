@@ -33,6 +33,9 @@ struct Prepared {
     batch: Batch,
     reference_time: Duration,
     cpu_batch_time: Duration,
+    /// Wall time the producer spent on this batch: the cases, every CPU answer (reference,
+    /// cpu-batch, oracle, intervals) and the packing, on every core.
+    produce_time: Duration,
 }
 
 /// `f` over `items` split into one contiguous chunk per core, the results in order.
@@ -130,6 +133,7 @@ fn prepare(ids: Vec<CaseId>, cases: Vec<Case>, expect: Vec<Expect>, job: Job) ->
         batch: Batch::from_cases(cases.iter().map(Case::inputs)),
         reference_time: all.reference_time,
         cpu_batch_time: all.cpu_batch_time,
+        produce_time: Duration::ZERO,
     }
 }
 
@@ -143,13 +147,17 @@ struct Job {
 
 /// The catalogue as one batch.
 fn catalogue_batch(job: Job) -> Prepared {
+    let start = Instant::now();
     let cat = cases::catalogue();
     let ids = cat.iter().map(|c| CaseId::Catalogue(c.name)).collect();
     let expect = cat.iter().map(|c| c.expect).collect();
-    prepare(ids, cat.into_iter().map(|c| c.case).collect(), expect, job)
+    let mut p = prepare(ids, cat.into_iter().map(|c| c.case).collect(), expect, job);
+    p.produce_time = start.elapsed();
+    p
 }
 
 fn random_batch(seed: u64, range: std::ops::Range<u64>, job: Job) -> Prepared {
+    let start = Instant::now();
     let indices: Vec<u64> = range.collect();
     let cases: Vec<Case> = on_every_core(&indices, |part| {
         part.iter()
@@ -159,7 +167,9 @@ fn random_batch(seed: u64, range: std::ops::Range<u64>, job: Job) -> Prepared {
     .concat();
     let ids = indices.into_iter().map(CaseId::Random).collect();
     let expect = vec![Expect::Oracle; cases.len()];
-    prepare(ids, cases, expect, job)
+    let mut p = prepare(ids, cases, expect, job);
+    p.produce_time = start.elapsed();
+    p
 }
 
 /// A GPU result as an [`Output`].
@@ -188,6 +198,7 @@ pub fn run(
         .map(BackendStats::new)
         .collect();
     let (tx, rx) = mpsc::sync_channel::<Prepared>(1);
+    let mut produced = Duration::ZERO;
     let (seed, total) = (options.seed, options.cases);
     let job = Job {
         rule: options.rule,
@@ -212,6 +223,7 @@ pub fn run(
         });
         let mut done = 0;
         for prepared in rx {
+            produced += prepared.produce_time;
             let gpu = runner.run(&prepared.batch)?;
             judge_batch(&prepared, &gpu, &mut stats);
             done += prepared.ids.len() as u64;
@@ -219,12 +231,9 @@ pub fn run(
         }
         Ok(())
     })?;
-    Ok(Report::new(
-        options,
-        runner.describe(),
-        stats,
-        start.elapsed(),
-    ))
+    let mut report = Report::new(options, runner.describe(), stats, start.elapsed());
+    report.producer_seconds = produced.as_secs_f64();
+    Ok(report)
 }
 
 impl Prepared {

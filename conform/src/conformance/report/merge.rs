@@ -48,6 +48,7 @@ impl Report {
                 Some(m) => {
                     m.passed &= r.passed;
                     m.seconds += r.seconds;
+                    m.producer_seconds += r.producer_seconds;
                     m.peak_memory_mib = match (m.peak_memory_mib, r.peak_memory_mib) {
                         (Some(a), Some(b)) => Some(a.max(b)),
                         (a, b) => a.or(b),

@@ -41,6 +41,11 @@ pub struct Report {
     pub tolerance: BTreeMap<String, f64>,
     /// Wall-clock seconds of the whole run (of a merged report: the sum over its shards).
     pub seconds: f64,
+    /// Wall-clock seconds the producer (cases, reference, cpu-batch, oracle, intervals,
+    /// packing, on every core) spent, beside the GPU rows' dispatches (a merged report:
+    /// the sum over its shards).
+    #[serde(default)]
+    pub producer_seconds: f64,
     /// Peak resident memory of the process in MiB (Linux `VmHWM`), when known.
     pub peak_memory_mib: Option<f64>,
     /// What both verdicts measure against ([`ORACLE`]).
@@ -85,6 +90,7 @@ impl Report {
                 ),
             ]),
             seconds: elapsed.as_secs_f64(),
+            producer_seconds: 0.0,
             peak_memory_mib: peak_memory_mib(),
             oracle: ORACLE.to_string(),
             shares_code_with_oracle: SHARES_ORACLE

@@ -68,6 +68,13 @@ pub struct BackendStats {
     busy_seconds: Duration,
 }
 
+impl BackendStats {
+    /// Seconds of the backend's own work (dispatch + read-back, or CPU time).
+    pub fn busy_seconds(&self) -> f64 {
+        self.busy_seconds.as_secs_f64()
+    }
+}
+
 /// A duration as seconds in JSON.
 mod seconds {
     use std::time::Duration;

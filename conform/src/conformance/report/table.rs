@@ -95,11 +95,19 @@ impl Report {
         let memory = self
             .peak_memory_mib
             .map_or(String::new(), |m| format!(", peak memory {m:.0} MiB"));
+        // Wall time against the rows' busy time: where a run's time goes.
+        let busy: f64 = self
+            .backends
+            .values()
+            .filter(|s| s.name != super::REFERENCE && s.name != super::CPU_BATCH)
+            .map(super::BackendStats::busy_seconds)
+            .sum();
         let _ = writeln!(
             t,
-            "{} in {:.1} s{memory}; reproduce a case with `phongkit conform --seed {} --case CASE`",
+            "{} in {:.1} s{memory} (GPU rows busy {busy:.1} s; the producer of cases and CPU answers {:.1} s beside them); reproduce a case with `phongkit conform --seed {} --case CASE`",
             if self.passed { "PASSED" } else { "FAILED" },
             self.seconds,
+            self.producer_seconds,
             self.seed
         );
         t
