@@ -62,6 +62,8 @@ pub struct Row {
     pub config: Config,
     /// Median GPU time per million fragment-light evaluations.
     pub gpu_per_million: Duration,
+    /// Its GPU time over the precise row's, dispatch by dispatch (the variants took turns).
+    pub gpu_ratios: Vec<f64>,
     /// Median CPU (one thread, the f32 mirror) time per million fragment-light evaluations.
     pub cpu_per_million: Duration,
     /// Largest |GPU - oracle| over the clamped channels of the error cases.
@@ -150,25 +152,49 @@ pub fn run(
         }
     }
     let batch_per_million = per_million(median(times), fragments);
+    // The GPU: every variant's kernel built and warmed first (llvmpipe compiles a
+    // pipeline's shader at its first dispatch, a one-time cost that is not the kernel's),
+    // then the variants take turns, one dispatch each, so that a spell of load falls on
+    // all alike and each ratio to precise is measured side by side.
+    let kernels = configs
+        .iter()
+        .map(|c| {
+            let features = SceneFeatures {
+                variant: c.variant,
+                ..SceneFeatures::of_lights(&scene.lights, true)
+            };
+            let kernel = SceneKernel::new(gpu, &features)?;
+            let frags = bench::fragments(fragments, 8.0, material(c));
+            kernel.run(&scene.lights, &material(c), &frags, 1)?;
+            Ok((kernel, frags))
+        })
+        .collect::<Result<Vec<_>, RunError>>()?;
+    let mut gpu_times = vec![Vec::new(); configs.len()];
+    for _ in 0..repetitions {
+        for (k, (kernel, frags)) in kernels.iter().enumerate() {
+            let c = &configs[k];
+            gpu_times[k].extend(kernel.run(&scene.lights, &material(c), frags, 1)?.times);
+        }
+    }
+    let ratios: Vec<Vec<f64>> = gpu_times
+        .iter()
+        .map(|t| {
+            t.iter()
+                .zip(&gpu_times[0])
+                .map(|(a, p)| a.as_secs_f64() / p.as_secs_f64().max(1e-12))
+                .collect()
+        })
+        .collect();
     let mut rows = Vec::new();
-    for (c, cpu_per_million) in configs.into_iter().zip(cpu) {
-        let features = SceneFeatures {
-            variant: c.variant,
-            ..SceneFeatures::of_lights(&scene.lights, true)
-        };
-        let kernel = SceneKernel::new(gpu, &features)?;
-        let frags = bench::fragments(fragments, 8.0, material(&c));
-        // One more dispatch than timed: llvmpipe compiles a pipeline's shader at its
-        // first dispatch, a one-time cost that is not the kernel's.
-        let mut times = kernel
-            .run(&scene.lights, &material(&c), &frags, repetitions + 1)?
-            .times;
-        times.drain(..times.len().min(1));
+    for (((c, cpu_per_million), times), gpu_ratios) in
+        configs.into_iter().zip(cpu).zip(gpu_times).zip(ratios)
+    {
         let gpu_per_million = per_million(median(times), fragments);
         let (max_error, p999_error, byte_mismatch, max_error_own) = errors(gpu, &c, cases)?;
         rows.push(Row {
             config: c,
             gpu_per_million,
+            gpu_ratios,
             cpu_per_million,
             max_error,
             p999_error,
@@ -230,12 +256,13 @@ pub fn table(report: &Report, adapter: &str, fragments: usize, cases: usize) -> 
     let mut t = String::new();
     let _ = writeln!(
         t,
-        "{}\n\nGPU: {adapter}, the 8-mixed scene (8 lights) on {fragments} fragments, timestamp queries, median; CPU: the f32 mirror on one thread. Errors: the GPU's clamped output on {cases} random cases against the library's f64 oracle.\n",
+        "{}\n\nGPU: {adapter}, the 8-mixed scene (8 lights) on {fragments} fragments, timestamp queries, the variants taking turns dispatch by dispatch, median; CPU: the f32 mirror on one thread. Errors: the GPU's clamped output on {cases} random cases against the library's f64 oracle.\n",
         super::stats::machine()
     );
     let header = [
         "variant",
         "GPU ms per M evaluations",
+        "GPU time / precise, dispatch by dispatch (median, min..max)",
         "CPU ms per M evaluations",
         "max abs error",
         "99.9th percentile",
@@ -249,6 +276,7 @@ pub fn table(report: &Report, adapter: &str, fragments: usize, cases: usize) -> 
             vec![
                 r.config.label(),
                 format!("{:.2}", ns(r.gpu_per_million)),
+                super::stats::ratio_spread(&r.gpu_ratios),
                 format!("{:.2}", ns(r.cpu_per_million)),
                 format!("{:.2e}", r.max_error),
                 format!("{:.2e}", r.p999_error),
