@@ -43,6 +43,7 @@ bench: setup
 	$(PHONGKIT) conform --cases 10000000 --backends wgsl,spirv,glsl --report docs/conform-10m.json
 	$(PHONGKIT) conform --cases 10000000 --driver swiftshader --backends wgsl,spirv,glsl,browser --report docs/conform-10m-swiftshader-browser.json
 	$(PHONGKIT) bench specialisation --report docs/bench-specialisation.md
+	$(PHONGKIT) bench layouts --report docs/bench-layouts.md
 	$(PHONGKIT) bench variants --report docs/bench-variants.md --plot docs/variants.svg
 	$(PHONGKIT) bench cpu --report docs/bench-cpu.md
 	$(PHONGKIT) stress --report docs/stress.md

@@ -4,6 +4,7 @@
 //! ([`stress`]), their workloads ([`scenes`]) and shared statistics ([`stats`]).
 
 pub mod cpu;
+pub mod layouts;
 pub mod peak;
 pub mod scenes;
 pub mod specialisation;

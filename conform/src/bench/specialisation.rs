@@ -23,7 +23,7 @@ const BASELINE_WGSL: &str = include_str!("baseline.wgsl");
 pub const DEFAULT_SIZES: [usize; 4] = [1024, 65_536, 1 << 20, 4_194_240];
 
 /// The baseline kernel for `scene`: its light counts and specular switch as constants.
-fn baseline(gpu: &Gpu, scene: &BenchScene) -> Result<SceneKernel, GpuError> {
+pub(crate) fn baseline(gpu: &Gpu, scene: &BenchScene) -> Result<SceneKernel, GpuError> {
     let l = &scene.lights;
     let wgsl = format!(
         "const DIRECTIONAL_COUNT: u32 = {}u;\nconst POINT_COUNT: u32 = {}u;\nconst SPOT_COUNT: u32 = {}u;\nconst SPECULAR: bool = {};\n{BASELINE_WGSL}",

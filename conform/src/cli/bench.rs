@@ -83,6 +83,20 @@ enum BenchWhat {
         #[arg(long)]
         plot: Option<PathBuf>,
     },
+    /// Candidate baselines for `bench specialisation` (packed uniform or storage lights,
+    /// workgroup 64 or 256) side by side with `baseline.wgsl` and the specialised scene
+    /// shader, 4 point and 8 mixed lights (GPU, timestamp queries).
+    Layouts {
+        /// Fragment counts per dispatch (1 to 4,194,240 each).
+        #[arg(long, value_delimiter = ',', default_values_t = [1_048_576u64, 4_194_240], value_parser = clap::value_parser!(u64).range(1..=4_194_240))]
+        sizes: Vec<u64>,
+        /// Turns of every kernel (one dispatch each).
+        #[arg(long, default_value_t = 9, value_parser = clap::value_parser!(u64).range(1..=1000))]
+        repetitions: u64,
+        /// Also write the Markdown table to this file.
+        #[arg(long)]
+        report: Option<PathBuf>,
+    },
 }
 
 /// Runs `phongkit bench`.
@@ -164,6 +178,24 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
                     .map_err(|e| super::output_error("--plot", path, e))?;
             }
             super::stdout(table.as_bytes())
+        }
+        BenchWhat::Layouts {
+            sizes,
+            repetitions,
+            report,
+        } => {
+            super::check_outputs(&[("--report", report.as_deref())])?;
+            let gpu = super::device().map_err(super::internal)?;
+            let sizes: Vec<usize> = sizes.iter().map(|&n| n as usize).collect();
+            let measured = crate::bench::layouts::run(gpu, &sizes, *repetitions as usize)
+                .map_err(super::internal)?;
+            let list: Vec<String> = sizes.iter().map(usize::to_string).collect();
+            let table = format!(
+                "Written by `phongkit bench layouts --sizes {} --repetitions {repetitions}`.\n\n{}",
+                list.join(","),
+                crate::bench::layouts::table(&measured, &gpu.describe())
+            );
+            report_and_print(report.as_deref(), &table)
         }
     }
 }

@@ -621,3 +621,38 @@ fn a_pipeline_with_fixed_counts_takes_only_those_counts() {
             .is_err()
     );
 }
+
+#[test]
+fn bench_layouts_times_every_candidate_baseline_at_each_size() {
+    let out = crate::common::tools::phongkit(&[
+        "bench",
+        "layouts",
+        "--sizes",
+        "1024,4096",
+        "--repetitions",
+        "2",
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}{stdout}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for kernel in phongkit_conform::bench::layouts::KERNELS {
+        // Two scenes at two sizes.
+        assert_eq!(
+            stdout.matches(&format!("| {kernel} |")).count(),
+            4,
+            "{kernel}\n{stdout}"
+        );
+    }
+    assert!(
+        stdout.starts_with("Written by `phongkit bench layouts") && stdout.contains("Machine: "),
+        "{stdout}"
+    );
+    // The fastest packed kernel is each group's yardstick: its ratio is exactly 1.
+    assert!(
+        stdout.matches("| 1.00 (1.00..1.00) |").count() >= 4,
+        "{stdout}"
+    );
+}

@@ -1,0 +1,351 @@
+//! `phongkit bench layouts`: candidate baselines for `bench specialisation`, each a plain
+//! hand-written kernel doing the bench's work, timed side by side with the specialised
+//! scene shader and `baseline.wgsl` (which reads the scene shaders' bindings):
+//!
+//! | kernel | lights | workgroup |
+//! |---|---|---|
+//! | `baseline.wgsl` | the scene shaders' bindings (uniform arrays of structs, the generic sizes) | 64 |
+//! | packed uniform | one uniform block of vec4s, exactly the scene's lights, constant bounds | 64 |
+//! | packed storage | the same vec4s in a read-only storage buffer | 64 |
+//! | packed uniform, 256 | as packed uniform | 256 |
+//!
+//! The packed kernels normalise the normal too: the bench's normals are not unit length
+//! (`bench::scenes::fragments`: up to 4.3% longer), so skipping it would be other work.
+
+use std::fmt::Write as _;
+use std::time::Duration;
+
+use glam::Vec3;
+
+use super::scenes::{BenchScene, fragments, named, patch_size};
+use super::stats::{markdown_table, median, ratio_spread};
+use crate::gpu::scene::SceneKernel;
+use crate::gpu::{Gpu, GpuError};
+use phongkit::scene::{Fragment, Lights, Material};
+use phongkit::specialise::SceneFeatures;
+
+/// The packed kernels' shared body: `LIGHTS` (vec4s), the scene's counts, the workgroup
+/// size, and whether lights come from a uniform or a storage buffer are prepended.
+const PACKED: &str = r#"
+struct Fragment { position: vec4f, normal: vec4f }
+@group(0) @binding(1) var<storage, read> fragments: array<Fragment>;
+@group(0) @binding(2) var<storage, read_write> colors: array<vec4f>;
+
+fn light(n: vec3f, v: vec3f, l: vec3f, color: vec3f, specular: vec3f) -> vec3f {
+    let kd = lights[2].xyz;
+    let ks = lights[3].xyz;
+    let n_dot_l = dot(n, l);
+    var c = kd * color * max(n_dot_l, 0.0);
+    let r = 2.0 * n_dot_l * n - l;
+    let r_dot_v = dot(r, v);
+    let s = ks * specular * pow(max(r_dot_v, 0.0), lights[3].w);
+    c += select(vec3f(0.0), s, n_dot_l > 0.0 && r_dot_v > 0.0);
+    return c;
+}
+
+@compute @workgroup_size(WORKGROUP)
+fn packed_main(@builtin(global_invocation_id) id: vec3u) {
+    let i = id.x;
+    if (i >= arrayLength(&fragments)) {
+        return;
+    }
+    let p = fragments[i].position.xyz;
+    let n = normalize(fragments[i].normal.xyz);
+    let v = normalize(lights[1].xyz - p);
+    var c = lights[0].xyz * lights[4].xyz;
+    var o = 5u;
+    for (var k = 0u; k < DIRECTIONAL; k++) {
+        c += light(n, v, normalize(-lights[o].xyz), lights[o + 1u].xyz, lights[o + 2u].xyz);
+        o += 3u;
+    }
+    for (var k = 0u; k < POINT; k++) {
+        let to_light = lights[o].xyz - p;
+        let dist = length(to_light);
+        let a = lights[o + 3u].xyz;
+        c += light(n, v, to_light / dist, lights[o + 1u].xyz, lights[o + 2u].xyz) / (a.x + a.y * dist + a.z * dist * dist);
+        o += 4u;
+    }
+    for (var k = 0u; k < SPOT; k++) {
+        let to_light = lights[o].xyz - p;
+        let dist = length(to_light);
+        let l = to_light / dist;
+        let cone = clamp((dot(-l, normalize(lights[o + 1u].xyz)) - lights[o].w) / (lights[o + 4u].w - lights[o].w), 0.0, 1.0);
+        let a = lights[o + 4u].xyz;
+        c += cone * light(n, v, l, lights[o + 2u].xyz, lights[o + 3u].xyz) / (a.x + a.y * dist + a.z * dist * dist);
+        o += 5u;
+    }
+    colors[i] = vec4f(clamp(c, vec3f(0.0), vec3f(1.0)), 1.0);
+}
+"#;
+
+/// The scene and material as vec4s, in the packed kernels' order: ambient light, camera,
+/// kd, ks (w: shininess), ka; then per directional light direction, colour, specular; per
+/// point light position, colour, specular, attenuation; per spot light position (w: cos
+/// outer), direction, colour, specular, attenuation (w: cos inner).
+fn pack(lights: &Lights, m: &Material) -> Vec<[f32; 4]> {
+    let v = |x: Vec3, w: f32| [x.x, x.y, x.z, w];
+    let mut out = vec![
+        v(lights.ambient_light, 0.0),
+        v(lights.camera, 0.0),
+        v(m.diffuse, 0.0),
+        v(m.specular, m.shininess),
+        v(m.ambient, 0.0),
+    ];
+    for l in &lights.directional {
+        out.extend([v(l.direction, 0.0), v(l.color, 0.0), v(l.specular, 0.0)]);
+    }
+    for l in &lights.point {
+        out.extend([
+            v(l.position, 0.0),
+            v(l.color, 0.0),
+            v(l.specular, 0.0),
+            v(l.attenuation, 0.0),
+        ]);
+    }
+    for l in &lights.spot {
+        out.extend([
+            v(l.position, l.cos_outer),
+            v(l.direction, 0.0),
+            v(l.color, 0.0),
+            v(l.specular, 0.0),
+            v(l.attenuation, l.cos_inner),
+        ]);
+    }
+    out
+}
+
+/// A packed kernel, built for one scene.
+struct Packed {
+    pipeline: wgpu::ComputePipeline,
+    lights: wgpu::Buffer,
+    workgroup: u32,
+}
+
+impl Packed {
+    fn new(gpu: &Gpu, scene: &BenchScene, storage: bool, workgroup: u32) -> Packed {
+        let l = &scene.lights;
+        let packed = pack(l, &scene.material);
+        let space = if storage { "storage, read" } else { "uniform" };
+        let wgsl = format!(
+            "const DIRECTIONAL: u32 = {}u;\nconst POINT: u32 = {}u;\nconst SPOT: u32 = {}u;\n@group(0) @binding(0) var<{space}> lights: array<vec4f, {}>;\n{}",
+            l.directional.len(),
+            l.point.len(),
+            l.spot.len(),
+            packed.len(),
+            PACKED.replace("WORKGROUP", &workgroup.to_string())
+        );
+        let device = &gpu.device;
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("packed"),
+            source: wgpu::ShaderSource::Wgsl(wgsl.into()),
+        });
+        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("packed"),
+            layout: None,
+            module: &module,
+            entry_point: Some("packed_main"),
+            compilation_options: Default::default(),
+            cache: None,
+        });
+        let usage = if storage {
+            wgpu::BufferUsages::STORAGE
+        } else {
+            wgpu::BufferUsages::UNIFORM
+        };
+        let lights = gpu.buffer_with("packed lights", bytemuck::cast_slice(&packed), usage);
+        Packed {
+            pipeline,
+            lights,
+            workgroup,
+        }
+    }
+
+    /// The GPU time of one dispatch over `fragments` (timestamp queries).
+    fn time(
+        &self,
+        gpu: &Gpu,
+        fragments: &wgpu::Buffer,
+        colors: &wgpu::Buffer,
+        n: usize,
+    ) -> Result<Duration, GpuError> {
+        let device = &gpu.device;
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("packed"),
+            layout: &self.pipeline.get_bind_group_layout(0),
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: self.lights.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: fragments.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: colors.as_entire_binding(),
+                },
+            ],
+        });
+        let queries = device.create_query_set(&wgpu::QuerySetDescriptor {
+            label: Some("packed timestamps"),
+            ty: wgpu::QueryType::Timestamp,
+            count: 2,
+        });
+        let resolve = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("timestamps"),
+            size: 16,
+            usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let stamps = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("timestamps read-back"),
+            size: 16,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut encoder = device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("packed"),
+                timestamp_writes: Some(wgpu::ComputePassTimestampWrites {
+                    query_set: &queries,
+                    beginning_of_pass_write_index: Some(0),
+                    end_of_pass_write_index: Some(1),
+                }),
+            });
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, &bind_group, &[]);
+            pass.dispatch_workgroups((n as u32).div_ceil(self.workgroup), 1, 1);
+        }
+        encoder.resolve_query_set(&queries, 0..2, &resolve, 0);
+        encoder.copy_buffer_to_buffer(&resolve, 0, &stamps, 0, 16);
+        gpu.queue.submit([encoder.finish()]);
+        let t: Vec<u64> = crate::gpu::read_buffer(device, &stamps, 16)?;
+        let ticks = t[1].saturating_sub(t[0]) as f64 * f64::from(gpu.queue.get_timestamp_period());
+        Ok(Duration::from_nanos(ticks as u64))
+    }
+}
+
+/// The kernels in table order.
+pub const KERNELS: [&str; 5] = [
+    "baseline.wgsl (scene bindings)",
+    "packed uniform, workgroup 64",
+    "packed storage, workgroup 64",
+    "packed uniform, workgroup 256",
+    "specialised scene shader",
+];
+
+/// Per scene and size, per kernel, the dispatch times of every round (the kernels take
+/// turns dispatch by dispatch).
+pub struct Measured {
+    /// (scene, fragments, per kernel the times).
+    pub rows: Vec<(&'static str, usize, Vec<Vec<Duration>>)>,
+}
+
+/// Runs the 4-point and 8-mixed scenes at each of `sizes`, `repetitions` turns of every
+/// kernel, on `gpu` (which needs timestamp queries).
+pub fn run(gpu: &Gpu, sizes: &[usize], repetitions: usize) -> Result<Measured, GpuError> {
+    if !gpu
+        .device
+        .features()
+        .contains(wgpu::Features::TIMESTAMP_QUERY)
+    {
+        return Err(GpuError::Limit(
+            "bench layouts needs TIMESTAMP_QUERY".into(),
+        ));
+    }
+    let mut rows = Vec::new();
+    for name in ["4 point", "8 mixed"] {
+        let scene = named(name).expect("a bench scene");
+        let features =
+            SceneFeatures::of_lights(&scene.lights, scene.material.specular != Vec3::ZERO);
+        let special = SceneKernel::new(gpu, &features)?;
+        let baseline = super::specialisation::baseline(gpu, &scene)?;
+        let packed = [
+            Packed::new(gpu, &scene, false, 64),
+            Packed::new(gpu, &scene, true, 64),
+            Packed::new(gpu, &scene, false, 256),
+        ];
+        for &n in sizes {
+            let frags: Vec<Fragment> = fragments(n, patch_size(&scene), scene.material);
+            let gpu_frags: Vec<phongkit::layout::GpuFragment> =
+                frags.iter().map(Into::into).collect();
+            let fragment_buffer = gpu.buffer_with(
+                "fragments",
+                bytemuck::cast_slice(&gpu_frags),
+                wgpu::BufferUsages::STORAGE,
+            );
+            let colors = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("colors"),
+                size: (n * 16) as u64,
+                usage: wgpu::BufferUsages::STORAGE,
+                mapped_at_creation: false,
+            });
+            // Warm-up: llvmpipe compiles each pipeline's shader at its first dispatch.
+            for p in &packed {
+                p.time(gpu, &fragment_buffer, &colors, n)?;
+            }
+            baseline.run(&scene.lights, &scene.material, &frags, 1)?;
+            special.run(&scene.lights, &scene.material, &frags, 1)?;
+            let mut times = vec![Vec::new(); KERNELS.len()];
+            for _ in 0..repetitions {
+                times[0].extend(
+                    baseline
+                        .run(&scene.lights, &scene.material, &frags, 1)?
+                        .times,
+                );
+                for (k, p) in packed.iter().enumerate() {
+                    times[k + 1].push(p.time(gpu, &fragment_buffer, &colors, n)?);
+                }
+                times[4].extend(
+                    special
+                        .run(&scene.lights, &scene.material, &frags, 1)?
+                        .times,
+                );
+            }
+            rows.push((scene.name, n, times));
+        }
+    }
+    Ok(Measured { rows })
+}
+
+/// The table: each kernel's median time, and its ratio to the fastest packed kernel (by
+/// median) turn by turn, median (min..max).
+pub fn table(m: &Measured, adapter: &str) -> String {
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "{}\n\nGPU: {adapter}; timestamp queries; the kernels take turns dispatch by dispatch; ratios are to the fastest packed kernel of the row group, turn by turn: median (min..max). Absolute times hold for this machine only.\n",
+        super::stats::machine()
+    );
+    let header = [
+        "scene",
+        "fragments",
+        "kernel",
+        "median ms",
+        "ratio to the fastest packed kernel",
+    ]
+    .map(String::from);
+    let mut rows = Vec::new();
+    for (scene, n, times) in &m.rows {
+        let medians: Vec<Duration> = times.iter().map(|t| median(t.clone())).collect();
+        let fastest = (1..4).min_by_key(|&k| medians[k]).unwrap_or(1);
+        for (k, name) in KERNELS.iter().enumerate() {
+            let ratios: Vec<f64> = times[k]
+                .iter()
+                .zip(&times[fastest])
+                .map(|(a, b)| a.as_secs_f64() / b.as_secs_f64().max(1e-12))
+                .collect();
+            rows.push(vec![
+                scene.to_string(),
+                n.to_string(),
+                name.to_string(),
+                format!("{:.3}", medians[k].as_secs_f64() * 1e3),
+                ratio_spread(&ratios),
+            ]);
+        }
+    }
+    t.push_str(&markdown_table(&header, &rows));
+    t
+}
