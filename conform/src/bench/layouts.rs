@@ -9,6 +9,10 @@
 //! | packed storage | the same vec4s in a read-only storage buffer | 64 |
 //! | packed uniform, 256 | as packed uniform | 256 |
 //!
+//! and the fastest of them with the library's safeties added one at a time (the safe
+//! normalisation of N, V and L in every light, the attenuation floor, the spot cone's
+//! hard-edge `select`) and together: what each costs against the specialised shader.
+//!
 //! The packed kernels normalise the normal too: the bench's normals are not unit length
 //! (`bench::scenes::fragments`: up to 4.3% longer), so skipping it would be other work.
 
@@ -31,6 +35,21 @@ struct Fragment { position: vec4f, normal: vec4f }
 @group(0) @binding(1) var<storage, read> fragments: array<Fragment>;
 @group(0) @binding(2) var<storage, read_write> colors: array<vec4f>;
 
+// The library's safe normalisation (`phong_safe_normalize`) where SAFE, else normalize.
+fn unit(x: vec3f) -> vec3f {
+    if (SAFE) {
+        let len = length(x);
+        return select(vec3f(0.0), x / len, len >= 1.0842022e-19);
+    }
+    return normalize(x);
+}
+
+// 1 / the attenuation denominator, floored at the smallest normal f32 where FLOOR.
+fn attenuate(a: vec3f, dist: f32) -> f32 {
+    let d = a.x + a.y * dist + a.z * dist * dist;
+    return 1.0 / select(d, max(d, 1.17549435e-38), FLOOR);
+}
+
 fn light(n: vec3f, v: vec3f, l: vec3f, color: vec3f, specular: vec3f) -> vec3f {
     let kd = lights[2].xyz;
     let ks = lights[3].xyz;
@@ -50,28 +69,37 @@ fn packed_main(@builtin(global_invocation_id) id: vec3u) {
         return;
     }
     let p = fragments[i].position.xyz;
-    let n = normalize(fragments[i].normal.xyz);
-    let v = normalize(lights[1].xyz - p);
+    let normal = fragments[i].normal.xyz;
+    let view = lights[1].xyz - p;
+    // The library normalises N and V in every light function (SAFE); once otherwise.
+    var n = unit(normal);
+    var v = unit(view);
     var c = lights[0].xyz * lights[4].xyz;
     var o = 5u;
     for (var k = 0u; k < DIRECTIONAL; k++) {
-        c += light(n, v, normalize(-lights[o].xyz), lights[o + 1u].xyz, lights[o + 2u].xyz);
+        if (SAFE) { n = unit(normal); v = unit(view); }
+        c += light(n, v, unit(-lights[o].xyz), lights[o + 1u].xyz, lights[o + 2u].xyz);
         o += 3u;
     }
     for (var k = 0u; k < POINT; k++) {
+        if (SAFE) { n = unit(normal); v = unit(view); }
         let to_light = lights[o].xyz - p;
         let dist = length(to_light);
-        let a = lights[o + 3u].xyz;
-        c += light(n, v, to_light / dist, lights[o + 1u].xyz, lights[o + 2u].xyz) / (a.x + a.y * dist + a.z * dist * dist);
+        let l = select(to_light / dist, unit(to_light), SAFE);
+        c += light(n, v, l, lights[o + 1u].xyz, lights[o + 2u].xyz) * attenuate(lights[o + 3u].xyz, dist);
         o += 4u;
     }
     for (var k = 0u; k < SPOT; k++) {
-        let to_light = lights[o].xyz - p;
+        if (SAFE) { n = unit(normal); v = unit(view); }
+        let to_light = spots[o].xyz - p;
         let dist = length(to_light);
-        let l = to_light / dist;
-        let cone = clamp((dot(-l, normalize(lights[o + 1u].xyz)) - lights[o].w) / (lights[o + 4u].w - lights[o].w), 0.0, 1.0);
-        let a = lights[o + 4u].xyz;
-        c += cone * light(n, v, l, lights[o + 2u].xyz, lights[o + 3u].xyz) / (a.x + a.y * dist + a.z * dist * dist);
+        let l = select(to_light / dist, unit(to_light), SAFE);
+        let cos_inner = spots[o + 4u].w;
+        let cos_outer = spots[o].w;
+        let theta = dot(-l, unit(spots[o + 1u].xyz));
+        let smooth_edge = clamp((theta - cos_outer) / (cos_inner - cos_outer), 0.0, 1.0);
+        let cone = select(smooth_edge, select(smooth_edge, select(0.0, 1.0, theta >= cos_outer), cos_inner <= cos_outer), HARD_EDGE);
+        c += cone * light(n, v, l, spots[o + 2u].xyz, spots[o + 3u].xyz) * attenuate(spots[o + 4u].xyz, dist);
         o += 5u;
     }
     colors[i] = vec4f(clamp(c, vec3f(0.0), vec3f(1.0)), 1.0);
@@ -114,26 +142,53 @@ fn pack(lights: &Lights, m: &Material) -> Vec<[f32; 4]> {
     out
 }
 
+/// Which of the library's safeties a packed kernel adds (the specialised shader has all).
+#[derive(Clone, Copy, Default)]
+struct Safety {
+    /// `phong_safe_normalize` for N, V and L, N and V again in every light.
+    safe: bool,
+    /// The attenuation denominator floored at the smallest normal f32.
+    floor: bool,
+    /// The spot cone's hard-edge case as a `select`.
+    hard_edge: bool,
+    /// The spot lights read from a storage buffer (as the specialised compute shader
+    /// does: a fourth uniform buffer crashes lavapipe 22.3), the others from the uniform.
+    spot_storage: bool,
+}
+
 /// A packed kernel, built for one scene.
 struct Packed {
     pipeline: wgpu::ComputePipeline,
     lights: wgpu::Buffer,
+    /// The same vec4s as a storage buffer, for `Safety::spot_storage`.
+    spots: Option<wgpu::Buffer>,
     workgroup: u32,
 }
 
 impl Packed {
-    fn new(gpu: &Gpu, scene: &BenchScene, storage: bool, workgroup: u32) -> Packed {
+    fn new(gpu: &Gpu, scene: &BenchScene, storage: bool, workgroup: u32, safety: Safety) -> Packed {
         let l = &scene.lights;
         let packed = pack(l, &scene.material);
         let space = if storage { "storage, read" } else { "uniform" };
         let wgsl = format!(
-            "const DIRECTIONAL: u32 = {}u;\nconst POINT: u32 = {}u;\nconst SPOT: u32 = {}u;\n@group(0) @binding(0) var<{space}> lights: array<vec4f, {}>;\n{}",
+            "const DIRECTIONAL: u32 = {}u;\nconst POINT: u32 = {}u;\nconst SPOT: u32 = {}u;\nconst SAFE: bool = {};\nconst FLOOR: bool = {};\nconst HARD_EDGE: bool = {};\n@group(0) @binding(0) var<{space}> lights: array<vec4f, {}>;\n{}",
             l.directional.len(),
             l.point.len(),
             l.spot.len(),
+            safety.safe,
+            safety.floor,
+            safety.hard_edge,
             packed.len(),
             PACKED.replace("WORKGROUP", &workgroup.to_string())
         );
+        let wgsl = if safety.spot_storage {
+            format!(
+                "@group(0) @binding(3) var<storage, read> spots: array<vec4f, {}>;\n{wgsl}",
+                packed.len()
+            )
+        } else {
+            wgsl.replace("spots[", "lights[")
+        };
         let device = &gpu.device;
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("packed"),
@@ -153,9 +208,17 @@ impl Packed {
             wgpu::BufferUsages::UNIFORM
         };
         let lights = gpu.buffer_with("packed lights", bytemuck::cast_slice(&packed), usage);
+        let spots = safety.spot_storage.then(|| {
+            gpu.buffer_with(
+                "packed spots",
+                bytemuck::cast_slice(&packed),
+                wgpu::BufferUsages::STORAGE,
+            )
+        });
         Packed {
             pipeline,
             lights,
+            spots,
             workgroup,
         }
     }
@@ -172,20 +235,14 @@ impl Packed {
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("packed"),
             layout: &self.pipeline.get_bind_group_layout(0),
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: self.lights.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: fragments.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: colors.as_entire_binding(),
-                },
-            ],
+            entries: &[(0, &self.lights), (1, fragments), (2, colors)]
+                .into_iter()
+                .chain(self.spots.as_ref().map(|s| (3, s)))
+                .map(|(binding, b)| wgpu::BindGroupEntry {
+                    binding,
+                    resource: b.as_entire_binding(),
+                })
+                .collect::<Vec<_>>(),
         });
         let queries = device.create_query_set(&wgpu::QuerySetDescriptor {
             label: Some("packed timestamps"),
@@ -227,12 +284,18 @@ impl Packed {
     }
 }
 
-/// The kernels in table order.
-pub const KERNELS: [&str; 5] = [
+/// The kernels in table order: the candidates (1 to 3 are the plain ones the ratios are
+/// to), then the fastest layout with the library's safeties one at a time and together.
+pub const KERNELS: [&str; 10] = [
     "baseline.wgsl (scene bindings)",
     "packed uniform, workgroup 64",
     "packed storage, workgroup 64",
     "packed uniform, workgroup 256",
+    "packed uniform 256 + safe normalisation per light",
+    "packed uniform 256 + attenuation floor",
+    "packed uniform 256 + hard-edge select",
+    "packed uniform 256 + all three",
+    "packed uniform 256 + all three + spot lights in storage",
     "specialised scene shader",
 ];
 
@@ -262,10 +325,58 @@ pub fn run(gpu: &Gpu, sizes: &[usize], repetitions: usize) -> Result<Measured, G
             SceneFeatures::of_lights(&scene.lights, scene.material.specular != Vec3::ZERO);
         let special = SceneKernel::new(gpu, &features)?;
         let baseline = super::specialisation::baseline(gpu, &scene)?;
+        let plain = Safety::default();
+        let all = Safety {
+            safe: true,
+            floor: true,
+            hard_edge: true,
+            spot_storage: false,
+        };
         let packed = [
-            Packed::new(gpu, &scene, false, 64),
-            Packed::new(gpu, &scene, true, 64),
-            Packed::new(gpu, &scene, false, 256),
+            Packed::new(gpu, &scene, false, 64, plain),
+            Packed::new(gpu, &scene, true, 64, plain),
+            Packed::new(gpu, &scene, false, 256, plain),
+            Packed::new(
+                gpu,
+                &scene,
+                false,
+                256,
+                Safety {
+                    safe: true,
+                    ..plain
+                },
+            ),
+            Packed::new(
+                gpu,
+                &scene,
+                false,
+                256,
+                Safety {
+                    floor: true,
+                    ..plain
+                },
+            ),
+            Packed::new(
+                gpu,
+                &scene,
+                false,
+                256,
+                Safety {
+                    hard_edge: true,
+                    ..plain
+                },
+            ),
+            Packed::new(gpu, &scene, false, 256, all),
+            Packed::new(
+                gpu,
+                &scene,
+                false,
+                256,
+                Safety {
+                    spot_storage: true,
+                    ..all
+                },
+            ),
         ];
         for &n in sizes {
             let frags: Vec<Fragment> = fragments(n, patch_size(&scene), scene.material);
@@ -298,7 +409,7 @@ pub fn run(gpu: &Gpu, sizes: &[usize], repetitions: usize) -> Result<Measured, G
                 for (k, p) in packed.iter().enumerate() {
                     times[k + 1].push(p.time(gpu, &fragment_buffer, &colors, n)?);
                 }
-                times[4].extend(
+                times[KERNELS.len() - 1].extend(
                     special
                         .run(&scene.lights, &scene.material, &frags, 1)?
                         .times,
@@ -313,6 +424,7 @@ pub fn run(gpu: &Gpu, sizes: &[usize], repetitions: usize) -> Result<Measured, G
 /// The table: each kernel's median time, and its ratio to the fastest packed kernel (by
 /// median) turn by turn, median (min..max).
 pub fn table(m: &Measured, adapter: &str) -> String {
+    // The candidates the ratios are to: the plain layouts.
     let mut t = String::new();
     let _ = writeln!(
         t,
