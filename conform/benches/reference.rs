@@ -1,6 +1,7 @@
 //! CPU micro-benchmarks of the reference evaluators: one fragment with four attenuated
 //! point lights, f32 reference against the f64 oracle, a whole random conformance case,
-//! and the specialisation scenes' CPU plans against the generic reference. Run with
+//! the specialisation scenes' CPU plans against the generic reference, and the interval
+//! evaluator scalar against four lights at a time. Run with
 //! `cargo bench --bench reference`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -134,5 +135,31 @@ fn variants(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench, plans, variants);
+/// The interval evaluator, scalar case by case against four lights at a time, on the same
+/// random conformance cases (the conformance run's largest CPU cost), at two sizes.
+fn intervals(c: &mut Criterion) {
+    use phongkit::reference::interval;
+    for n in [1024, 16_384] {
+        let cases: Vec<_> = (0..n).map(|i| random_case(1, i)).collect();
+        let inputs: Vec<_> = cases.iter().map(|c| (&c.lights, &c.fragment)).collect();
+        c.bench_function(&format!("intervals, scalar, {n} random cases"), |b| {
+            b.iter(|| {
+                inputs
+                    .iter()
+                    .map(|(l, f)| interval::shade_unclamped(l, f).x.hi)
+                    .sum::<f64>()
+            })
+        });
+        c.bench_function(&format!("intervals, lanes, {n} random cases"), |b| {
+            b.iter(|| {
+                interval::shade_unclamped_all(std::hint::black_box(&inputs))
+                    .iter()
+                    .map(|b| b.x.hi)
+                    .sum::<f64>()
+            })
+        });
+    }
+}
+
+criterion_group!(benches, bench, plans, variants, intervals);
 criterion_main!(benches);

@@ -85,10 +85,13 @@ fn answers(cases: &[Case], job: Job) -> Answers {
         .collect();
     let cpu_batch_time = start.elapsed();
     let bounds = match job.kind {
-        Kind::Intervals => cases
-            .iter()
-            .map(|c| interval::shade_unclamped(&c.lights, &c.fragment).to_array())
-            .collect(),
+        Kind::Intervals => {
+            let inputs: Vec<_> = cases.iter().map(|c| (&c.lights, &c.fragment)).collect();
+            interval::shade_unclamped_all(&inputs)
+                .into_iter()
+                .map(|b| b.to_array())
+                .collect()
+        }
         Kind::Tolerance => Vec::new(),
     };
     Answers {

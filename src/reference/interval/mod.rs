@@ -17,13 +17,17 @@
 //! sides, restricting the tested value to the side taken.
 //!
 //! Its parts: `arith`, the interval type and WGSL's rule for each operation; `vec`,
-//! vectors of intervals; `phong`, the library's functions over them.
+//! vectors of intervals; `phong`, the library's functions over them; `lanes`, the same
+//! rules and functions four lights at a time for many cases ([`shade_unclamped_all`],
+//! the same intervals bit for bit).
 
 mod arith;
+mod lanes;
 mod phong;
 mod vec;
 
 pub use arith::*;
+pub use lanes::shade_unclamped_all;
 pub use phong::*;
 pub use vec::IVec3;
 
