@@ -30,12 +30,36 @@ pub struct Geometry {
     pub theta: f64,
 }
 
+/// A fragment's position, unit normal and unit view vector in f64.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Frame {
+    p: DVec3,
+    n: DVec3,
+    v: DVec3,
+}
+
+impl Frame {
+    /// `fragment` seen from `camera`.
+    pub(super) fn of(fragment: &Fragment, camera: Vec3) -> Frame {
+        let p = fragment.position.as_dvec3();
+        Frame {
+            p,
+            n: oracle::safe_normalize(fragment.normal.as_dvec3()),
+            v: oracle::safe_normalize(camera.as_dvec3() - p),
+        }
+    }
+}
+
 impl Geometry {
     /// The geometry of `light` at `fragment` seen from `camera`.
     pub fn of(light: LightRef<'_>, fragment: &Fragment, camera: Vec3) -> Geometry {
-        let p = fragment.position.as_dvec3();
-        let n = oracle::safe_normalize(fragment.normal.as_dvec3());
-        let v = oracle::safe_normalize(camera.as_dvec3() - p);
+        Geometry::at(light, &Frame::of(fragment, camera))
+    }
+
+    /// The geometry of `light` in `frame` (the fragment's part, computed once for all
+    /// its lights: the same values as [`Geometry::of`]).
+    pub(super) fn at(light: LightRef<'_>, frame: &Frame) -> Geometry {
+        let Frame { p, n, v } = *frame;
         let to_light = match light {
             LightRef::Directional(d) => -d.direction.as_dvec3(),
             LightRef::Point(l) => l.position.as_dvec3() - p,

@@ -6,6 +6,7 @@ use phongkit::scene::{
     DirectionalLight, Fragment, LightRef, Lights, Material, PointLight, SpotLight,
 };
 
+use super::geometry::Frame;
 use super::{Case, Geometry, Rng};
 
 /// The largest number of lights in a random case.
@@ -31,15 +32,17 @@ fn random_light_position(rng: &mut Rng, fragment: Vec3) -> Vec3 {
     fragment + rng.direction().normalize() * rng.log_range(0.01, 100.0)
 }
 
-/// Adds one random light of a random type to `lights`.
-fn push_random_light(rng: &mut Rng, lights: &mut Lights, fragment: &Fragment) {
+/// Adds one random light of a random type to `lights`; returns its type's index (0
+/// directional, 1 point, 2 spot).
+fn push_random_light(rng: &mut Rng, lights: &mut Lights, fragment: &Fragment) -> u64 {
     let color = rng.color(4.0);
     let specular = if rng.chance(0.3) {
         color
     } else {
         rng.color(4.0)
     };
-    match rng.below(3) {
+    let kind = rng.below(3);
+    match kind {
         0 => lights.directional.push(DirectionalLight {
             direction: rng.direction(),
             color,
@@ -73,18 +76,19 @@ fn push_random_light(rng: &mut Rng, lights: &mut Lights, fragment: &Fragment) {
             });
         }
     }
+    kind
 }
 
-/// Removes the last light of `lights` (of any type) if it lies near a branch.
-fn last_light_is_near_a_branch(lights: &Lights, fragment: &Fragment) -> bool {
-    let last = [
-        lights.directional.last().map(LightRef::Directional),
-        lights.point.last().map(LightRef::Point),
-        lights.spot.last().map(LightRef::Spot),
-    ];
-    last.into_iter()
-        .flatten()
-        .any(|l| Geometry::of(l, fragment, lights.camera).near_a_branch(l))
+/// Whether the light just added to `lights` (of type `kind`, as `push_random_light`
+/// returns it) lies near a branch at `frame`. Every light before it passed this check
+/// when it was added, and its geometry has not changed since.
+fn newest_light_is_near_a_branch(lights: &Lights, kind: u64, frame: &Frame) -> bool {
+    let newest = match kind {
+        0 => lights.directional.last().map(LightRef::Directional),
+        1 => lights.point.last().map(LightRef::Point),
+        _ => lights.spot.last().map(LightRef::Spot),
+    };
+    newest.is_some_and(|l| Geometry::at(l, frame).near_a_branch(l))
 }
 
 /// Random case `index` of `seed`: a fragment (position in [-10, 10]^3, a non-unit normal,
@@ -119,6 +123,7 @@ pub fn random_case(seed: u64, index: u64) -> Case {
         ..Lights::default()
     };
     let count = rng.below(MAX_RANDOM_LIGHTS + 1);
+    let frame = Frame::of(&fragment, lights.camera);
     for _ in 0..count {
         for _attempt in 0..64 {
             let before = (
@@ -126,8 +131,8 @@ pub fn random_case(seed: u64, index: u64) -> Case {
                 lights.point.len(),
                 lights.spot.len(),
             );
-            push_random_light(&mut rng, &mut lights, &fragment);
-            if !last_light_is_near_a_branch(&lights, &fragment) {
+            let kind = push_random_light(&mut rng, &mut lights, &fragment);
+            if !newest_light_is_near_a_branch(&lights, kind, &frame) {
                 break;
             }
             lights.directional.truncate(before.0);
@@ -136,4 +141,77 @@ pub fn random_case(seed: u64, index: u64) -> Case {
         }
     }
     Case { lights, fragment }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `random_case` as first written: after each draw, the last light of every type is
+    /// checked, each with the fragment's geometry computed afresh.
+    fn random_case_checking_every_type(seed: u64, index: u64) -> Case {
+        let mut rng = Rng::for_case(seed, index);
+        let diffuse = rng.color(1.0);
+        let material = Material {
+            ambient: if rng.chance(0.5) {
+                diffuse
+            } else {
+                rng.color(1.0)
+            },
+            diffuse,
+            specular: if rng.chance(0.2) {
+                Vec3::ZERO
+            } else {
+                rng.color(1.0)
+            },
+            shininess: rng.log_range(0.5, 1000.0),
+        };
+        let fragment = Fragment {
+            position: rng.vec(-10.0, 10.0),
+            normal: rng.direction(),
+            material,
+        };
+        let mut lights = Lights {
+            ambient_light: rng.color(0.3),
+            camera: rng.vec(-20.0, 20.0),
+            ..Lights::default()
+        };
+        for _ in 0..rng.below(MAX_RANDOM_LIGHTS + 1) {
+            for _attempt in 0..64 {
+                let before = (
+                    lights.directional.len(),
+                    lights.point.len(),
+                    lights.spot.len(),
+                );
+                push_random_light(&mut rng, &mut lights, &fragment);
+                let last = [
+                    lights.directional.last().map(LightRef::Directional),
+                    lights.point.last().map(LightRef::Point),
+                    lights.spot.last().map(LightRef::Spot),
+                ];
+                let near = last
+                    .into_iter()
+                    .flatten()
+                    .any(|l| Geometry::of(l, &fragment, lights.camera).near_a_branch(l));
+                if !near {
+                    break;
+                }
+                lights.directional.truncate(before.0);
+                lights.point.truncate(before.1);
+                lights.spot.truncate(before.2);
+            }
+        }
+        Case { lights, fragment }
+    }
+
+    #[test]
+    fn checking_the_newest_light_draws_the_same_cases() {
+        let mut with_lights = 0;
+        for i in 0..20_000 {
+            let case = random_case(3, i);
+            assert_eq!(case, random_case_checking_every_type(3, i), "case {i}");
+            with_lights += usize::from(case.lights.count() > 0);
+        }
+        assert!(with_lights > 15_000, "{with_lights}");
+    }
 }
