@@ -91,12 +91,8 @@ fn newest_light_is_near_a_branch(lights: &Lights, kind: u64, frame: &Frame) -> b
     newest.is_some_and(|l| Geometry::at(l, frame).near_a_branch(l))
 }
 
-/// Random case `index` of `seed`: a fragment (position in [-10, 10]^3, a non-unit normal,
-/// material coefficients in [0, 1], shininess log-uniform in [0.5, 1000]), a camera, and
-/// 0 to 8 lights of mixed types with colours up to 4, so the sum often overflows. Lights
-/// within `BRANCH_MARGIN` (1e-3) of a discontinuity are drawn again.
-pub fn random_case(seed: u64, index: u64) -> Case {
-    let mut rng = Rng::for_case(seed, index);
+/// A random case's fragment, and its lights with no light yet (ambient light and camera).
+fn fragment_and_empty_lights(rng: &mut Rng) -> (Fragment, Lights) {
     let diffuse = rng.color(1.0);
     let material = Material {
         ambient: if rng.chance(0.5) {
@@ -117,11 +113,21 @@ pub fn random_case(seed: u64, index: u64) -> Case {
         normal: rng.direction(),
         material,
     };
-    let mut lights = Lights {
+    let lights = Lights {
         ambient_light: rng.color(0.3),
         camera: rng.vec(-20.0, 20.0),
         ..Lights::default()
     };
+    (fragment, lights)
+}
+
+/// Random case `index` of `seed`: a fragment (position in [-10, 10]^3, a non-unit normal,
+/// material coefficients in [0, 1], shininess log-uniform in [0.5, 1000]), a camera, and
+/// 0 to 8 lights of mixed types with colours up to 4, so the sum often overflows. Lights
+/// within `BRANCH_MARGIN` (1e-3) of a discontinuity are drawn again.
+pub fn random_case(seed: u64, index: u64) -> Case {
+    let mut rng = Rng::for_case(seed, index);
+    let (fragment, mut lights) = fragment_and_empty_lights(&mut rng);
     let count = rng.below(MAX_RANDOM_LIGHTS + 1);
     let frame = Frame::of(&fragment, lights.camera);
     for _ in 0..count {
@@ -147,35 +153,11 @@ pub fn random_case(seed: u64, index: u64) -> Case {
 mod tests {
     use super::*;
 
-    /// `random_case` as first written: after each draw, the last light of every type is
-    /// checked, each with the fragment's geometry computed afresh.
+    /// `random_case`'s light loop as first written: after each draw, the last light of
+    /// every type is checked, each with the fragment's geometry computed afresh.
     fn random_case_checking_every_type(seed: u64, index: u64) -> Case {
         let mut rng = Rng::for_case(seed, index);
-        let diffuse = rng.color(1.0);
-        let material = Material {
-            ambient: if rng.chance(0.5) {
-                diffuse
-            } else {
-                rng.color(1.0)
-            },
-            diffuse,
-            specular: if rng.chance(0.2) {
-                Vec3::ZERO
-            } else {
-                rng.color(1.0)
-            },
-            shininess: rng.log_range(0.5, 1000.0),
-        };
-        let fragment = Fragment {
-            position: rng.vec(-10.0, 10.0),
-            normal: rng.direction(),
-            material,
-        };
-        let mut lights = Lights {
-            ambient_light: rng.color(0.3),
-            camera: rng.vec(-20.0, 20.0),
-            ..Lights::default()
-        };
+        let (fragment, mut lights) = fragment_and_empty_lights(&mut rng);
         for _ in 0..rng.below(MAX_RANDOM_LIGHTS + 1) {
             for _attempt in 0..64 {
                 let before = (
