@@ -144,7 +144,8 @@ fn raw_scene(b: &mut Bytes) -> Scene {
     }
 }
 
-/// `reference_eval`: raw f32 inputs through the CLI's validation, then every variant.
+/// `reference_eval`: raw f32 inputs through the CLI's validation, then every variant, and the
+/// interval evaluator in lanes against the scalar one.
 pub fn reference_eval(data: &[u8]) {
     let scene = raw_scene(&mut Bytes(data));
     match scene.validate() {
@@ -168,6 +169,16 @@ pub fn reference_eval(data: &[u8]) {
             }
             let c = reference::f32::shade(&scene.lights, f);
             assert!(!c.is_nan(), "reference: {c} for {scene:?}");
+            // The interval evaluator in lanes gives the scalar one's bounds, bit for bit.
+            let lanes = interval::shade_unclamped_all(&[(&scene.lights, f)]);
+            let scalar = interval::shade_unclamped(&scene.lights, f);
+            let bits = |v: interval::IVec3| v.to_array().map(|i| (i.lo.to_bits(), i.hi.to_bits()));
+            assert_eq!(
+                bits(lanes[0]),
+                bits(scalar),
+                "interval lanes {:?} against scalar {scalar:?} for {scene:?}",
+                lanes[0]
+            );
         }
     }
 }
