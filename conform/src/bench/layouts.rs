@@ -244,43 +244,9 @@ impl Packed {
                 })
                 .collect::<Vec<_>>(),
         });
-        let queries = device.create_query_set(&wgpu::QuerySetDescriptor {
-            label: Some("packed timestamps"),
-            ty: wgpu::QueryType::Timestamp,
-            count: 2,
-        });
-        let resolve = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("timestamps"),
-            size: 16,
-            usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
-            mapped_at_creation: false,
-        });
-        let stamps = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("timestamps read-back"),
-            size: 16,
-            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let mut encoder = device.create_command_encoder(&Default::default());
-        {
-            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some("packed"),
-                timestamp_writes: Some(wgpu::ComputePassTimestampWrites {
-                    query_set: &queries,
-                    beginning_of_pass_write_index: Some(0),
-                    end_of_pass_write_index: Some(1),
-                }),
-            });
-            pass.set_pipeline(&self.pipeline);
-            pass.set_bind_group(0, &bind_group, &[]);
-            pass.dispatch_workgroups((n as u32).div_ceil(self.workgroup), 1, 1);
-        }
-        encoder.resolve_query_set(&queries, 0..2, &resolve, 0);
-        encoder.copy_buffer_to_buffer(&resolve, 0, &stamps, 0, 16);
-        gpu.queue.submit([encoder.finish()]);
-        let t: Vec<u64> = crate::gpu::read_buffer(device, &stamps, 16)?;
-        let ticks = t[1].saturating_sub(t[0]) as f64 * f64::from(gpu.queue.get_timestamp_period());
-        Ok(Duration::from_nanos(ticks as u64))
+        let workgroups = (n as u32).div_ceil(self.workgroup);
+        crate::gpu::timed_dispatch(gpu, "packed", &self.pipeline, &bind_group, workgroups)?
+            .ok_or_else(|| GpuError::Limit("bench layouts needs TIMESTAMP_QUERY".into()))
     }
 }
 

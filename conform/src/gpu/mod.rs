@@ -8,11 +8,13 @@ pub(crate) mod dispatch;
 mod kernel;
 mod readback;
 pub(crate) mod scene;
+mod timing;
 
 pub use device::{Adapter, Driver, Gpu};
 pub use kernel::spirv_from_glsl_include;
 pub use readback::{read_buffer, read_texture};
 pub use scene::{SceneKernel, TimedColors, scene_bind_group_layout_entries, scene_buffers};
+pub(crate) use timing::timed_dispatch;
 
 /// A GPU step that failed, naming the step.
 #[derive(Debug, Clone, thiserror::Error)]

@@ -344,53 +344,12 @@ impl SceneKernel {
                 })
                 .collect::<Vec<_>>(),
         });
-        let timed = device.features().contains(wgpu::Features::TIMESTAMP_QUERY);
-        let queries = timed.then(|| {
-            device.create_query_set(&wgpu::QuerySetDescriptor {
-                label: Some("scene timestamps"),
-                ty: wgpu::QueryType::Timestamp,
-                count: 2,
-            })
-        });
+        let workgroups = (fragments.len() as u32).div_ceil(WORKGROUP_SIZE);
         let mut times = Vec::new();
         for _ in 0..repetitions.max(1) {
-            let resolve = device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("timestamps"),
-                size: 16,
-                usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
-                mapped_at_creation: false,
-            });
-            let stamps = device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("timestamps read-back"),
-                size: 16,
-                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            });
-            let mut encoder = device.create_command_encoder(&Default::default());
-            {
-                let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                    label: Some("scene"),
-                    timestamp_writes: queries.as_ref().map(|q| wgpu::ComputePassTimestampWrites {
-                        query_set: q,
-                        beginning_of_pass_write_index: Some(0),
-                        end_of_pass_write_index: Some(1),
-                    }),
-                });
-                pass.set_pipeline(&self.pipeline);
-                pass.set_bind_group(0, &bind_group, &[]);
-                pass.dispatch_workgroups((fragments.len() as u32).div_ceil(WORKGROUP_SIZE), 1, 1);
-            }
-            if let Some(q) = &queries {
-                encoder.resolve_query_set(q, 0..2, &resolve, 0);
-                encoder.copy_buffer_to_buffer(&resolve, 0, &stamps, 0, 16);
-            }
-            gpu.queue.submit([encoder.finish()]);
-            if queries.is_some() {
-                let t: Vec<u64> = super::read_buffer(&gpu.device, &stamps, 16)?;
-                let ticks =
-                    t[1].saturating_sub(t[0]) as f64 * f64::from(gpu.queue.get_timestamp_period());
-                times.push(Duration::from_nanos(ticks as u64));
-            }
+            let time =
+                super::timed_dispatch(gpu, "scene", &self.pipeline, &bind_group, workgroups)?;
+            times.extend(time);
         }
         let readback = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("colors read-back"),
