@@ -221,6 +221,17 @@ fn steps(a: &[u8], b: &[u8]) -> (f64, u8) {
     (within, per_pixel.into_iter().max().unwrap_or(0))
 }
 
+/// The bar for a browser picture against `phongkit render` on the CPU: at most one
+/// 8-bit step on at least 99.9% of the pixels, and none more than 4 steps off.
+fn assert_like_the_cpu(got: &[u8], cpu: &[u8], what: &str) {
+    let (within, max) = steps(got, cpu);
+    eprintln!("{what}: {within} of the pixels within one 8-bit step of the CPU, max {max}");
+    assert!(
+        within >= 0.999 && max <= 4,
+        "{what}: {within} within one step, max {max}"
+    );
+}
+
 #[test]
 fn the_demo_page_renders_like_phongkit_render_switches_variants_and_checks_the_browser() {
     use phongkit_conform::render::{Camera, raycast};
@@ -232,19 +243,9 @@ fn the_demo_page_renders_like_phongkit_render_switches_variants_and_checks_the_b
     let cpu = |v: Variant| raycast::render(scene, &camera, v).to_rgba8();
 
     let precise = to_rgba8(&b.report("pixels-precise").unwrap());
-    let (within, max) = steps(&precise, &cpu(Variant::Precise));
-    assert!(
-        within >= 0.999 && max <= 4,
-        "precise: {within} within one step, max {max}"
-    );
-    eprintln!("demo, precise: {within} of the pixels within one 8-bit step of the CPU, max {max}");
+    assert_like_the_cpu(&precise, &cpu(Variant::Precise), "demo, precise");
     let blinn = to_rgba8(&b.report("pixels-blinn-phong").unwrap());
-    let (within, max) = steps(&blinn, &cpu(Variant::BlinnPhong));
-    assert!(
-        within >= 0.999 && max <= 4,
-        "blinn-phong: {within} within one step, max {max}"
-    );
-    eprintln!("demo, blinn-phong: {within} within one step, max {max}");
+    assert_like_the_cpu(&blinn, &cpu(Variant::BlinnPhong), "demo, blinn-phong");
     let (_, changed) = steps(&precise, &blinn);
     assert!(
         changed > 4,
@@ -263,11 +264,10 @@ fn the_demo_page_renders_like_phongkit_render_switches_variants_and_checks_the_b
     let dropped = b.report("pixels-dropped");
     let dropped =
         to_rgba8(&dropped.unwrap_or_else(|e| panic!("{e}: {:?}", b.report("dropped-error"))));
-    let (within, max) = steps(&dropped, &cpu(Variant::Precise));
-    eprintln!("demo, a dropped scene file: {within} within one step, max {max}");
-    assert!(
-        within >= 0.999 && max <= 4,
-        "dropped: {within} within one step, max {max}"
+    assert_like_the_cpu(
+        &dropped,
+        &cpu(Variant::Precise),
+        "demo, a dropped scene file",
     );
     let bad = String::from_utf8(b.report("dropped-error").unwrap()).unwrap();
     assert!(
@@ -316,12 +316,5 @@ fn three_js_renders_the_four_lights_scene_with_phongkits_wgsl_like_phongkit_rend
     let (w, h) = phongkit_conform::demo::size("four-lights");
     let cpu =
         raycast::render(scene, &Camera::new(scene, w, h).unwrap(), Variant::Precise).to_rgba8();
-    let (within, max) = steps(&to_rgba8(&pixels), &cpu);
-    eprintln!(
-        "three.js: {within} of the pixels within one 8-bit step of phongkit render, max {max}"
-    );
-    assert!(
-        within >= 0.999 && max <= 4,
-        "three.js: {within} within one step, max {max}"
-    );
+    assert_like_the_cpu(&to_rgba8(&pixels), &cpu, "three.js");
 }
