@@ -253,7 +253,13 @@ impl Term for DirectionalLight {
     #[inline]
     #[target_feature(enable = "avx2")]
     unsafe fn term(f: &Frame4, lights: &[&DirectionalLight; N]) -> V4 {
-        directional(f, lights)
+        let l = safe_normalize(V4::input(|i| lights[i].direction).neg());
+        light_terms(
+            f,
+            l,
+            V4::input(|i| lights[i].color),
+            V4::input(|i| lights[i].specular),
+        )
     }
 }
 
@@ -262,7 +268,17 @@ impl Term for PointLight {
     #[inline]
     #[target_feature(enable = "avx2")]
     unsafe fn term(f: &Frame4, lights: &[&PointLight; N]) -> V4 {
-        point(f, lights)
+        let to_light = V4::input(|i| lights[i].position).sub(f.position);
+        let distance = to_light.length();
+        let l = normalize_by(to_light, distance);
+        let a = attenuation(distance, V4::input(|i| lights[i].attenuation));
+        light_terms(
+            f,
+            l,
+            V4::input(|i| lights[i].color),
+            V4::input(|i| lights[i].specular),
+        )
+        .scale(a)
     }
 }
 
@@ -271,63 +287,26 @@ impl Term for SpotLight {
     #[inline]
     #[target_feature(enable = "avx2")]
     unsafe fn term(f: &Frame4, lights: &[&SpotLight; N]) -> V4 {
-        spot(f, lights)
-    }
-}
-
-/// Mirrors `phong::directional_unit`.
-#[inline]
-#[target_feature(enable = "avx2")]
-fn directional(f: &Frame4, lights: &[&DirectionalLight; N]) -> V4 {
-    let l = safe_normalize(V4::input(|i| lights[i].direction).neg());
-    light_terms(
-        f,
-        l,
-        V4::input(|i| lights[i].color),
-        V4::input(|i| lights[i].specular),
-    )
-}
-
-/// Mirrors `phong::point_unit`.
-#[inline]
-#[target_feature(enable = "avx2")]
-fn point(f: &Frame4, lights: &[&PointLight; N]) -> V4 {
-    let to_light = V4::input(|i| lights[i].position).sub(f.position);
-    let distance = to_light.length();
-    let l = normalize_by(to_light, distance);
-    let a = attenuation(distance, V4::input(|i| lights[i].attenuation));
-    light_terms(
-        f,
-        l,
-        V4::input(|i| lights[i].color),
-        V4::input(|i| lights[i].specular),
-    )
-    .scale(a)
-}
-
-/// Mirrors `phong::spot_unit`.
-#[inline]
-#[target_feature(enable = "avx2")]
-fn spot(f: &Frame4, lights: &[&SpotLight; N]) -> V4 {
-    let to_light = V4::input(|i| lights[i].position).sub(f.position);
-    let distance = to_light.length();
-    let l = normalize_by(to_light, distance);
-    let factor = mul(
-        spot_factor(
-            V4::input(|i| lights[i].direction),
-            I4::input(lights.map(|l| l.cos_inner)),
-            I4::input(lights.map(|l| l.cos_outer)),
+        let to_light = V4::input(|i| lights[i].position).sub(f.position);
+        let distance = to_light.length();
+        let l = normalize_by(to_light, distance);
+        let factor = mul(
+            spot_factor(
+                V4::input(|i| lights[i].direction),
+                I4::input(lights.map(|l| l.cos_inner)),
+                I4::input(lights.map(|l| l.cos_outer)),
+                l,
+            ),
+            attenuation(distance, V4::input(|i| lights[i].attenuation)),
+        );
+        light_terms(
+            f,
             l,
-        ),
-        attenuation(distance, V4::input(|i| lights[i].attenuation)),
-    );
-    light_terms(
-        f,
-        l,
-        V4::input(|i| lights[i].color),
-        V4::input(|i| lights[i].specular),
-    )
-    .scale(factor)
+            V4::input(|i| lights[i].color),
+            V4::input(|i| lights[i].specular),
+        )
+        .scale(factor)
+    }
 }
 
 /// One fragment's shared intervals, computed four fragments at a time.
