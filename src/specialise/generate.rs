@@ -7,7 +7,7 @@
 //!
 //! | binding | resource | WGSL type | present |
 //! |---|---|---|---|
-//! | 0 | uniform (storage, read in the compute and render stages) | `PhongSceneUniform` (ambient light, camera, runtime counts; 48 bytes) | always |
+//! | 0 | uniform (storage, read in the compute and render stages where [`is_storage`] says) | `PhongSceneUniform` (ambient light, camera, runtime counts; 48 bytes) | always |
 //! | 1 | uniform | `PhongMaterial` (48 bytes) | always |
 //! | 2 | uniform | `array<PhongDirectionalLight, N>` (48 bytes each) | directional lights |
 //! | 3 | uniform | `array<PhongPointLight, N>` (64 bytes each) | point lights |
@@ -25,14 +25,15 @@
 //! ([`COUNT_OVERRIDES`]): a pipeline that sets it loops to it as to a constant, and one
 //! that leaves it at [`RUNTIME_COUNT`] reads the count from binding 0. Nothing a compute
 //! or render scene shader branches or loops on is a uniform value: exact counts are
-//! constants, "up to" counts are overrides or come from binding 0, a read-only storage
+//! constants, "up to" counts are overrides or come from binding 0, then a read-only storage
 //! buffer there, and material and light switches are `select`s
 //! (docs/specialisation.md explains the driver trap this avoids; in the fragment stage,
 //! which keeps a uniform, "up to" counts are uniform values). Directional and point arrays
 //! are uniform buffers, and every binding is a uniform in the fragment stage, so that GLSL
 //! 330 and ES 300, which have no storage buffers, take the same shader; the spot array is
-//! a storage buffer in the compute and render stages because a fourth uniform buffer
-//! there crashes lavapipe 22.3 once the loops are unrolled ([`space`]). The ranges are
+//! a storage buffer in the compute and render stages, and binding 0 is one there unless
+//! the counts are exact and it is one of at most three uniform buffers, because a fourth
+//! uniform buffer crashes lavapipe 22.3 once the loops are unrolled ([`is_storage`]). The ranges are
 //! storage buffers: as a fourth uniform array they crashed lavapipe too, so range culling
 //! needs a target with storage buffers (not GLSL 330 or ES 300). The fragment stage reads
 //! `@location(0)` world position and `@location(1)` normal and writes `@location(0)`.
@@ -102,11 +103,11 @@ pub const WORKGROUP_SIZE: u32 = 64;
 
 /// The scene uniform's struct and the bindings 0 (see [`is_storage`]) and 1 (a uniform).
 ///
-/// The compute and render stages read binding 0 as a read-only storage buffer (same
-/// bytes, same layout), so the runtime counts of "up to" light types are no uniform
-/// values that lavapipe would inline and recompile for.
-fn uniforms(stage: Stage) -> String {
-    let space = space(0, stage);
+/// The compute and render stages of a shader with "up to" counts read binding 0 as a
+/// read-only storage buffer (same bytes, same layout), so the runtime counts are no
+/// uniform values that lavapipe would inline and recompile for.
+fn uniforms(features: &SceneFeatures, stage: Stage) -> String {
+    let space = space(0, stage, features);
     format!(
         "
 struct PhongSceneUniform {{
@@ -284,25 +285,36 @@ pub fn array_len(count: LightCount) -> u32 {
 }
 
 /// Whether the read-only scene binding `binding` (0 to 4) is a read-only storage buffer
-/// in `stage`, rather than a uniform: binding 0 and the spot array (4) in the compute and
-/// render stages. The fragment stage keeps uniforms (GLSL 330 and ES 300 have no storage
-/// buffers). Hosts size their buffers' usages and layouts by it
+/// in `stage` for a scene shader of `features`, rather than a uniform. In the compute and
+/// render stages the spot array (4) always is, and binding 0 is unless every count is
+/// exact and the shader has at most one of the directional and point arrays; every other
+/// binding, and every binding of the fragment stage, is a uniform (GLSL 330 and ES 300
+/// have no storage buffers). Hosts size their buffers' usages and layouts by it
 /// (`phongkit_conform::gpu::scene_buffers`, `phongkit_conform::gpu::scene_bind_group_layout_entries`).
 ///
-/// lavapipe 22.3 inlines uniform values into the shader and recompiles it at each
-/// dispatch (docs/specialisation.md); storage values it does not touch. And with the light
-/// loops unrolled (constant bounds), a compute shader with four uniform buffers (material
-/// and all three light arrays) crashed it at its first dispatch, SIGSEGV in its queue
-/// thread, as a fourth uniform array (the ranges) did before; with the spot array in
-/// storage, at most three remain (material, directional and point lights), and every
-/// scene and variant runs (`tests/specialisation.rs`).
-pub fn is_storage(binding: u32, stage: Stage) -> bool {
-    matches!(binding, 0 | 4) && matches!(stage, Stage::Compute | Stage::Render)
+/// Why, on lavapipe 22.3 (docs/specialisation.md): it inlines uniform values that decide a
+/// loop bound and recompiles the shader at each dispatch, and storage values it does not
+/// touch, so an "up to" count's runtime bound comes from storage. A uniform is far cheaper
+/// to read: one load and a broadcast per value, where a storage load loops over the lanes
+/// (4 point lights: 0.92-0.98x the plain packed kernel with binding 0 a uniform, 1.19-1.21x
+/// with it in storage, Zen 3). But with the loops unrolled, some shaders with four uniform
+/// buffers crash lavapipe at their first dispatch (SIGSEGV in its queue thread: the
+/// material and three light arrays; binding 0, the material, directional and point
+/// arrays with the `stable` variant), so the compute and render stages keep at most three:
+/// the material, and two of binding 0 and the directional and point arrays.
+/// `conform/tests/suite/specialisation.rs` runs every scene with every variant.
+pub fn is_storage(binding: u32, stage: Stage, features: &SceneFeatures) -> bool {
+    let exact = [features.directional, features.point, features.spot]
+        .into_iter()
+        .all(|c| matches!(c, LightCount::Exactly(_)));
+    let scene_uniform = exact && !(features.directional.present() && features.point.present());
+    let in_storage = binding == 4 || (binding == 0 && !scene_uniform);
+    in_storage && matches!(stage, Stage::Compute | Stage::Render)
 }
 
 /// The WGSL address space of the read-only scene binding `binding` in `stage`.
-fn space(binding: u32, stage: Stage) -> &'static str {
-    if is_storage(binding, stage) {
+fn space(binding: u32, stage: Stage, features: &SceneFeatures) -> &'static str {
+    if is_storage(binding, stage, features) {
         "storage, read"
     } else {
         "uniform"
@@ -331,7 +343,7 @@ fn light_bindings(f: &SceneFeatures, stage: Stage) -> String {
     ] {
         if count.present() {
             let n = array_len(count);
-            let space = space(binding, stage);
+            let space = space(binding, stage, f);
             let _ = writeln!(
                 s,
                 "@group(0) @binding({binding}) var<{space}> {name}: array<{ty}, {n}>;"
@@ -429,7 +441,7 @@ pub fn scene_wgsl(features: &SceneFeatures, stage: Stage) -> String {
     format!(
         "{}\n// ---- scene shader generated by phongkit for {features:?} ----\n{}{}\n{}{}",
         features.variant.wgsl(),
-        uniforms(stage),
+        uniforms(features, stage),
         light_bindings(features, stage),
         shade_function(features, stage),
         entry_point(stage)

@@ -2,7 +2,8 @@
 // renderer author would write one by hand, with no library function, no safe
 // normalisation and no branch on a uniform. `phongkit bench specialisation` times every
 // scene shader against it. It reads the compute scene shader's bindings (the generic
-// shader's array sizes) and prepends the constants
+// shader's array sizes), every light and the scene block as uniforms (as an exact-count
+// scene shader does; the counts are constants), and prepends the constants
 //   DIRECTIONAL_COUNT, POINT_COUNT, SPOT_COUNT: u32    the scene's light counts
 //   SPECULAR: bool                                      whether the material is specular
 // Spot cones are smooth (the benchmark scenes have no hard edge).
@@ -50,7 +51,7 @@ struct Fragment {
     normal: vec3f,
 }
 
-@group(0) @binding(0) var<storage, read> scene: Scene;
+@group(0) @binding(0) var<uniform> scene: Scene;
 @group(0) @binding(1) var<uniform> material: Material;
 @group(0) @binding(2) var<uniform> directional_lights: array<Directional, 16>;
 @group(0) @binding(3) var<uniform> point_lights: array<Point, 256>;

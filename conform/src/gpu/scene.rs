@@ -64,7 +64,7 @@ pub fn scene_buffers(
         .map(|b| {
             let storage = [Stage::Compute, Stage::Render]
                 .into_iter()
-                .any(|stage| is_storage(b.binding, stage));
+                .any(|stage| is_storage(b.binding, stage, features));
             let usage = if storage {
                 uniform | wgpu::BufferUsages::STORAGE
             } else {
@@ -114,7 +114,7 @@ pub fn scene_bind_group_layout_entries(
         return vec![entry(11, uniform)];
     }
     let space = |binding| {
-        if is_storage(binding, stage) {
+        if is_storage(binding, stage, features) {
             read
         } else {
             uniform

@@ -304,7 +304,7 @@ fn specialised_and_generic_shaders_pass_the_interval_verdict_on_lavapipe() {
 
 /// Constant loop bounds make lavapipe 22.3 unroll the light loops; some unrolled shaders
 /// with four uniform buffers crashed it (SIGSEGV in its queue thread), which is why the
-/// compute stage reads the spot array from storage. Every variant's specialised kernel
+/// compute stage keeps at most three (`phongkit::specialise::is_storage`). Every variant's specialised kernel
 /// of every benchmark scene runs here, against its own CPU mirror (f16 rounds to 2^-11
 /// per operation and pow multiplies that by the exponent, so it gets 0.25).
 #[test]

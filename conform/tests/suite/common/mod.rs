@@ -38,7 +38,7 @@ struct Fragment {
     normal: vec3f,
 }
 
-@group(0) @binding(0) var<storage, read> scene: Scene;
+@group(0) @binding(0) var<uniform> scene: Scene;
 @group(0) @binding(1) var<uniform> material: PhongMaterial;
 @group(0) @binding(3) var<uniform> lights: array<PhongPointLight, 4>;
 @group(0) @binding(5) var<storage, read> fragments: array<Fragment>;
