@@ -159,7 +159,7 @@ fn scene_assets(
         source,
     })?;
     let features = SceneFeatures::GENERIC;
-    let mut parts: Vec<(u32, Vec<u8>)> = light_bindings(&features, &scene.lights)
+    let mut parts: Vec<(u32, Vec<u8>)> = light_bindings(&features, Stage::Render, &scene.lights)
         .into_iter()
         .map(|b| (b.binding, b.bytes))
         .collect();

@@ -8,7 +8,7 @@ use crate::layout::{
 use crate::scene::{Lights, Material};
 
 use super::features::{LightCount, SceneFeatures};
-use super::generate::array_len;
+use super::generate::{Stage, array_len, lights_in_one_block};
 
 /// One binding's contents.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -28,31 +28,38 @@ fn padded<T: bytemuck::Pod + Default>(count: LightCount, mut v: Vec<T>) -> Vec<u
     bytemuck::cast_slice(&v).to_vec()
 }
 
-/// Bindings 0 (the scene uniform: ambient light, camera, counts) and 2, 3, 4 (the light
-/// arrays the features have), which every stage of a scene shader reads.
+/// The bindings every stage of a scene shader reads: 0 (the scene uniform: ambient light,
+/// camera, counts) and the light arrays the features have, at 2, 3 and 4 (one binding per
+/// light type), or in the compute stage one block at 2 holding them all in that order
+/// ([`super::lights_in_one_block`]).
 ///
 /// ```
 /// use glam::Vec3;
-/// use phongkit::scene::{Lights, PointLight};
-/// use phongkit::specialise::{SceneFeatures, light_bindings};
+/// use phongkit::scene::{DirectionalLight, Lights, PointLight};
+/// use phongkit::specialise::{SceneFeatures, Stage, light_bindings};
 ///
-/// let four_points = Lights {
+/// let lights = Lights {
+///     directional: vec![DirectionalLight { direction: -Vec3::Y, color: Vec3::ONE, specular: Vec3::ONE }],
 ///     point: vec![PointLight { position: Vec3::Y, color: Vec3::ONE, specular: Vec3::ONE, attenuation: Vec3::X }; 4],
 ///     ..Lights::default()
 /// };
-/// let features = SceneFeatures::of_lights(&four_points, true);
-/// let b = light_bindings(&features, &four_points);
-/// assert_eq!(b.iter().map(|b| b.binding).collect::<Vec<_>>(), [0, 3]);
-/// assert_eq!(b[1].block, "PhongPointLightsBlock");
-/// assert_eq!(b[1].bytes.len(), 4 * 64);
+/// let features = SceneFeatures::of_lights(&lights, true);
+/// let fragment = light_bindings(&features, Stage::Fragment, &lights);
+/// assert_eq!(fragment.iter().map(|b| b.binding).collect::<Vec<_>>(), [0, 2, 3]);
+/// assert_eq!(fragment[2].block, "PhongPointLightsBlock");
+/// assert_eq!(fragment[2].bytes.len(), 4 * 64);
+/// let compute = light_bindings(&features, Stage::Compute, &lights);
+/// assert_eq!(compute.iter().map(|b| b.binding).collect::<Vec<_>>(), [0, 2]);
+/// assert_eq!(compute[1].block, "PhongLightsBlock");
+/// assert_eq!(compute[1].bytes, [fragment[1].bytes.clone(), fragment[2].bytes.clone()].concat());
 /// ```
-pub fn light_bindings(features: &SceneFeatures, lights: &Lights) -> Vec<BindingData> {
+pub fn light_bindings(features: &SceneFeatures, stage: Stage, lights: &Lights) -> Vec<BindingData> {
     let f = features;
-    let mut out = vec![BindingData {
+    let scene = BindingData {
         binding: 0,
         block: "PhongSceneBlock",
         bytes: bytemuck::bytes_of(&GpuSceneUniform::from(lights)).to_vec(),
-    }];
+    };
     let arrays = [
         (f.directional, 2, "PhongDirectionalLightsBlock", {
             let v: Vec<GpuDirectionalLight> = lights.directional.iter().map(Into::into).collect();
@@ -67,14 +74,23 @@ pub fn light_bindings(features: &SceneFeatures, lights: &Lights) -> Vec<BindingD
             padded(f.spot, v)
         }),
     ];
-    for (count, binding, block, bytes) in arrays {
-        if count.present() {
+    let present = arrays.into_iter().filter(|(count, ..)| count.present());
+    let mut out = vec![scene];
+    if lights_in_one_block(stage) {
+        let bytes: Vec<u8> = present.flat_map(|(.., bytes)| bytes).collect();
+        if !bytes.is_empty() {
             out.push(BindingData {
-                binding,
-                block,
+                binding: 2,
+                block: "PhongLightsBlock",
                 bytes,
             });
         }
+    } else {
+        out.extend(present.map(|(_, binding, block, bytes)| BindingData {
+            binding,
+            block,
+            bytes,
+        }));
     }
     out
 }

@@ -224,7 +224,11 @@ fn shade_function(f: &SceneFeatures, stage: Stage) -> String {
     if f.directional.present() {
         let (open, end) = light_loop(f.directional, "directional_count", COUNT_OVERRIDES[0]);
         s.push_str(&open);
-        s.push_str("        let light = phong_directional_lights[i];\n");
+        let _ = writeln!(
+            s,
+            "        let light = {}[i];",
+            light_array(stage, "directional")
+        );
         s.push_str("        let l = phong_safe_normalize(-light.direction);\n");
         s.push_str(&terms(f));
         s.push_str("        color += c;\n");
@@ -233,7 +237,7 @@ fn shade_function(f: &SceneFeatures, stage: Stage) -> String {
     if f.point.present() {
         let (open, end) = light_loop(f.point, "point_count", COUNT_OVERRIDES[1]);
         s.push_str(&open);
-        s.push_str("        let light = phong_point_lights[i];\n");
+        let _ = writeln!(s, "        let light = {}[i];", light_array(stage, "point"));
         s.push_str("        let to_light = light.position - position;\n");
         let (guard, unguard) = range_guard(f, "phong_point_ranges");
         s.push_str(&guard);
@@ -251,7 +255,7 @@ fn shade_function(f: &SceneFeatures, stage: Stage) -> String {
     if f.spot.present() {
         let (open, end) = light_loop(f.spot, "spot_count", COUNT_OVERRIDES[2]);
         s.push_str(&open);
-        s.push_str("        let light = phong_spot_lights[i];\n");
+        let _ = writeln!(s, "        let light = {}[i];", light_array(stage, "spot"));
         s.push_str("        let to_light = light.position - position;\n");
         let (guard, unguard) = range_guard(f, "phong_spot_ranges");
         s.push_str(&guard);
@@ -277,6 +281,16 @@ fn shade_function(f: &SceneFeatures, stage: Stage) -> String {
     s
 }
 
+/// The WGSL expression of light type `name`'s array (`directional`, `point`, `spot`) in
+/// `stage`.
+fn light_array(stage: Stage, name: &str) -> String {
+    if lights_in_one_block(stage) {
+        format!("phong_lights.{name}")
+    } else {
+        format!("phong_{name}_lights")
+    }
+}
+
 /// The size of a light type's uniform array.
 pub fn array_len(count: LightCount) -> u32 {
     match count {
@@ -284,32 +298,51 @@ pub fn array_len(count: LightCount) -> u32 {
     }
 }
 
+/// Whether the compute stage's light arrays are members of one uniform block,
+/// `PhongLights` at binding 2 (`directional`, `point`, `spot`: the types the shader has,
+/// in that order, each padded to its array length), rather than a binding per light type
+/// (2, 3 and 4) as in the other stages. [`super::light_bindings`] gives the bytes either
+/// way.
+///
+/// Why: llvmpipe (lavapipe 22.3) reads a uniform far faster than a storage value, but
+/// with the light loops unrolled some shaders with four or more uniform buffers crash it
+/// at their first dispatch (SIGSEGV in its queue thread: the material with three light
+/// arrays; the scene block, material, directional and point arrays with the `stable`
+/// variant), while every shader with at most three has run. One block keeps every light a
+/// uniform in at most three buffers (scene, material, lights): the 8-mixed specialised
+/// shader runs 0.95-1.0x a plain packed kernel instead of 2.4x with its spot array in
+/// storage (docs/specialisation.md). The fragment stage keeps one block per type, which
+/// GLSL ES 300's 16 KiB minimum block size needs for the generic shader's arrays.
+pub fn lights_in_one_block(stage: Stage) -> bool {
+    stage == Stage::Compute
+}
+
 /// Whether the read-only scene binding `binding` (0 to 4) is a read-only storage buffer
-/// in `stage` for a scene shader of `features`, rather than a uniform. In the compute and
-/// render stages the spot array (4) always is, and binding 0 is unless every count is
-/// exact and the shader has at most one of the directional and point arrays; every other
-/// binding, and every binding of the fragment stage, is a uniform (GLSL 330 and ES 300
-/// have no storage buffers). Hosts size their buffers' usages and layouts by it
+/// in `stage` for a scene shader of `features`, rather than a uniform: in the compute
+/// stage, binding 0 where some count is "up to" ([`LightCount::UpTo`]); in the render
+/// stage, binding 0 and the spot array (4); nothing in the fragment stage (GLSL 330 and ES
+/// 300 have no storage buffers). Hosts size their buffers' usages and layouts by it
 /// (`phongkit_conform::gpu::scene_buffers`, `phongkit_conform::gpu::scene_bind_group_layout_entries`).
 ///
-/// Why, on lavapipe 22.3 (docs/specialisation.md): it inlines uniform values that decide a
-/// loop bound and recompiles the shader at each dispatch, and storage values it does not
-/// touch, so an "up to" count's runtime bound comes from storage. A uniform is far cheaper
-/// to read: one load and a broadcast per value, where a storage load loops over the lanes
-/// (4 point lights: 0.92-0.98x the plain packed kernel with binding 0 a uniform, 1.19-1.21x
-/// with it in storage, Zen 3). But with the loops unrolled, some shaders with four uniform
-/// buffers crash lavapipe at their first dispatch (SIGSEGV in its queue thread: the
-/// material and three light arrays; binding 0, the material, directional and point
-/// arrays with the `stable` variant), so the compute and render stages keep at most three:
-/// the material, and two of binding 0 and the directional and point arrays.
-/// `conform/tests/suite/specialisation.rs` runs every scene with every variant.
+/// lavapipe 22.3 inlines uniform values that decide a loop bound into the shader and
+/// recompiles it at each dispatch (docs/specialisation.md), and storage values it does not
+/// touch: an "up to" count's runtime bound comes from storage. With exact counts nothing
+/// branches on binding 0, and a uniform is far cheaper for llvmpipe to read: one load and
+/// a broadcast per value, where a storage load loops over the lanes (4 point lights, Zen
+/// 3: 0.92x the plain packed kernel with binding 0 a uniform, 1.21x in storage). The
+/// render stage keeps one binding per light type with the spot array in storage, so that
+/// at most three uniform buffers remain ([`lights_in_one_block`] says why).
 pub fn is_storage(binding: u32, stage: Stage, features: &SceneFeatures) -> bool {
-    let exact = [features.directional, features.point, features.spot]
-        .into_iter()
-        .all(|c| matches!(c, LightCount::Exactly(_)));
-    let scene_uniform = exact && !(features.directional.present() && features.point.present());
-    let in_storage = binding == 4 || (binding == 0 && !scene_uniform);
-    in_storage && matches!(stage, Stage::Compute | Stage::Render)
+    match stage {
+        Stage::Compute => {
+            binding == 0
+                && [features.directional, features.point, features.spot]
+                    .into_iter()
+                    .any(|c| matches!(c, LightCount::UpTo(_)))
+        }
+        Stage::Render => matches!(binding, 0 | 4),
+        Stage::Fragment | Stage::Vertex => false,
+    }
 }
 
 /// The WGSL address space of the read-only scene binding `binding` in `stage`.
@@ -331,22 +364,29 @@ fn light_bindings(f: &SceneFeatures, stage: Stage) -> String {
             let _ = writeln!(s, "override {name}: u32 = {RUNTIME_COUNT}u;");
         }
     }
-    for (count, binding, name, ty) in [
-        (
-            f.directional,
-            2,
-            "phong_directional_lights",
-            "PhongDirectionalLight",
-        ),
-        (f.point, 3, "phong_point_lights", "PhongPointLight"),
-        (f.spot, 4, "phong_spot_lights", "PhongSpotLight"),
-    ] {
-        if count.present() {
+    let arrays = [
+        (f.directional, 2, "directional", "PhongDirectionalLight"),
+        (f.point, 3, "point", "PhongPointLight"),
+        (f.spot, 4, "spot", "PhongSpotLight"),
+    ];
+    let present = arrays.into_iter().filter(|(count, ..)| count.present());
+    if lights_in_one_block(stage) {
+        let members: String = present
+            .map(|(count, _, name, ty)| format!("    {name}: array<{ty}, {}>,\n", array_len(count)))
+            .collect();
+        if !members.is_empty() {
+            let _ = writeln!(
+                s,
+                "struct PhongLights {{\n{members}}}\n@group(0) @binding(2) var<uniform> phong_lights: PhongLights;"
+            );
+        }
+    } else {
+        for (count, binding, name, ty) in present {
             let n = array_len(count);
             let space = space(binding, stage, f);
             let _ = writeln!(
                 s,
-                "@group(0) @binding({binding}) var<{space}> {name}: array<{ty}, {n}>;"
+                "@group(0) @binding({binding}) var<{space}> phong_{name}_lights: array<{ty}, {n}>;"
             );
         }
     }

@@ -2,8 +2,9 @@
 // renderer author would write one by hand, with no library function, no safe
 // normalisation and no branch on a uniform. `phongkit bench specialisation` times every
 // scene shader against it. It reads the compute scene shader's bindings (the generic
-// shader's array sizes), every light and the scene block as uniforms (as an exact-count
-// scene shader does; the counts are constants), and prepends the constants
+// shader's array sizes: every light in one uniform block), the scene block as a uniform
+// too (as an exact-count scene shader does; the counts are constants), and prepends the
+// constants
 //   DIRECTIONAL_COUNT, POINT_COUNT, SPOT_COUNT: u32    the scene's light counts
 //   SPECULAR: bool                                      whether the material is specular
 // Spot cones are smooth (the benchmark scenes have no hard edge).
@@ -53,9 +54,13 @@ struct Fragment {
 
 @group(0) @binding(0) var<uniform> scene: Scene;
 @group(0) @binding(1) var<uniform> material: Material;
-@group(0) @binding(2) var<uniform> directional_lights: array<Directional, 16>;
-@group(0) @binding(3) var<uniform> point_lights: array<Point, 256>;
-@group(0) @binding(4) var<uniform> spot_lights: array<Spot, 64>;
+struct Lights {
+    directional: array<Directional, 16>,
+    point: array<Point, 256>,
+    spot: array<Spot, 64>,
+}
+
+@group(0) @binding(2) var<uniform> lights: Lights;
 @group(0) @binding(5) var<storage, read> fragments: array<Fragment>;
 @group(0) @binding(6) var<storage, read_write> colors: array<vec4f>;
 
@@ -83,18 +88,18 @@ fn baseline_main(@builtin(global_invocation_id) id: vec3u) {
     let v = normalize(scene.camera - p);
     var c = scene.ambient_light * material.ambient;
     for (var k = 0u; k < DIRECTIONAL_COUNT; k++) {
-        let d = directional_lights[k];
+        let d = lights.directional[k];
         c += light(n, v, normalize(-d.direction), d.color, d.specular);
     }
     for (var k = 0u; k < POINT_COUNT; k++) {
-        let q = point_lights[k];
+        let q = lights.point[k];
         let to_light = q.position - p;
         let dist = length(to_light);
         let a = q.attenuation;
         c += light(n, v, to_light / dist, q.color, q.specular) / (a.x + a.y * dist + a.z * dist * dist);
     }
     for (var k = 0u; k < SPOT_COUNT; k++) {
-        let s = spot_lights[k];
+        let s = lights.spot[k];
         let to_light = s.position - p;
         let dist = length(to_light);
         let l = to_light / dist;

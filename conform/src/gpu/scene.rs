@@ -10,7 +10,7 @@ use phongkit::layout::GpuFragment;
 use phongkit::scene::{Fragment, Lights, Material};
 use phongkit::specialise::{
     PipelineCounts, SceneFeatures, Stage, WORKGROUP_SIZE, is_storage, light_bindings,
-    material_binding, range_bindings,
+    lights_in_one_block, material_binding, range_bindings,
 };
 
 /// A scene shader's compute pipeline.
@@ -50,22 +50,21 @@ fn compute_wgsl(features: &SceneFeatures) -> Result<String, GpuError> {
     }
 }
 
-/// The buffers of bindings 0, 2, 3 and 4 ([`light_bindings`]) on `gpu`: uniform buffers,
-/// which may also be bound as read-only storage where a stage reads them so
+/// The buffers of the light bindings of `stage`'s scene shader ([`light_bindings`]: 0,
+/// and 2, 3 and 4 or in the compute stage one block at 2) on `gpu`: uniform buffers, which
+/// may also be bound as read-only storage where `stage` reads them so
 /// ([`phongkit::specialise::is_storage`]).
 pub fn scene_buffers(
     gpu: &Gpu,
     features: &SceneFeatures,
+    stage: Stage,
     lights: &Lights,
 ) -> Vec<(u32, wgpu::Buffer)> {
     let uniform = wgpu::BufferUsages::UNIFORM;
-    light_bindings(features, lights)
+    light_bindings(features, stage, lights)
         .into_iter()
         .map(|b| {
-            let storage = [Stage::Compute, Stage::Render]
-                .into_iter()
-                .any(|stage| is_storage(b.binding, stage, features));
-            let usage = if storage {
+            let usage = if is_storage(b.binding, stage, features) {
                 uniform | wgpu::BufferUsages::STORAGE
             } else {
                 uniform
@@ -87,7 +86,7 @@ pub fn scene_buffers(
 ///
 /// let entries = scene_bind_group_layout_entries(&SceneFeatures::GENERIC, Stage::Compute);
 /// let bindings: Vec<u32> = entries.iter().map(|e| e.binding).collect();
-/// assert_eq!(bindings, [0, 1, 2, 3, 4, 5, 6]);
+/// assert_eq!(bindings, [0, 1, 2, 5, 6]);
 /// ```
 pub fn scene_bind_group_layout_entries(
     features: &SceneFeatures,
@@ -122,10 +121,14 @@ pub fn scene_bind_group_layout_entries(
     };
     let f = features;
     let mut entries = vec![entry(0, space(0)), entry(1, space(1))];
-    for (count, binding) in [(f.directional, 2), (f.point, 3), (f.spot, 4)] {
-        if count.present() {
-            entries.push(entry(binding, space(binding)));
+    let arrays = [(f.directional, 2), (f.point, 3), (f.spot, 4)];
+    let present = arrays.into_iter().filter(|(count, _)| count.present());
+    if lights_in_one_block(stage) {
+        if present.count() > 0 {
+            entries.push(entry(2, uniform));
         }
+    } else {
+        entries.extend(present.map(|(_, binding)| entry(binding, space(binding))));
     }
     if stage == Stage::Compute {
         entries.push(entry(5, read));
@@ -301,7 +304,7 @@ impl SceneKernel {
         let material = material_binding(material_value);
         let material = init(material.block, &material.bytes, wgpu::BufferUsages::UNIFORM);
         let f = &self.features;
-        let lights_buffers = scene_buffers(gpu, f, lights);
+        let lights_buffers = scene_buffers(gpu, f, Stage::Compute, lights);
         let gpu_fragments: Vec<GpuFragment> = fragments.iter().map(GpuFragment::from).collect();
         let fragment_buffer = init(
             "fragments",

@@ -116,7 +116,7 @@ pub fn render(
 
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let uniform = wgpu::BufferUsages::UNIFORM;
-    let mut buffers = scene_buffers(gpu, &features, &scene.lights);
+    let mut buffers = scene_buffers(gpu, &features, Stage::Render, &scene.lights);
     buffers.push((
         9,
         gpu.buffer_with(

@@ -58,7 +58,7 @@ fn exported_vertex_and_fragment_stages_link_and_render_the_reference_on_mesa() {
     let pixels = unsafe {
         gl.use_program(Some(program));
         // The host helpers' bytes, bound by the stable block names.
-        let blocks: Vec<(&str, u32, Vec<u8>)> = light_bindings(&features, &lights)
+        let blocks: Vec<(&str, u32, Vec<u8>)> = light_bindings(&features, Stage::Fragment, &lights)
             .into_iter()
             .chain([
                 material_binding(&scene.material),

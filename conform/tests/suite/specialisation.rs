@@ -540,10 +540,10 @@ fn scene_shaders_build_with_the_public_bind_group_layouts() {
         let error = pollster::block_on(scope.pop());
         assert!(error.is_none(), "{features:?}: {error:?}");
     }
-    // Missing the light array the shader reads, the layout is refused.
+    // Missing the lights block the shader reads, the layout is refused.
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let mut entries = scene_bind_group_layout_entries(&SceneFeatures::GENERIC, Stage::Compute);
-    entries.retain(|e| e.binding != 3);
+    entries.retain(|e| e.binding != 2);
     let group = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: None,
         entries: &entries,

@@ -21,8 +21,8 @@ pub fn gpu() -> &'static Gpu {
     GPU.get_or_init(|| Gpu::lavapipe().expect("lavapipe: run `bash scripts/setup-system.sh`"))
 }
 
-/// A user's own compute shader on the scene shader's bindings (0 scene, 1 material, 3 four
-/// point lights, 5 fragments, 6 colours), lighting by the library's functions, after the
+/// A user's own compute shader on the compute scene shader's bindings (0 scene, 1 material,
+/// 2 the lights block, here four point lights, 5 fragments, 6 colours), lighting by the library's functions, after the
 /// line that imports them (`#import` for naga_oil, `import` for WESL).
 pub const USER_COMPUTE_BODY: &str = r#"
 struct Scene {
@@ -40,7 +40,7 @@ struct Fragment {
 
 @group(0) @binding(0) var<uniform> scene: Scene;
 @group(0) @binding(1) var<uniform> material: PhongMaterial;
-@group(0) @binding(3) var<uniform> lights: array<PhongPointLight, 4>;
+@group(0) @binding(2) var<uniform> lights: array<PhongPointLight, 4>;
 @group(0) @binding(5) var<storage, read> fragments: array<Fragment>;
 @group(0) @binding(6) var<storage, read_write> colors: array<vec4f>;
 
