@@ -7,7 +7,7 @@
 //! | vertex inputs, locations 0 and 1 | `phong_vertex_position`, `phong_vertex_normal` (world space) |
 //! | vertex to fragment, locations 0 and 1 | `phong_world_position`, `phong_normal` |
 //! | fragment output, location 0 | `phong_color` |
-//! | uniform block of binding b | `PhongSceneBlock` (0), `PhongMaterialBlock` (1), `PhongDirectionalLightsBlock` (2), `PhongPointLightsBlock` (3), `PhongSpotLightsBlock` (4), `PhongTransformBlock` (11); storage blocks likewise (`PhongFragmentsBlock`, ...) |
+//! | uniform block of binding b | `PhongSceneBlock` (0), `PhongMaterialBlock` (1), `PhongDirectionalLightsBlock` (2), `PhongPointLightsBlock` (3), `PhongSpotLightsBlock` (4), `PhongTransformBlock` (11); in the compute stage `PhongLightsBlock` (2); storage blocks likewise (`PhongFragmentsBlock`, `PhongSceneCountsBlock` (12), ...) |
 //! | its instance | the WGSL variable's name: `phong_scene`, `phong_material`, `phong_directional_lights`, `phong_point_lights`, `phong_spot_lights`, `phong_transform` |
 //!
 //! GLSL 330 and ES 300 have no `binding =`: a host binds each block by its name

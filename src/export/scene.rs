@@ -5,7 +5,7 @@ use naga::back::{glsl, hlsl, msl, spv, wgsl};
 
 use super::{ExportError, Exported, GlslVersion, Target, front};
 use crate::layout::{GpuDirectionalLight, GpuPointLight, GpuSpotLight};
-use crate::specialise::{SceneFeatures, Stage, array_len, scene_wgsl};
+use crate::specialise::{COUNTS_BINDING, SceneFeatures, Stage, array_len, scene_wgsl};
 
 /// The largest uniform binding every WebGPU device offers
 /// (`wgpu::Limits::default().max_uniform_buffer_binding_size`), and so the largest light
@@ -190,7 +190,7 @@ pub fn scene_shader(
                 writer_flags: glsl::WriterFlags::empty(),
                 // Group 0, binding b -> binding b (the documented layout); naga writes the
                 // `binding =` qualifier where the version has it (450, 310 es).
-                binding_map: (0..12)
+                binding_map: (0..=COUNTS_BINDING)
                     .map(|b| {
                         (
                             naga::ResourceBinding {

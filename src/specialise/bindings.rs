@@ -8,7 +8,7 @@ use crate::layout::{
 use crate::scene::{Lights, Material};
 
 use super::features::{LightCount, SceneFeatures};
-use super::generate::{Stage, array_len, lights_in_one_block};
+use super::generate::{COUNTS_BINDING, Stage, array_len, counts_in_storage, lights_in_one_block};
 
 /// One binding's contents.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -31,7 +31,8 @@ fn padded<T: bytemuck::Pod + Default>(count: LightCount, mut v: Vec<T>) -> Vec<u
 /// The bindings every stage of a scene shader reads: 0 (the scene uniform: ambient light,
 /// camera, counts) and the light arrays the features have, at 2, 3 and 4 (one binding per
 /// light type), or in the compute stage one block at 2 holding them all in that order
-/// ([`super::lights_in_one_block`]).
+/// ([`super::lights_in_one_block`]), and there, with "up to" counts, binding 0's bytes again
+/// at [`COUNTS_BINDING`] ([`super::counts_in_storage`]).
 ///
 /// ```
 /// use glam::Vec3;
@@ -75,7 +76,13 @@ pub fn light_bindings(features: &SceneFeatures, stage: Stage, lights: &Lights) -
         }),
     ];
     let present = arrays.into_iter().filter(|(count, ..)| count.present());
+    let counts = counts_in_storage(f, stage).then(|| BindingData {
+        binding: COUNTS_BINDING,
+        block: "PhongSceneCountsBlock",
+        bytes: scene.bytes.clone(),
+    });
     let mut out = vec![scene];
+    out.extend(counts);
     if lights_in_one_block(stage) {
         let bytes: Vec<u8> = present.flat_map(|(.., bytes)| bytes).collect();
         if !bytes.is_empty() {

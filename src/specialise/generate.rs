@@ -7,33 +7,35 @@
 //!
 //! | binding | resource | WGSL type | present |
 //! |---|---|---|---|
-//! | 0 | uniform (storage, read in the compute and render stages where [`is_storage`] says) | `PhongSceneUniform` (ambient light, camera, runtime counts; 48 bytes) | always |
+//! | 0 | uniform (storage, read in the render stage) | `PhongSceneUniform` (ambient light, camera, runtime counts; 48 bytes) | always |
 //! | 1 | uniform | `PhongMaterial` (48 bytes) | always |
-//! | 2 | uniform | `array<PhongDirectionalLight, N>` (48 bytes each) | directional lights |
-//! | 3 | uniform | `array<PhongPointLight, N>` (64 bytes each) | point lights |
-//! | 4 | uniform (storage, read in the compute and render stages) | `array<PhongSpotLight, N>` (96 bytes each) | spot lights |
+//! | 2 | uniform | `array<PhongDirectionalLight, N>` (48 bytes each) | directional lights; not the compute stage |
+//! | 3 | uniform | `array<PhongPointLight, N>` (64 bytes each) | point lights; not the compute stage |
+//! | 4 | uniform (storage, read in the render stage) | `array<PhongSpotLight, N>` (96 bytes each) | spot lights; not the compute stage |
+//! | 2 | uniform | `PhongLights` (members `directional`, `point`, `spot`: the arrays above that the scene has, in that order) | compute stage, any light ([`lights_in_one_block`]) |
 //! | 5 | storage, read | `array<PhongFragment>` (position, normal; 32 bytes each) | compute stage |
 //! | 6 | storage, read_write | `array<vec4f>` (colours, alpha 1) | compute stage |
 //! | 7 | storage, read | `array<vec4f, N>` (x: range of each point light) | point lights, range culling |
 //! | 8 | storage, read | `array<vec4f, N>` (x: range of each spot light) | spot lights, range culling |
 //! | 9 | uniform | `RenderParams` (camera basis, image size, object count, background) | render stage |
 //! | 10 | storage, read | `array<RenderObject>` (spheres and planes with materials) | render stage |
+//! | 12 | storage, read | `PhongSceneUniform` (binding 0's bytes again: its runtime counts) | compute stage, an "up to" count ([`counts_in_storage`]) |
 //!
 //! `N` is the exact count, or the maximum of an "up to" count. The uniform always holds
 //! the runtime counts; with an exact count it must equal `N` (precondition: the shader
 //! loops to the constant `N`). Each "up to" count is also an `override` constant
 //! ([`COUNT_OVERRIDES`]): a pipeline that sets it loops to it as to a constant, and one
-//! that leaves it at [`RUNTIME_COUNT`] reads the count from binding 0. Nothing a compute
-//! or render scene shader branches or loops on is a uniform value: exact counts are
-//! constants, "up to" counts are overrides or come from binding 0, then a read-only storage
-//! buffer there, and material and light switches are `select`s
-//! (docs/specialisation.md explains the driver trap this avoids; in the fragment stage,
-//! which keeps a uniform, "up to" counts are uniform values). Directional and point arrays
-//! are uniform buffers, and every binding is a uniform in the fragment stage, so that GLSL
-//! 330 and ES 300, which have no storage buffers, take the same shader; the spot array is
-//! a storage buffer in the compute and render stages, and binding 0 is one there unless
-//! the counts are exact and it is one of at most three uniform buffers, because a fourth
-//! uniform buffer crashes lavapipe 22.3 once the loops are unrolled ([`is_storage`]). The ranges are
+//! that leaves it at [`RUNTIME_COUNT`] reads the runtime count (binding 12 in the compute
+//! stage, binding 0 elsewhere). Nothing a compute or render scene shader branches or loops
+//! on is a uniform value: exact counts are constants, "up to" counts are overrides or come
+//! from a read-only storage buffer (12 in the compute stage, 0 in the render stage), and
+//! material and light switches are `select`s (docs/specialisation.md explains the driver
+//! trap this avoids; in the fragment stage, which keeps uniforms, "up to" counts are
+//! uniform values). Every binding is a uniform in the fragment stage, so that GLSL 330 and
+//! ES 300, which have no storage buffers, take the same shader. The compute stage keeps
+//! every light in one uniform block and the render stage its spot array in storage,
+//! because with four or more uniform buffers some unrolled shaders crash lavapipe 22.3
+//! ([`lights_in_one_block`], [`is_storage`]). The ranges are
 //! storage buffers: as a fourth uniform array they crashed lavapipe too, so range culling
 //! needs a target with storage buffers (not GLSL 330 or ES 300). The fragment stage reads
 //! `@location(0)` world position and `@location(1)` normal and writes `@location(0)`.
@@ -101,13 +103,19 @@ pub const RUNTIME_COUNT: u32 = u32::MAX;
 /// Workgroup size of the compute entry point.
 pub const WORKGROUP_SIZE: u32 = 64;
 
-/// The scene uniform's struct and the bindings 0 (see [`is_storage`]) and 1 (a uniform).
-///
-/// The compute and render stages of a shader with "up to" counts read binding 0 as a
-/// read-only storage buffer (same bytes, same layout), so the runtime counts are no
-/// uniform values that lavapipe would inline and recompile for.
+/// The scene uniform's struct and the bindings 0 (see [`is_storage`]) and 1 (a uniform),
+/// and in the compute stage with "up to" counts [`COUNTS_BINDING`] (the same bytes in
+/// storage, so the runtime counts are no uniform values that lavapipe would inline and
+/// recompile for).
 fn uniforms(features: &SceneFeatures, stage: Stage) -> String {
     let space = space(0, stage, features);
+    let counts = if counts_in_storage(features, stage) {
+        format!(
+            "@group(0) @binding({COUNTS_BINDING}) var<storage, read> phong_scene_counts: PhongSceneUniform;\n"
+        )
+    } else {
+        String::new()
+    };
     format!(
         "
 struct PhongSceneUniform {{
@@ -120,7 +128,7 @@ struct PhongSceneUniform {{
 
 @group(0) @binding(0) var<{space}> phong_scene: PhongSceneUniform;
 @group(0) @binding(1) var<uniform> phong_material: PhongMaterial;
-"
+{counts}"
     )
 }
 
@@ -130,14 +138,20 @@ struct PhongSceneUniform {{
 /// An exact count loops to the constant `N` (the driver unrolls it; the uniform holds
 /// exactly `N`). An "up to" count loops to its override constant `override_name` when a
 /// pipeline sets it ([`super::PipelineCounts`]; a constant again, so the driver unrolls),
-/// otherwise to the runtime count `phong_scene.<runtime>`, each capped at the maximum. That
+/// otherwise to the runtime count `<counts>.<runtime>` (`phong_scene`, or
+/// `phong_scene_counts` where [`counts_in_storage`]), each capped at the maximum. That
 /// loop tests its bound at the bottom, behind an `if` for a count of 0: llvmpipe shades 8
 /// lanes in lock-step and branches only at the end of a loop, so a loop tested at the top
 /// runs its body once more, with every lane masked off, after the last light. It runs an
 /// `if` masked too, skipping nothing, so on lavapipe a light type left to run time costs
 /// one body per fragment even with no lights ([`super::PipelineCounts::light_types_of`]
 /// fixes the absent types at 0).
-fn light_loop(count: LightCount, runtime: &str, override_name: &str) -> (String, String) {
+fn light_loop(
+    count: LightCount,
+    counts: &str,
+    runtime: &str,
+    override_name: &str,
+) -> (String, String) {
     match count {
         LightCount::Exactly(n) => (
             format!("    for (var i = 0u; i < {n}u; i++) {{\n"),
@@ -145,7 +159,7 @@ fn light_loop(count: LightCount, runtime: &str, override_name: &str) -> (String,
         ),
         LightCount::UpTo(n) => (
             format!(
-                "    let {runtime} = select(min(phong_scene.{runtime}, {n}u), min({override_name}, {n}u), {override_name} != {RUNTIME_COUNT}u);
+                "    let {runtime} = select(min({counts}.{runtime}, {n}u), min({override_name}, {n}u), {override_name} != {RUNTIME_COUNT}u);
     if ({runtime} > 0u) {{
     var i = 0u;
     loop {{
@@ -210,6 +224,11 @@ fn shade_function(f: &SceneFeatures, stage: Stage) -> String {
         );
         let _ = writeln!(s, "    let m = phong_material;");
     }
+    let counts = if counts_in_storage(f, stage) {
+        "phong_scene_counts"
+    } else {
+        "phong_scene"
+    };
     let _ = writeln!(s, "    let n = phong_safe_normalize(normal);");
     let _ = writeln!(s, "    let v = phong_safe_normalize(camera - position);");
     let _ = writeln!(
@@ -222,7 +241,12 @@ fn shade_function(f: &SceneFeatures, stage: Stage) -> String {
         let _ = writeln!(s, "    let shiny = any(m.specular != vec3f(0.0));");
     }
     if f.directional.present() {
-        let (open, end) = light_loop(f.directional, "directional_count", COUNT_OVERRIDES[0]);
+        let (open, end) = light_loop(
+            f.directional,
+            counts,
+            "directional_count",
+            COUNT_OVERRIDES[0],
+        );
         s.push_str(&open);
         let _ = writeln!(
             s,
@@ -235,7 +259,7 @@ fn shade_function(f: &SceneFeatures, stage: Stage) -> String {
         s.push_str(&end);
     }
     if f.point.present() {
-        let (open, end) = light_loop(f.point, "point_count", COUNT_OVERRIDES[1]);
+        let (open, end) = light_loop(f.point, counts, "point_count", COUNT_OVERRIDES[1]);
         s.push_str(&open);
         let _ = writeln!(s, "        let light = {}[i];", light_array(stage, "point"));
         s.push_str("        let to_light = light.position - position;\n");
@@ -253,7 +277,7 @@ fn shade_function(f: &SceneFeatures, stage: Stage) -> String {
         s.push_str(&end);
     }
     if f.spot.present() {
-        let (open, end) = light_loop(f.spot, "spot_count", COUNT_OVERRIDES[2]);
+        let (open, end) = light_loop(f.spot, counts, "spot_count", COUNT_OVERRIDES[2]);
         s.push_str(&open);
         let _ = writeln!(s, "        let light = {}[i];", light_array(stage, "spot"));
         s.push_str("        let to_light = light.position - position;\n");
@@ -317,29 +341,38 @@ pub fn lights_in_one_block(stage: Stage) -> bool {
     stage == Stage::Compute
 }
 
-/// Whether the read-only scene binding `binding` (0 to 4) is a read-only storage buffer
-/// in `stage` for a scene shader of `features`, rather than a uniform: in the compute
-/// stage, binding 0 where some count is "up to" ([`LightCount::UpTo`]); in the render
-/// stage, binding 0 and the spot array (4); nothing in the fragment stage (GLSL 330 and ES
-/// 300 have no storage buffers). Hosts size their buffers' usages and layouts by it
+/// The binding of the compute stage's runtime counts: a read-only storage buffer holding
+/// binding 0's bytes again (the `PhongSceneUniform` struct, 48 bytes), present where some
+/// count is "up to" ([`counts_in_storage`]).
+pub const COUNTS_BINDING: u32 = 12;
+
+/// Whether `stage`'s shader for `features` reads its runtime counts from
+/// [`COUNTS_BINDING`] rather than from binding 0: the compute stage, where some count is
+/// "up to" ([`LightCount::UpTo`]). lavapipe 22.3 inlines uniform values that decide a loop
+/// bound into the shader and recompiles it at each dispatch (docs/specialisation.md), and
+/// storage values it does not touch; binding 0 itself stays a uniform, which llvmpipe
+/// reads far faster (one load and a broadcast per value, where a storage load loops over
+/// the lanes: 4 point lights on a Zen 3, 0.92x the plain packed kernel with binding 0 a
+/// uniform, 1.21x with it in storage).
+pub fn counts_in_storage(features: &SceneFeatures, stage: Stage) -> bool {
+    stage == Stage::Compute
+        && [features.directional, features.point, features.spot]
+            .into_iter()
+            .any(|c| matches!(c, LightCount::UpTo(_)))
+}
+
+/// Whether the read-only scene binding `binding` (0 to 4, or [`COUNTS_BINDING`]) is a
+/// read-only storage buffer in `stage` for a scene shader of `features`, rather than a
+/// uniform: in the compute stage only the counts binding ([`counts_in_storage`]); in the
+/// render stage binding 0 and the spot array (4); nothing in the fragment stage (GLSL 330
+/// and ES 300 have no storage buffers). Hosts size their buffers' usages and layouts by it
 /// (`phongkit_conform::gpu::scene_buffers`, `phongkit_conform::gpu::scene_bind_group_layout_entries`).
-///
-/// lavapipe 22.3 inlines uniform values that decide a loop bound into the shader and
-/// recompiles it at each dispatch (docs/specialisation.md), and storage values it does not
-/// touch: an "up to" count's runtime bound comes from storage. With exact counts nothing
-/// branches on binding 0, and a uniform is far cheaper for llvmpipe to read: one load and
-/// a broadcast per value, where a storage load loops over the lanes (4 point lights, Zen
-/// 3: 0.92x the plain packed kernel with binding 0 a uniform, 1.21x in storage). The
-/// render stage keeps one binding per light type with the spot array in storage, so that
-/// at most three uniform buffers remain ([`lights_in_one_block`] says why).
+/// The render stage reads its runtime counts from binding 0 in storage, and keeps one
+/// binding per light type with the spot array in storage, so that at most three uniform
+/// buffers remain ([`lights_in_one_block`] says why).
 pub fn is_storage(binding: u32, stage: Stage, features: &SceneFeatures) -> bool {
     match stage {
-        Stage::Compute => {
-            binding == 0
-                && [features.directional, features.point, features.spot]
-                    .into_iter()
-                    .any(|c| matches!(c, LightCount::UpTo(_)))
-        }
+        Stage::Compute => binding == COUNTS_BINDING && counts_in_storage(features, stage),
         Stage::Render => matches!(binding, 0 | 4),
         Stage::Fragment | Stage::Vertex => false,
     }

@@ -18,7 +18,7 @@ pub use counts::PipelineCounts;
 pub use error::SpecialiseError;
 pub use features::{LightCount, SceneFeatures, SpotEdge, generic_limits};
 pub use generate::{
-    COUNT_OVERRIDES, RUNTIME_COUNT, Stage, WORKGROUP_SIZE, array_len, is_storage,
-    lights_in_one_block, scene_wgsl,
+    COUNT_OVERRIDES, COUNTS_BINDING, RUNTIME_COUNT, Stage, WORKGROUP_SIZE, array_len,
+    counts_in_storage, is_storage, lights_in_one_block, scene_wgsl,
 };
 pub use plan::ScenePlan;

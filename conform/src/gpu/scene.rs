@@ -9,8 +9,8 @@ use phongkit::export::{self, Exported, Target};
 use phongkit::layout::GpuFragment;
 use phongkit::scene::{Fragment, Lights, Material};
 use phongkit::specialise::{
-    PipelineCounts, SceneFeatures, Stage, WORKGROUP_SIZE, is_storage, light_bindings,
-    lights_in_one_block, material_binding, range_bindings,
+    COUNTS_BINDING, PipelineCounts, SceneFeatures, Stage, WORKGROUP_SIZE, counts_in_storage,
+    is_storage, light_bindings, lights_in_one_block, material_binding, range_bindings,
 };
 
 /// A scene shader's compute pipeline.
@@ -21,6 +21,8 @@ pub struct SceneKernel {
     /// The lights its pipeline takes: `features`, or with counts fixed by
     /// [`PipelineCounts`].
     admits: SceneFeatures,
+    /// The group-0 bindings the shader declares: the buffers it is given.
+    bindings: Vec<u32>,
     pipeline: wgpu::ComputePipeline,
 }
 
@@ -86,7 +88,7 @@ pub fn scene_buffers(
 ///
 /// let entries = scene_bind_group_layout_entries(&SceneFeatures::GENERIC, Stage::Compute);
 /// let bindings: Vec<u32> = entries.iter().map(|e| e.binding).collect();
-/// assert_eq!(bindings, [0, 1, 2, 5, 6]);
+/// assert_eq!(bindings, [0, 1, 2, 5, 6, 12]);
 /// ```
 pub fn scene_bind_group_layout_entries(
     features: &SceneFeatures,
@@ -147,6 +149,9 @@ pub fn scene_bind_group_layout_entries(
     if stage == Stage::Render {
         entries.push(entry(9, uniform));
         entries.push(entry(10, read));
+    }
+    if counts_in_storage(f, stage) {
+        entries.push(entry(COUNTS_BINDING, read));
     }
     entries
 }
@@ -228,8 +233,9 @@ impl SceneKernel {
 
     /// A kernel of any WGSL compute shader that reads the compute scene shader's bindings
     /// (the documented layout of [`phongkit::specialise::scene_wgsl`]) with the array sizes
-    /// of `layout`, from entry point `entry_point`: a hand-written kernel run on exactly
-    /// the buffers phongkit's own shaders get (`phongkit bench specialisation`'s baseline).
+    /// of `layout`, or some of them, from entry point `entry_point`: a hand-written kernel
+    /// run on exactly the buffers phongkit's own shaders get (`phongkit bench
+    /// specialisation`'s baseline). Only the bindings `wgsl` declares are bound.
     pub fn from_wgsl(
         gpu: &Gpu,
         layout: &SceneFeatures,
@@ -249,6 +255,15 @@ impl SceneKernel {
         entry_point: &str,
         constants: &[(&str, f64)],
     ) -> Result<SceneKernel, GpuError> {
+        let parsed = naga::front::wgsl::parse_str(&wgsl)
+            .map_err(|e| shader_error(e.emit_to_string(&wgsl)))?;
+        let bindings = parsed
+            .global_variables
+            .iter()
+            .filter_map(|(_, g)| g.binding.as_ref())
+            .filter(|b| b.group == 0)
+            .map(|b| b.binding)
+            .collect();
         let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let module = gpu
             .device
@@ -276,6 +291,7 @@ impl SceneKernel {
             gpu: gpu.clone(),
             features: *layout,
             admits: *admits,
+            bindings,
             pipeline,
         })
     }
@@ -341,6 +357,7 @@ impl SceneKernel {
             layout: &self.pipeline.get_bind_group_layout(0),
             entries: &entries
                 .iter()
+                .filter(|(binding, _)| self.bindings.contains(binding))
                 .map(|(binding, b)| wgpu::BindGroupEntry {
                     binding: *binding,
                     resource: b.as_entire_binding(),
