@@ -4,7 +4,7 @@
 //!
 //! | kernel | lights | workgroup |
 //! |---|---|---|
-//! | `baseline.wgsl` | the scene shaders' bindings (uniform arrays of structs, the generic sizes) | 64 |
+//! | `baseline.wgsl` | the compute scene shader's bindings (arrays of structs at the generic sizes in one uniform block) | 64 |
 //! | packed uniform | one uniform block of vec4s, exactly the scene's lights, constant bounds | 64 |
 //! | packed storage | the same vec4s in a read-only storage buffer | 64 |
 //! | packed uniform, 256 | as packed uniform | 256 |
@@ -151,8 +151,8 @@ struct Safety {
     floor: bool,
     /// The spot cone's hard-edge case as a `select`.
     hard_edge: bool,
-    /// The spot lights read from a storage buffer (as the specialised compute shader
-    /// does: a fourth uniform buffer crashes lavapipe 22.3), the others from the uniform.
+    /// The spot lights read from a storage buffer (as the specialised compute shader did
+    /// before its lights moved into one uniform block), the others from the uniform.
     spot_storage: bool,
 }
 
