@@ -65,8 +65,9 @@ impl Kernel {
 }
 
 /// The kernels in table order: the baseline, the lanes as they were (libm pow, the
-/// build's baseline instructions), lane pow on the baseline, and the batch evaluator's
-/// choice on this CPU.
+/// build's baseline instructions), lane pow on the baseline, the batch evaluator's
+/// choice on this CPU, and where the CPU has FMA the fused lanes ([`Isa::Avx2Fma`]: not
+/// bit-identical, so never the batch evaluator's choice).
 pub fn kernels() -> Vec<Kernel> {
     let mut k = vec![
         Kernel::Scalar,
@@ -76,7 +77,19 @@ pub fn kernels() -> Vec<Kernel> {
     if Isa::detected() != Isa::Baseline {
         k.push(Kernel::Lanes(Pow::Lanes, Isa::detected()));
     }
+    if has_fma() {
+        k.push(Kernel::Lanes(Pow::Lanes, Isa::Avx2Fma));
+    }
     k
+}
+
+/// Whether the CPU runs [`Isa::Avx2Fma`] (AVX2 and FMA).
+fn has_fma() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    return std::arch::is_x86_feature_detected!("avx2")
+        && std::arch::is_x86_feature_detected!("fma");
+    #[cfg(not(target_arch = "x86_64"))]
+    false
 }
 
 /// One scene's measurements.
@@ -224,11 +237,13 @@ pub fn table(m: &Measured) -> String {
     }
     t.push_str(&markdown_table(&header, &rows));
     if let Some(four) = m.scenes.iter().find(|s| s.name == "4 point") {
-        let best = four
-            .times
-            .last()
-            .map(|t| rate(t, four.lights))
-            .unwrap_or(f64::NAN);
+        let rate_of = |kernel: Kernel| {
+            m.kernels
+                .iter()
+                .position(|&k| k == kernel)
+                .map(|i| rate(&four.times[i], four.lights))
+        };
+        let best = rate_of(Kernel::Lanes(Pow::Lanes, Isa::detected())).unwrap_or(f64::NAN);
         let achieved = best * POINT_LIGHT_FLOP as f64 / 1e3;
         let _ = writeln!(
             t,
@@ -256,7 +271,7 @@ pub fn table(m: &Measured) -> String {
             "peak kernel",
             "GFLOP/s",
             "flop per cycle per thread",
-            "4 point lights (lanes, lane pow, best ISA) of it",
+            "4 point lights (lanes, lane pow, bit-identical ISA) of it",
         ]
         .map(String::from);
         t.push_str(&markdown_table(&header, &rows));
@@ -264,6 +279,23 @@ pub fn table(m: &Measured) -> String {
             t,
             "\nFraction of peak, 4 point lights: {best:.1} M evaluations/s x {POINT_LIGHT_FLOP} flop (counted in `conform/src/bench/cpu.rs`) = {achieved:.1} GFLOP/s. The lanes use no FMA (it would change the bits between instruction sets), so the multiply + add peak of their instruction set is the one they can reach."
         );
+        if let Some(fused) = rate_of(Kernel::Lanes(Pow::Lanes, Isa::Avx2Fma)) {
+            let gflops = fused * POINT_LIGHT_FLOP as f64 / 1e3;
+            let of = |peak: Peak| {
+                m.peaks
+                    .iter()
+                    .find(|(p, isa, _)| *p == peak && *isa == Isa::Avx2)
+                    .and_then(|(.., g)| *g)
+                    .map_or("n/a".to_string(), |g| format!("{:.1}%", 100.0 * gflops / g))
+            };
+            let _ = writeln!(
+                t,
+                "\nWith FMA (`avx2+fma`: the dot products, the attenuation and pow's polynomials fused; the same {POINT_LIGHT_FLOP} flop, an FMA counted as two; its colours lie in the WGSL intervals, `conform/tests/suite/library_fixtures.rs`): {fused:.1} M evaluations/s = {gflops:.1} GFLOP/s, {:.2}x the bit-identical lanes, {} of the FMA peak and {} of the multiply + add peak.",
+                fused / best,
+                of(Peak::Fma),
+                of(Peak::MulAdd)
+            );
+        }
     }
     t
 }

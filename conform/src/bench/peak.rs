@@ -49,7 +49,7 @@ const FMA_CHAINS: usize = 10;
 fn flop_per_iteration(peak: Peak, isa: Isa) -> u64 {
     let lanes = match isa {
         Isa::Baseline => 4,
-        Isa::Avx2 => 8,
+        Isa::Avx2 | Isa::Avx2Fma => 8,
     };
     match peak {
         Peak::MulAdd => (2 * CHAINS * lanes) as u64,

@@ -78,6 +78,39 @@ fn with_lane_pow_every_colour_lies_in_its_wgsl_interval() {
     }
 }
 
+/// The fused lanes (`Isa::Avx2Fma`: one rounding per multiply-add, so not the others'
+/// bits) are judged as any GPU is: every colour within its WGSL interval. Where the CPU
+/// has no FMA they run the unfused AVX2 lanes, and the test checks those.
+#[cfg(target_arch = "x86_64")]
+#[test]
+fn with_fma_every_colour_lies_in_its_wgsl_interval() {
+    let mut differs = 0;
+    for (lights, group, name) in groups() {
+        let mut fused = vec![Vec3::NAN; LANES];
+        shade_all_with(&lights, &group, &mut fused, Pow::Lanes, Isa::Avx2Fma);
+        let unfused = both_isas(&lights, &group, Pow::Lanes);
+        differs += fused.iter().zip(&unfused).filter(|(a, b)| a != b).count();
+        for (f, c) in group.iter().zip(fused) {
+            let bounds = interval::shade_unclamped(&lights, f).to_array();
+            for (ch, b) in bounds.into_iter().enumerate() {
+                let b = interval::clamp(b, 0.0, 1.0);
+                assert!(
+                    b.contains(f64::from(c[ch])),
+                    "{name}: fused {c} channel {ch} outside {b:?}, {f:?}"
+                );
+            }
+        }
+    }
+    let fma =
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma");
+    // Fusing rounds differently: on an FMA CPU many colours change in their last bits.
+    assert_eq!(
+        differs > 100,
+        fma,
+        "{differs} colours differ from the unfused lanes"
+    );
+}
+
 // --- the interval evaluator (phongkit::reference::interval)
 
 #[test]

@@ -1,8 +1,11 @@
 //! The lanes as one AVX2 register ([`Avx2`]), for CPUs that have it (detected at run
-//! time). Each operation is the instruction that gives [`super::lane::Portable`]'s bits.
+//! time). Each operation is the instruction that gives [`super::lane::Portable`]'s bits,
+//! but `mul_add` in `Avx2<true>`, which is one fused multiply-add.
 //!
-//! Safety: an `Avx2` value is made only inside `shade_all_avx2`, which runs only after
-//! `is_x86_feature_detected!("avx2")`; so every intrinsic here runs on a CPU with AVX2.
+//! Safety: an `Avx2<false>` value is made only inside `shade_all_avx2`, which runs only
+//! after `is_x86_feature_detected!("avx2")`, and an `Avx2<true>` only inside
+//! `shade_all_avx2_fma`, after the same check for AVX2 and FMA; so every intrinsic here
+//! runs on a CPU with them.
 
 use std::arch::x86_64::*;
 use std::ops::{Add, Div, Mul, Sub};
@@ -10,9 +13,9 @@ use std::ops::{Add, Div, Mul, Sub};
 use super::LANES;
 use super::lane::Lane;
 
-/// Eight lanes in one 256-bit register.
+/// Eight lanes in one 256-bit register; `FMA`: `mul_add` fused.
 #[derive(Clone, Copy)]
-pub(super) struct Avx2(__m256);
+pub(super) struct Avx2<const FMA: bool>(__m256);
 
 /// Runs AVX or AVX2 intrinsics (see the module's safety note).
 macro_rules! avx {
@@ -24,10 +27,10 @@ macro_rules! avx {
 
 macro_rules! avx_op {
     ($trait:ident, $f:ident, $intrinsic:ident) => {
-        impl $trait for Avx2 {
-            type Output = Avx2;
+        impl<const FMA: bool> $trait for Avx2<FMA> {
+            type Output = Avx2<FMA>;
             #[inline(always)]
-            fn $f(self, o: Avx2) -> Avx2 {
+            fn $f(self, o: Avx2<FMA>) -> Avx2<FMA> {
                 Avx2(avx!($intrinsic(self.0, o.0)))
             }
         }
@@ -38,7 +41,7 @@ avx_op!(Sub, sub, _mm256_sub_ps);
 avx_op!(Mul, mul, _mm256_mul_ps);
 avx_op!(Div, div, _mm256_div_ps);
 
-impl Lane for Avx2 {
+impl<const FMA: bool> Lane for Avx2<FMA> {
     type Mask = __m256;
 
     #[inline(always)]
@@ -107,6 +110,14 @@ impl Lane for Avx2 {
             );
             (Avx2(e), Avx2(_mm256_castsi256_ps(m)))
         })
+    }
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        if FMA {
+            Avx2(avx!(_mm256_fmadd_ps(self.0, b.0, c.0)))
+        } else {
+            self * b + c
+        }
     }
     #[inline(always)]
     fn times_pow2(self, k: Self) -> Self {

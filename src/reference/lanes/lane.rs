@@ -2,7 +2,8 @@
 //! portable implementation ([`Portable`]), an array of eight that LLVM vectorises for
 //! the build's target (SSE2 on x86-64: two 128-bit halves per operation).
 //!
-//! Every implementation gives the same bits: IEEE add, sub, mul, div and sqrt per lane;
+//! Every implementation gives the same bits (but the fused `mul_add` of
+//! [`super::Isa::Avx2Fma`]): IEEE add, sub, mul, div and sqrt per lane;
 //! `max` and `min` as x86's `maxps`/`minps` (`a > b ? a : b`, `a < b ? a : b`);
 //! comparisons false on NaN.
 
@@ -40,6 +41,12 @@ pub(super) trait Lane:
     fn exponent_mantissa(self) -> (Self, Self);
     /// `self * 2^k` for lanes of `k` integers in [-126, 127].
     fn times_pow2(self, k: Self) -> Self;
+    /// `self * b + c`: two roundings (the product, then the sum), except in lanes that
+    /// fuse them (`Avx2<true>`, [`super::Isa::Avx2Fma`]), where it rounds once.
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        self * b + c
+    }
 }
 
 /// The portable lanes: an array the compiler vectorises.

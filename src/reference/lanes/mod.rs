@@ -7,7 +7,8 @@
 //! lanes come in two implementations of one trait (`lane.rs`): an array that LLVM
 //! vectorises for the build's target ([`Isa::Baseline`], SSE2 on x86-64), and one AVX2
 //! register (`avx2.rs`, [`Isa::Avx2`], chosen at run time where the CPU has it). Nothing
-//! is fused (FMA would change the bits between them), so both give the same bits.
+//! is fused (FMA would change the bits between them), so both give the same bits; a third,
+//! [`Isa::Avx2Fma`], fuses the multiply-adds, for measuring what FMA buys.
 //!
 //! The one operation that is not the scalar reference's is `pow`. [`Pow::Lanes`] computes
 //! `exp2(y * log2(x))` in the lanes (`pow.rs`), within WGSL's accuracy rule for pow;
@@ -44,6 +45,11 @@ pub enum Isa {
     Baseline,
     /// AVX2 (x86-64), detected at run time: one 256-bit instruction per lane operation.
     Avx2,
+    /// AVX2 with FMA: the multiply-adds of the dot products, the attenuation and `pow`'s
+    /// polynomials fused, one rounding each. Not bit-identical to the others (which is
+    /// why [`Isa::detected`] never picks it); its colours lie in the WGSL intervals too
+    /// (`conform/tests/suite/library_fixtures.rs`). `phongkit bench cpu` times it.
+    Avx2Fma,
 }
 
 impl Isa {
@@ -61,6 +67,7 @@ impl Isa {
         match self {
             Isa::Baseline => "baseline",
             Isa::Avx2 => "avx2",
+            Isa::Avx2Fma => "avx2+fma",
         }
     }
 }
@@ -135,10 +142,11 @@ impl<L: Lane> V3<L> {
         }
     }
 
-    /// glam's `Vec3::dot`: (x x') + (y y') + (z z'), left to right.
+    /// glam's `Vec3::dot`: (x x') + (y y') + (z z'), left to right (as multiply-adds,
+    /// which give those bits unless fused).
     #[inline(always)]
     fn dot(self, o: V3<L>) -> L {
-        self.x * o.x + self.y * o.y + self.z * o.z
+        self.z.mul_add(o.z, self.y.mul_add(o.y, self.x * o.x))
     }
 
     /// The lanes of `self` where `mask` holds, zero elsewhere.
@@ -232,7 +240,8 @@ fn specular<L: Lane>(
 #[inline(always)]
 fn attenuation<L: Lane>(distance: L, c: Vec3) -> L {
     let (cx, cy, cz) = (L::splat(c.x), L::splat(c.y), L::splat(c.z));
-    let denominator = cx + cy * distance + cz * distance * distance;
+    // cx + cy d + (cz d) d, as multiply-adds.
+    let denominator = (cz * distance).mul_add(distance, cy.mul_add(distance, cx));
     L::splat(1.0) / denominator.max(L::splat(f32::MIN_POSITIVE))
 }
 
@@ -340,7 +349,8 @@ pub fn shade_all_unclamped(lights: &Lights, fragments: &[Fragment], out: &mut [V
 }
 
 /// [`shade_all`] with a chosen `pow` and instruction set. [`Isa::Avx2`] runs the baseline
-/// where the CPU lacks AVX2; both give the same bits.
+/// where the CPU lacks AVX2, [`Isa::Avx2Fma`] AVX2 without FMA where it lacks FMA; all but
+/// the fused one give the same bits.
 pub fn shade_all_with(
     lights: &Lights,
     fragments: &[Fragment],
@@ -361,7 +371,16 @@ fn dispatch(
     clamp: bool,
 ) {
     #[cfg(target_arch = "x86_64")]
-    if isa == Isa::Avx2 && std::arch::is_x86_feature_detected!("avx2") {
+    if isa == Isa::Avx2Fma
+        && std::arch::is_x86_feature_detected!("avx2")
+        && std::arch::is_x86_feature_detected!("fma")
+    {
+        // SAFETY: the CPU has AVX2 and FMA, the features the function enables.
+        unsafe { shade_all_avx2_fma(lights, fragments, out, pow, clamp) };
+        return;
+    }
+    #[cfg(target_arch = "x86_64")]
+    if matches!(isa, Isa::Avx2 | Isa::Avx2Fma) && std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2, the only feature the function enables.
         unsafe { shade_all_avx2(lights, fragments, out, pow, clamp) };
         return;
@@ -381,7 +400,21 @@ fn shade_all_avx2(
     pow: Pow,
     clamp: bool,
 ) {
-    shade_groups::<avx2::Avx2>(lights, fragments, out, pow, clamp);
+    shade_groups::<avx2::Avx2<false>>(lights, fragments, out, pow, clamp);
+}
+
+/// [`shade_groups`] on AVX2 registers with fused multiply-adds, compiled for AVX2 and
+/// FMA: call it only where the CPU has both.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn shade_all_avx2_fma(
+    lights: &Lights,
+    fragments: &[Fragment],
+    out: &mut [Vec3],
+    pow: Pow,
+    clamp: bool,
+) {
+    shade_groups::<avx2::Avx2<true>>(lights, fragments, out, pow, clamp);
 }
 
 /// The loop over groups of eight, inlined into each instruction set's function.

@@ -31,8 +31,12 @@ fn log2<L: Lane>(x: L) -> L {
     let s = f / (L::splat(2.0) + f);
     let s2 = s * s;
     let c = |k: f32| L::splat(1.0 / k);
-    let p = one + s2 * (c(3.0) + s2 * (c(5.0) + s2 * (c(7.0) + s2 * c(9.0))));
-    e + L::splat(2.0 * std::f32::consts::LOG2_E) * s * p
+    // Horner's rule as multiply-adds: `c + x * p` (`mul_add` rounds twice unless fused).
+    let p = s2.mul_add(
+        s2.mul_add(s2.mul_add(s2.mul_add(c(9.0), c(7.0)), c(5.0)), c(3.0)),
+        one,
+    );
+    (L::splat(2.0 * std::f32::consts::LOG2_E) * s).mul_add(p, e)
 }
 
 /// 2^t: t = k + r with k = round(t) and |r| <= 1/2 (exact), 2^r by its Taylor polynomial
@@ -56,8 +60,14 @@ fn exp2<L: Lane>(t: L) -> L {
     let t = t.max(L::splat(-152.0)).min(L::splat(130.0));
     let k = (t + round) - round;
     let r = t - k;
-    let p = L::splat(1.0)
-        + r * (c(0) + r * (c(1) + r * (c(2) + r * (c(3) + r * (c(4) + r * (c(5) + r * c(6)))))));
+    let p = (c(6)
+        .mul_add(r, c(5))
+        .mul_add(r, c(4))
+        .mul_add(r, c(3))
+        .mul_add(r, c(2)))
+    .mul_add(r, c(1))
+    .mul_add(r, c(0))
+    .mul_add(r, L::splat(1.0));
     let k1 = k.max(L::splat(-126.0)).min(L::splat(127.0));
     p.times_pow2(k1).times_pow2(k - k1)
 }
@@ -77,7 +87,7 @@ mod tests {
             #[target_feature(enable = "avx2")]
             fn on_avx2(x: f32, y: [f32; LANES]) -> [f32; LANES] {
                 use super::super::avx2::Avx2;
-                pow(Avx2::splat(x), Avx2::from_array(y)).to_array()
+                pow(Avx2::<false>::splat(x), Avx2::from_array(y)).to_array()
             }
             // SAFETY: the CPU has AVX2.
             let q = unsafe { on_avx2(x, y) };
