@@ -61,20 +61,26 @@ fn with_libm_pow_the_lanes_equal_the_scalar_reference_bit_for_bit() {
     }
 }
 
+/// Every clamped colour in `colors` (of `group`, lit by `lights`) lies in its WGSL
+/// interval; `what` names the group in a failure.
+fn assert_in_intervals(lights: &Lights, group: &[Fragment; LANES], colors: &[Vec3], what: &str) {
+    for (f, c) in group.iter().zip(colors) {
+        let bounds = interval::shade_unclamped(lights, f).to_array();
+        for (ch, b) in bounds.into_iter().enumerate() {
+            let b = interval::clamp(b, 0.0, 1.0);
+            assert!(
+                b.contains(f64::from(c[ch])),
+                "{what}: {c} channel {ch} outside {b:?}, {f:?}"
+            );
+        }
+    }
+}
+
 #[test]
 fn with_lane_pow_every_colour_lies_in_its_wgsl_interval() {
     for (lights, group, name) in groups() {
         let got = both_isas(&lights, &group, Pow::Lanes);
-        for (f, c) in group.iter().zip(got) {
-            let bounds = interval::shade_unclamped(&lights, f).to_array();
-            for (ch, b) in bounds.into_iter().enumerate() {
-                let b = interval::clamp(b, 0.0, 1.0);
-                assert!(
-                    b.contains(f64::from(c[ch])),
-                    "{name}: {c} channel {ch} outside {b:?}, {f:?}"
-                );
-            }
-        }
+        assert_in_intervals(&lights, &group, &got, &name);
     }
 }
 
@@ -90,16 +96,7 @@ fn with_fma_every_colour_lies_in_its_wgsl_interval() {
         shade_all_with(&lights, &group, &mut fused, Pow::Lanes, Isa::Avx2Fma);
         let unfused = both_isas(&lights, &group, Pow::Lanes);
         differs += fused.iter().zip(&unfused).filter(|(a, b)| a != b).count();
-        for (f, c) in group.iter().zip(fused) {
-            let bounds = interval::shade_unclamped(&lights, f).to_array();
-            for (ch, b) in bounds.into_iter().enumerate() {
-                let b = interval::clamp(b, 0.0, 1.0);
-                assert!(
-                    b.contains(f64::from(c[ch])),
-                    "{name}: fused {c} channel {ch} outside {b:?}, {f:?}"
-                );
-            }
-        }
+        assert_in_intervals(&lights, &group, &fused, &format!("{name}, fused"));
     }
     let fma =
         std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma");
