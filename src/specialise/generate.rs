@@ -108,7 +108,7 @@ pub const WORKGROUP_SIZE: u32 = 64;
 /// storage, so the runtime counts are no uniform values that lavapipe would inline and
 /// recompile for).
 fn uniforms(features: &SceneFeatures, stage: Stage) -> String {
-    let space = space(0, stage, features);
+    let space = space(0, stage);
     let counts = if counts_in_storage(features, stage) {
         format!(
             "@group(0) @binding({COUNTS_BINDING}) var<storage, read> phong_scene_counts: PhongSceneUniform;\n"
@@ -347,8 +347,8 @@ pub fn lights_in_one_block(stage: Stage) -> bool {
 pub const COUNTS_BINDING: u32 = 12;
 
 /// Whether `stage`'s shader for `features` reads its runtime counts from
-/// [`COUNTS_BINDING`] rather than from binding 0: the compute stage, where some count is
-/// "up to" ([`LightCount::UpTo`]). lavapipe 22.3 inlines uniform values that decide a loop
+/// [`COUNTS_BINDING`] rather than from binding 0: the compute stage, where some light type
+/// is present with an "up to" count ([`LightCount::overridable`]). lavapipe 22.3 inlines uniform values that decide a loop
 /// bound into the shader and recompiles it at each dispatch (docs/specialisation.md), and
 /// storage values it does not touch; binding 0 itself stays a uniform, which llvmpipe
 /// reads far faster (one load and a broadcast per value, where a storage load loops over
@@ -358,29 +358,29 @@ pub fn counts_in_storage(features: &SceneFeatures, stage: Stage) -> bool {
     stage == Stage::Compute
         && [features.directional, features.point, features.spot]
             .into_iter()
-            .any(|c| matches!(c, LightCount::UpTo(_)))
+            .any(LightCount::overridable)
 }
 
-/// Whether the read-only scene binding `binding` (0 to 4, or [`COUNTS_BINDING`]) is a
-/// read-only storage buffer in `stage` for a scene shader of `features`, rather than a
-/// uniform: in the compute stage only the counts binding ([`counts_in_storage`]); in the
+/// Whether the read-only scene binding `binding` (0 to 4, or [`COUNTS_BINDING`] where the
+/// shader has it) is a read-only storage buffer in `stage`, rather than a uniform: in the
+/// compute stage only the counts binding ([`counts_in_storage`]); in the
 /// render stage binding 0 and the spot array (4); nothing in the fragment stage (GLSL 330
 /// and ES 300 have no storage buffers). Hosts size their buffers' usages and layouts by it
 /// (`phongkit_conform::gpu::scene_buffers`, `phongkit_conform::gpu::scene_bind_group_layout_entries`).
 /// The render stage reads its runtime counts from binding 0 in storage, and keeps one
 /// binding per light type with the spot array in storage, so that at most three uniform
 /// buffers remain ([`lights_in_one_block`] says why).
-pub fn is_storage(binding: u32, stage: Stage, features: &SceneFeatures) -> bool {
+pub fn is_storage(binding: u32, stage: Stage) -> bool {
     match stage {
-        Stage::Compute => binding == COUNTS_BINDING && counts_in_storage(features, stage),
+        Stage::Compute => binding == COUNTS_BINDING,
         Stage::Render => matches!(binding, 0 | 4),
         Stage::Fragment | Stage::Vertex => false,
     }
 }
 
 /// The WGSL address space of the read-only scene binding `binding` in `stage`.
-fn space(binding: u32, stage: Stage, features: &SceneFeatures) -> &'static str {
-    if is_storage(binding, stage, features) {
+fn space(binding: u32, stage: Stage) -> &'static str {
+    if is_storage(binding, stage) {
         "storage, read"
     } else {
         "uniform"
@@ -416,7 +416,7 @@ fn light_bindings(f: &SceneFeatures, stage: Stage) -> String {
     } else {
         for (count, binding, name, ty) in present {
             let n = array_len(count);
-            let space = space(binding, stage, f);
+            let space = space(binding, stage);
             let _ = writeln!(
                 s,
                 "@group(0) @binding({binding}) var<{space}> phong_{name}_lights: array<{ty}, {n}>;"

@@ -9,8 +9,8 @@ use phongkit::export::{self, Exported, Target};
 use phongkit::layout::GpuFragment;
 use phongkit::scene::{Fragment, Lights, Material};
 use phongkit::specialise::{
-    COUNTS_BINDING, PipelineCounts, SceneFeatures, Stage, WORKGROUP_SIZE, counts_in_storage,
-    is_storage, light_bindings, lights_in_one_block, material_binding, range_bindings,
+    PipelineCounts, SceneFeatures, Stage, WORKGROUP_SIZE, is_storage, light_bindings,
+    material_binding, range_bindings,
 };
 
 /// A scene shader's compute pipeline.
@@ -66,7 +66,7 @@ pub fn scene_buffers(
     light_bindings(features, stage, lights)
         .into_iter()
         .map(|b| {
-            let usage = if is_storage(b.binding, stage, features) {
+            let usage = if is_storage(b.binding, stage) {
                 uniform | wgpu::BufferUsages::STORAGE
             } else {
                 uniform
@@ -115,23 +115,19 @@ pub fn scene_bind_group_layout_entries(
         return vec![entry(11, uniform)];
     }
     let space = |binding| {
-        if is_storage(binding, stage, features) {
+        if is_storage(binding, stage) {
             read
         } else {
             uniform
         }
     };
     let f = features;
-    let mut entries = vec![entry(0, space(0)), entry(1, space(1))];
-    let arrays = [(f.directional, 2), (f.point, 3), (f.spot, 4)];
-    let present = arrays.into_iter().filter(|(count, _)| count.present());
-    if lights_in_one_block(stage) {
-        if present.count() > 0 {
-            entries.push(entry(2, uniform));
-        }
-    } else {
-        entries.extend(present.map(|(_, binding)| entry(binding, space(binding))));
-    }
+    // The light bindings are those `light_bindings` fills (their bytes do not matter here).
+    let mut entries: Vec<_> = light_bindings(f, stage, &Lights::default())
+        .iter()
+        .map(|b| entry(b.binding, space(b.binding)))
+        .collect();
+    entries.push(entry(1, space(1)));
     if stage == Stage::Compute {
         entries.push(entry(5, read));
         entries.push(entry(
@@ -150,9 +146,7 @@ pub fn scene_bind_group_layout_entries(
         entries.push(entry(9, uniform));
         entries.push(entry(10, read));
     }
-    if counts_in_storage(f, stage) {
-        entries.push(entry(COUNTS_BINDING, read));
-    }
+    entries.sort_by_key(|e| e.binding);
     entries
 }
 
