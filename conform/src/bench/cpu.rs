@@ -77,19 +77,10 @@ pub fn kernels() -> Vec<Kernel> {
     if Isa::detected() != Isa::Baseline {
         k.push(Kernel::Lanes(Pow::Lanes, Isa::detected()));
     }
-    if has_fma() {
+    if Isa::Avx2Fma.runs_here() {
         k.push(Kernel::Lanes(Pow::Lanes, Isa::Avx2Fma));
     }
     k
-}
-
-/// Whether the CPU runs [`Isa::Avx2Fma`] (AVX2 and FMA).
-fn has_fma() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    return std::arch::is_x86_feature_detected!("avx2")
-        && std::arch::is_x86_feature_detected!("fma");
-    #[cfg(not(target_arch = "x86_64"))]
-    false
 }
 
 /// One scene's measurements.

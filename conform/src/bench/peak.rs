@@ -128,8 +128,7 @@ fn kernel(peak: Peak, isa: Isa, iterations: u64) -> Option<f32> {
     let (m, a) = (black_box(0.99999994_f32), black_box(1e-7_f32));
     #[cfg(target_arch = "x86_64")]
     {
-        let avx2 = std::arch::is_x86_feature_detected!("avx2");
-        let fma = avx2 && std::arch::is_x86_feature_detected!("fma");
+        let (avx2, fma) = (Isa::Avx2.runs_here(), Isa::Avx2Fma.runs_here());
         match (peak, isa) {
             (Peak::MulAdd, Isa::Baseline) => Some(x86::mul_add_sse2(iterations, m, a)),
             // SAFETY: AVX2 (and FMA) detected above.

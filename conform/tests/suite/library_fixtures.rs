@@ -87,7 +87,6 @@ fn with_lane_pow_every_colour_lies_in_its_wgsl_interval() {
 /// The fused lanes (`Isa::Avx2Fma`: one rounding per multiply-add, so not the others'
 /// bits) are judged as any GPU is: every colour within its WGSL interval. Where the CPU
 /// has no FMA they run the unfused AVX2 lanes, and the test checks those.
-#[cfg(target_arch = "x86_64")]
 #[test]
 fn with_fma_every_colour_lies_in_its_wgsl_interval() {
     let mut differs = 0;
@@ -98,8 +97,7 @@ fn with_fma_every_colour_lies_in_its_wgsl_interval() {
         differs += fused.iter().zip(&unfused).filter(|(a, b)| a != b).count();
         assert_in_intervals(&lights, &group, &fused, &format!("{name}, fused"));
     }
-    let fma =
-        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma");
+    let fma = Isa::Avx2Fma.runs_here();
     // Fusing rounds differently: on an FMA CPU many colours change in their last bits.
     assert_eq!(
         differs > 100,

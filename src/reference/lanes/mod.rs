@@ -53,13 +53,30 @@ pub enum Isa {
 }
 
 impl Isa {
-    /// The fastest this CPU runs: [`Isa::Avx2`] where it has AVX2, else the baseline.
+    /// The fastest bit-identical one this CPU runs: [`Isa::Avx2`] where it has AVX2, else
+    /// the baseline.
     pub fn detected() -> Isa {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            return Isa::Avx2;
+        if Isa::Avx2.runs_here() {
+            Isa::Avx2
+        } else {
+            Isa::Baseline
         }
-        Isa::Baseline
+    }
+
+    /// Whether this CPU has the instructions (the baseline: always; [`Isa::Avx2`]: AVX2;
+    /// [`Isa::Avx2Fma`]: AVX2 and FMA).
+    pub fn runs_here(self) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        return match self {
+            Isa::Baseline => true,
+            Isa::Avx2 => std::arch::is_x86_feature_detected!("avx2"),
+            Isa::Avx2Fma => {
+                std::arch::is_x86_feature_detected!("avx2")
+                    && std::arch::is_x86_feature_detected!("fma")
+            }
+        };
+        #[cfg(not(target_arch = "x86_64"))]
+        return self == Isa::Baseline;
     }
 
     /// Its name in tables: `baseline` or `avx2`.
@@ -371,16 +388,13 @@ fn dispatch(
     clamp: bool,
 ) {
     #[cfg(target_arch = "x86_64")]
-    if isa == Isa::Avx2Fma
-        && std::arch::is_x86_feature_detected!("avx2")
-        && std::arch::is_x86_feature_detected!("fma")
-    {
+    if isa == Isa::Avx2Fma && isa.runs_here() {
         // SAFETY: the CPU has AVX2 and FMA, the features the function enables.
         unsafe { shade_all_avx2_fma(lights, fragments, out, pow, clamp) };
         return;
     }
     #[cfg(target_arch = "x86_64")]
-    if matches!(isa, Isa::Avx2 | Isa::Avx2Fma) && std::arch::is_x86_feature_detected!("avx2") {
+    if matches!(isa, Isa::Avx2 | Isa::Avx2Fma) && Isa::Avx2.runs_here() {
         // SAFETY: the CPU has AVX2, the only feature the function enables.
         unsafe { shade_all_avx2(lights, fragments, out, pow, clamp) };
         return;
