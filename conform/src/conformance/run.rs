@@ -38,25 +38,6 @@ struct Prepared {
     produce_time: Duration,
 }
 
-/// `f` over `items` split into one contiguous chunk per core, the results in order.
-fn on_every_core<T: Sync, R: Send>(items: &[T], f: impl Fn(&[T]) -> R + Sync) -> Vec<R> {
-    let chunk = items
-        .len()
-        .div_ceil(phongkit::specialise::batch::threads())
-        .max(1);
-    let f = &f;
-    std::thread::scope(|scope| {
-        let parts: Vec<_> = items
-            .chunks(chunk)
-            .map(|part| scope.spawn(move || f(part)))
-            .collect();
-        parts
-            .into_iter()
-            .map(|p| p.join().expect("case evaluation does not panic"))
-            .collect()
-    })
-}
-
 /// The CPU's answers for some cases.
 #[derive(Default)]
 struct Answers {
@@ -111,19 +92,9 @@ fn answers(cases: &[Case], job: Job) -> Answers {
     }
 }
 
-/// Evaluates `cases` on every core and packs them for the GPU.
-fn prepare(ids: Vec<CaseId>, cases: Vec<Case>, expect: Vec<Expect>, job: Job) -> Prepared {
-    let mut all = Answers::default();
-    for part in on_every_core(&cases, |part| answers(part, job)) {
-        all.tolerance.extend(part.tolerance);
-        all.bounds.extend(part.bounds);
-        all.oracle.extend(part.oracle);
-        all.reference.extend(part.reference);
-        // CPU time: the reference backend's own work.
-        all.reference_time += part.reference_time;
-        all.cpu_batch.extend(part.cpu_batch);
-        all.cpu_batch_time += part.cpu_batch_time;
-    }
+/// Evaluates `cases` and packs them for the GPU, on the calling thread.
+fn prepare(ids: Vec<CaseId>, cases: &[Case], expect: Vec<Expect>, job: Job) -> Prepared {
+    let all = answers(cases, job);
     Prepared {
         ids,
         kind: job.kind,
@@ -148,31 +119,78 @@ struct Job {
     reference: Evaluator,
 }
 
-/// The catalogue as one batch.
-fn catalogue_batch(job: Job) -> Prepared {
-    let start = Instant::now();
-    let cat = cases::catalogue();
-    let ids = cat.iter().map(|c| CaseId::Catalogue(c.name)).collect();
-    let expect = cat.iter().map(|c| c.expect).collect();
-    let mut p = prepare(ids, cat.into_iter().map(|c| c.case).collect(), expect, job);
-    p.produce_time = start.elapsed();
-    p
+/// One batch of a run: the catalogue, or a range of random case indices.
+enum BatchOf {
+    Catalogue,
+    Random(std::ops::Range<u64>),
 }
 
-fn random_batch(seed: u64, range: std::ops::Range<u64>, job: Job) -> Prepared {
-    let start = Instant::now();
-    let indices: Vec<u64> = range.collect();
-    let cases: Vec<Case> = on_every_core(&indices, |part| {
-        part.iter()
-            .map(|&i| cases::random_case(seed, i))
-            .collect::<Vec<_>>()
-    })
-    .concat();
-    let ids = indices.into_iter().map(CaseId::Random).collect();
-    let expect = vec![Expect::Oracle; cases.len()];
-    let mut p = prepare(ids, cases, expect, job);
-    p.produce_time = start.elapsed();
-    p
+impl BatchOf {
+    /// Draws the batch's cases (random ones of `seed`, over the cases in `scratch`, whose
+    /// light vectors keep their memory from batch to batch) and their answers, timed.
+    fn prepare(self, seed: u64, job: Job, scratch: &mut Vec<Case>) -> Prepared {
+        let start = Instant::now();
+        let mut p = match self {
+            BatchOf::Catalogue => {
+                let cat = cases::catalogue();
+                let ids = cat.iter().map(|c| CaseId::Catalogue(c.name)).collect();
+                let expect = cat.iter().map(|c| c.expect).collect();
+                let cases: Vec<Case> = cat.into_iter().map(|c| c.case).collect();
+                prepare(ids, &cases, expect, job)
+            }
+            BatchOf::Random(range) => {
+                let n = (range.end - range.start) as usize;
+                scratch.truncate(n);
+                let reused = scratch.len() as u64;
+                for (case, i) in scratch.iter_mut().zip(range.clone()) {
+                    cases::random_case_into(seed, i, case);
+                }
+                scratch
+                    .extend((range.start + reused..range.end).map(|i| cases::random_case(seed, i)));
+                let expect = vec![Expect::Oracle; n];
+                prepare(range.map(CaseId::Random).collect(), scratch, expect, job)
+            }
+        };
+        p.produce_time = start.elapsed();
+        p
+    }
+}
+
+/// The batches of `shard` of a run of `total` random cases, in order: the catalogue
+/// (first shard only), then the shard's random cases `batch_size` at a time.
+#[derive(Clone, Copy)]
+struct Batches {
+    catalogue: bool,
+    /// The random cases' indices, `start..end`.
+    start: u64,
+    end: u64,
+    batch_size: u64,
+}
+
+impl Batches {
+    fn new(shard: Shard, total: u64, batch_size: u64) -> Batches {
+        let cases = shard.range(total);
+        Batches {
+            catalogue: shard.has_catalogue(),
+            start: cases.start,
+            end: cases.end,
+            batch_size,
+        }
+    }
+
+    /// How many batches.
+    fn len(self) -> u64 {
+        u64::from(self.catalogue) + (self.end - self.start).div_ceil(self.batch_size)
+    }
+
+    /// Batch `j` (below [`Batches::len`]).
+    fn get(self, j: u64) -> BatchOf {
+        if self.catalogue && j == 0 {
+            return BatchOf::Catalogue;
+        }
+        let start = self.start + (j - u64::from(self.catalogue)) * self.batch_size;
+        BatchOf::Random(start..start.saturating_add(self.batch_size).min(self.end))
+    }
 }
 
 /// A GPU result as an [`Output`].
@@ -200,7 +218,6 @@ pub fn run(
         .chain(options.backends.iter().map(|b| b.name().to_string()))
         .map(BackendStats::new)
         .collect();
-    let (tx, rx) = mpsc::sync_channel::<Prepared>(1);
     let mut produced = Duration::ZERO;
     let (seed, total) = (options.seed, options.cases);
     let job = Job {
@@ -208,24 +225,34 @@ pub fn run(
         kind: options.verdict,
         reference: options.reference,
     };
+    let batches = Batches::new(options.shard.unwrap_or(Shard::WHOLE), total, batch_size);
+    let producers = (phongkit::specialise::batch::threads() as u64).clamp(1, batches.len().max(1));
     std::thread::scope(|scope| -> Result<(), RunError> {
-        let shard = options.shard.unwrap_or(Shard::WHOLE);
-        scope.spawn(move || {
-            if shard.has_catalogue() && tx.send(catalogue_batch(job)).is_err() {
-                return;
-            }
-            let cases = shard.range(total);
-            let mut next = cases.start;
-            while next < cases.end {
-                let end = (next + batch_size).min(cases.end);
-                if tx.send(random_batch(seed, next..end, job)).is_err() {
-                    return;
-                }
-                next = end;
-            }
-        });
+        // Producer `k` prepares batches k, k + producers, ... on its own core, one batch
+        // ahead of the GPU; the batches are judged in order, so the report does not depend
+        // on the number of producers.
+        let queues: Vec<_> = (0..producers)
+            .map(|k| {
+                let (tx, rx) = mpsc::sync_channel::<Prepared>(1);
+                scope.spawn(move || {
+                    let mut scratch = Vec::new();
+                    for j in (k..batches.len()).step_by(producers as usize) {
+                        if tx
+                            .send(batches.get(j).prepare(seed, job, &mut scratch))
+                            .is_err()
+                        {
+                            return;
+                        }
+                    }
+                });
+                rx
+            })
+            .collect();
         let mut done = 0;
-        for prepared in rx {
+        for j in 0..batches.len() {
+            let Ok(prepared) = queues[(j % producers) as usize].recv() else {
+                unreachable!("a producer sends each of its batches unless the run stopped")
+            };
             produced += prepared.produce_time;
             let gpu = runner.run(&prepared.batch)?;
             judge_batch(&prepared, &gpu, &mut stats);

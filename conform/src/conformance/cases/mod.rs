@@ -18,7 +18,7 @@ mod rng;
 
 pub use catalogue::{CatalogueCase, Expect, catalogue};
 pub use geometry::Geometry;
-pub use random::{MAX_RANDOM_LIGHTS, random_case};
+pub use random::{MAX_RANDOM_LIGHTS, random_case, random_case_into};
 pub(crate) use rng::Rng;
 
 use phongkit::scene::{Fragment, Lights};

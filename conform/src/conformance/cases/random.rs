@@ -91,8 +91,9 @@ fn newest_light_is_near_a_branch(lights: &Lights, kind: u64, frame: &Frame) -> b
     newest.is_some_and(|l| Geometry::at(l, frame).near_a_branch(l))
 }
 
-/// A random case's fragment, and its lights with no light yet (ambient light and camera).
-fn fragment_and_empty_lights(rng: &mut Rng) -> (Fragment, Lights) {
+/// A random case's fragment; `lights` emptied (their vectors keep their memory) and given
+/// the case's ambient light and camera.
+fn fragment_and_empty_lights(rng: &mut Rng, lights: &mut Lights) -> Fragment {
     let diffuse = rng.color(1.0);
     let material = Material {
         ambient: if rng.chance(0.5) {
@@ -113,12 +114,12 @@ fn fragment_and_empty_lights(rng: &mut Rng) -> (Fragment, Lights) {
         normal: rng.direction(),
         material,
     };
-    let lights = Lights {
-        ambient_light: rng.color(0.3),
-        camera: rng.vec(-20.0, 20.0),
-        ..Lights::default()
-    };
-    (fragment, lights)
+    lights.ambient_light = rng.color(0.3);
+    lights.camera = rng.vec(-20.0, 20.0);
+    lights.directional.clear();
+    lights.point.clear();
+    lights.spot.clear();
+    fragment
 }
 
 /// Random case `index` of `seed`: a fragment (position in [-10, 10]^3, a non-unit normal,
@@ -126,8 +127,29 @@ fn fragment_and_empty_lights(rng: &mut Rng) -> (Fragment, Lights) {
 /// 0 to 8 lights of mixed types with colours up to 4, so the sum often overflows. Lights
 /// within `BRANCH_MARGIN` (1e-3) of a discontinuity are drawn again.
 pub fn random_case(seed: u64, index: u64) -> Case {
+    let mut lights = Lights::default();
+    let fragment = draw(seed, index, &mut lights);
+    Case { lights, fragment }
+}
+
+/// [`random_case`] written over `case`, reusing its light vectors' memory (a run draws
+/// millions of cases; this way it allocates for the first batch only).
+///
+/// ```
+/// use phongkit_conform::conformance::cases::{random_case, random_case_into};
+///
+/// let mut case = random_case(1, 0);
+/// random_case_into(1, 5, &mut case);
+/// assert_eq!(case, random_case(1, 5));
+/// ```
+pub fn random_case_into(seed: u64, index: u64, case: &mut Case) {
+    case.fragment = draw(seed, index, &mut case.lights);
+}
+
+/// Draws random case `index` of `seed`: its lights into `lights`, its fragment returned.
+fn draw(seed: u64, index: u64, lights: &mut Lights) -> Fragment {
     let mut rng = Rng::for_case(seed, index);
-    let (fragment, mut lights) = fragment_and_empty_lights(&mut rng);
+    let fragment = fragment_and_empty_lights(&mut rng, lights);
     let count = rng.below(MAX_RANDOM_LIGHTS + 1);
     let frame = Frame::of(&fragment, lights.camera);
     for _ in 0..count {
@@ -137,8 +159,8 @@ pub fn random_case(seed: u64, index: u64) -> Case {
                 lights.point.len(),
                 lights.spot.len(),
             );
-            let kind = push_random_light(&mut rng, &mut lights, &fragment);
-            if !newest_light_is_near_a_branch(&lights, kind, &frame) {
+            let kind = push_random_light(&mut rng, lights, &fragment);
+            if !newest_light_is_near_a_branch(lights, kind, &frame) {
                 break;
             }
             lights.directional.truncate(before.0);
@@ -146,7 +168,7 @@ pub fn random_case(seed: u64, index: u64) -> Case {
             lights.spot.truncate(before.2);
         }
     }
-    Case { lights, fragment }
+    fragment
 }
 
 #[cfg(test)]
@@ -157,7 +179,8 @@ mod tests {
     /// every type is checked, each with the fragment's geometry computed afresh.
     fn random_case_checking_every_type(seed: u64, index: u64) -> Case {
         let mut rng = Rng::for_case(seed, index);
-        let (fragment, mut lights) = fragment_and_empty_lights(&mut rng);
+        let mut lights = Lights::default();
+        let fragment = fragment_and_empty_lights(&mut rng, &mut lights);
         for _ in 0..rng.below(MAX_RANDOM_LIGHTS + 1) {
             for _attempt in 0..64 {
                 let before = (

@@ -217,6 +217,16 @@ fn pick(first: M4, second: M4, a: I4, b: I4, h: I4) -> I4 {
     I4::choose(first, a, I4::choose(second, b, h))
 }
 
+impl Truth4 {
+    /// Whether the comparison is always true in every lane (so [`I4::select`] gives
+    /// `then` in every lane, and `otherwise` need not be computed).
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub fn always_in_every_lane(self) -> bool {
+        self.always.all()
+    }
+}
+
 /// Mirrors `arith::truth`.
 #[inline]
 #[target_feature(enable = "avx2")]

@@ -54,11 +54,20 @@ use crate::scene::{Fragment, Lights};
 pub fn shade_unclamped_all(cases: &[(&Lights, &Fragment)]) -> Vec<IVec3> {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2, the only feature the function enables.
-        return unsafe { phong::shade_all(cases) };
+        // A block of cases at a time, so that its frames, pairs and terms stay in the
+        // caches.
+        return cases
+            .chunks(BLOCK)
+            // SAFETY: the CPU has AVX2, the only feature the function enables.
+            .flat_map(|block| unsafe { phong::shade_all(block) })
+            .collect();
     }
     one_at_a_time(cases)
 }
+
+/// Cases per block of [`shade_unclamped_all`].
+#[cfg(target_arch = "x86_64")]
+const BLOCK: usize = 512;
 
 /// The scalar evaluator case by case: the lanes' answer where there is no AVX2.
 fn one_at_a_time(cases: &[(&Lights, &Fragment)]) -> Vec<IVec3> {

@@ -2,7 +2,7 @@
 //! function by function, and the batch driver: the pairs of every light type four at a
 //! time, then each case's sum in the shading order.
 
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 
 use super::arith::{I4, N, Truth4, add, clamp, div, ge, le, max, mul, neg, pow, sqrt, sub};
 use super::simd::D4;
@@ -196,13 +196,23 @@ struct Frame4 {
 #[inline]
 #[target_feature(enable = "avx2")]
 fn specular_by(f: &Frame4, l: V4, n_dot_l: I4, light_specular: V4) -> V4 {
+    // Where every lane's light is behind the surface, or every lane's reflection points
+    // away from the camera, the selects below give zero in every lane: the other side
+    // (pow among it) is not computed, as `super::super::phong` skips it.
+    let faces_away = le(n_dot_l, I4::zero());
+    if faces_away.always_in_every_lane() {
+        return V4::zero();
+    }
     let r = f.n.scale(mul(I4::exact(2.0), n_dot_l.positive())).sub(l);
     let r_dot_v = r.dot(f.v);
+    if le(r_dot_v, I4::zero()).always_in_every_lane() {
+        return V4::zero();
+    }
     let base = r_dot_v.positive();
     let p = pow(base, f.m.shininess).or_any(base.lo.lt(D4::splat(MIN_NORMAL)));
     let toward = f.m.specular.mul(light_specular).scale(p);
     let lit = V4::select(le(r_dot_v, I4::zero()), V4::zero(), toward);
-    V4::select(le(n_dot_l, I4::zero()), V4::zero(), lit)
+    V4::select(faces_away, V4::zero(), lit)
 }
 
 /// Mirrors `phong::light_terms`.
@@ -246,6 +256,27 @@ trait Term: Sized {
     /// # Safety
     /// The CPU has AVX2.
     unsafe fn term(f: &Frame4, lights: &[&Self; N]) -> V4;
+
+    /// The direction to the light from `position` (not unit), in f64.
+    fn to_light(&self, position: DVec3) -> DVec3;
+}
+
+/// Which side of `specular_by`'s branches a light takes at `frame`, guessed in plain f64:
+/// 0 behind the surface, 1 in front with its reflection away from the camera, 2 lit.
+/// [`terms`] puts the pairs of each guess side by side, so whole groups of four skip the
+/// specular term ([`specular_by`]); a wrong guess costs time, never bits.
+fn guessed_side(frame: &Frame, to_light: DVec3) -> u8 {
+    let lo = |v: &IVec3| DVec3::new(v.x.lo, v.y.lo, v.z.lo);
+    let (n, v) = (lo(&frame.n), lo(&frame.v));
+    let n_dot_l = n.dot(to_light);
+    // R.V for R = 2 (N.L) N - L, times |L| (N is about unit).
+    if n_dot_l <= 0.0 {
+        0
+    } else if 2.0 * n_dot_l * n.dot(v) - to_light.dot(v) <= 0.0 {
+        1
+    } else {
+        2
+    }
 }
 
 impl Term for DirectionalLight {
@@ -260,6 +291,10 @@ impl Term for DirectionalLight {
             V4::input(|i| lights[i].color),
             V4::input(|i| lights[i].specular),
         )
+    }
+
+    fn to_light(&self, _: DVec3) -> DVec3 {
+        -self.direction.as_dvec3()
     }
 }
 
@@ -279,6 +314,10 @@ impl Term for PointLight {
             V4::input(|i| lights[i].specular),
         )
         .scale(a)
+    }
+
+    fn to_light(&self, position: DVec3) -> DVec3 {
+        self.position.as_dvec3() - position
     }
 }
 
@@ -306,6 +345,10 @@ impl Term for SpotLight {
             V4::input(|i| lights[i].specular),
         )
         .scale(factor)
+    }
+
+    fn to_light(&self, position: DVec3) -> DVec3 {
+        self.position.as_dvec3() - position
     }
 }
 
@@ -347,7 +390,8 @@ fn frames(cases: &[(&Lights, &Fragment)]) -> Vec<Frame> {
     out
 }
 
-/// The terms of `pairs` (case index, light), four at a time, in order.
+/// The terms of `pairs` (case index, light), four at a time, in order. The pairs are
+/// grouped by [`guessed_side`], each result written back to its pair's place.
 #[inline]
 #[target_feature(enable = "avx2")]
 fn terms<L: Term>(
@@ -355,8 +399,22 @@ fn terms<L: Term>(
     frames: &[Frame],
     cases: &[(&Lights, &Fragment)],
 ) -> Vec<IVec3> {
-    let mut out = Vec::with_capacity(pairs.len());
-    for group in pairs.chunks(N) {
+    let sides: Vec<u8> = pairs
+        .iter()
+        .map(|&(c, light)| {
+            let frame = &frames[c];
+            let p = &frame.position;
+            guessed_side(frame, light.to_light(DVec3::new(p.x.lo, p.y.lo, p.z.lo)))
+        })
+        .collect();
+    // Each side's pairs in case order, so the cases are still read front to back.
+    let sides = &sides;
+    let slots: Vec<usize> = (0..3)
+        .flat_map(|side| (0..pairs.len()).filter(move |&k| sides[k] == side))
+        .collect();
+    let ordered: Vec<(usize, &L)> = slots.iter().map(|&k| pairs[k]).collect();
+    let mut out = vec![IVec3::ZERO; pairs.len()];
+    for (group, slots) in ordered.chunks(N).zip(slots.chunks(N)) {
         let pair = |i: usize| group[i.min(group.len() - 1)];
         let frame = |i: usize| &frames[pair(i).0];
         let material = |i: usize| &cases[pair(i).0].1.material;
@@ -372,8 +430,10 @@ fn terms<L: Term>(
         };
         let lights: [&L; N] = std::array::from_fn(|i| pair(i).1);
         // SAFETY: `terms` runs only where the CPU has AVX2.
-        let t = unsafe { L::term(&f, &lights) };
-        out.extend_from_slice(&t.to_array()[..group.len()]);
+        let t = unsafe { L::term(&f, &lights) }.to_array();
+        for (&k, t) in slots.iter().zip(t) {
+            out[k] = t;
+        }
     }
     out
 }

@@ -282,6 +282,13 @@ impl S4 {
 }
 
 impl M4 {
+    /// Whether every lane is set.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub fn all(self) -> bool {
+        _mm256_movemask_pd(self.0) == 0b1111
+    }
+
     #[inline]
     #[target_feature(enable = "avx2")]
     pub fn and(self, o: M4) -> M4 {
