@@ -290,11 +290,17 @@ impl Batch {
     /// three arrays in case order.
     pub fn from_cases<'a>(cases: impl IntoIterator<Item = (&'a Fragment, &'a Lights)>) -> Batch {
         let mut batch = Batch::default();
-        for (fragment, lights) in cases {
-            let offsets = batch.push_lights(lights);
-            batch.cases.push(GpuCase::new(fragment, lights, offsets));
-        }
+        batch.push_cases(cases);
         batch
+    }
+
+    /// Appends cases as [`Batch::from_cases`] makes them (a batch built in parts is the
+    /// batch of all the parts' cases).
+    pub fn push_cases<'a>(&mut self, cases: impl IntoIterator<Item = (&'a Fragment, &'a Lights)>) {
+        for (fragment, lights) in cases {
+            let offsets = self.push_lights(lights);
+            self.cases.push(GpuCase::new(fragment, lights, offsets));
+        }
     }
 }
 

@@ -38,76 +38,64 @@ struct Prepared {
     produce_time: Duration,
 }
 
-/// The CPU's answers for some cases.
-#[derive(Default)]
-struct Answers {
-    tolerance: Vec<Tolerance>,
-    bounds: Vec<[Interval; 3]>,
-    oracle: Vec<DVec3>,
-    reference: Vec<Output>,
-    reference_time: Duration,
-    cpu_batch: Vec<Output>,
-    cpu_batch_time: Duration,
-}
-
-/// The CPU's answers for `cases`. The interval evaluator is the most expensive part of a
-/// run (about 25x the oracle).
-fn answers(cases: &[Case], job: Job) -> Answers {
+/// The CPU's answers for `cases`, appended to `p` with the cases themselves, packed for
+/// the GPU. The interval evaluator is the most expensive part of a run.
+fn add_answers(p: &mut Prepared, cases: &[Case], job: Job) {
     let start = Instant::now();
-    let reference = cases
-        .iter()
-        .map(|c| Output::of_unclamped((job.reference)(&c.lights, &c.fragment)))
-        .collect();
-    let reference_time = start.elapsed();
+    p.reference.extend(
+        cases
+            .iter()
+            .map(|c| Output::of_unclamped((job.reference)(&c.lights, &c.fragment))),
+    );
+    p.reference_time += start.elapsed();
     let start = Instant::now();
-    let cpu_batch = cases
-        .iter()
-        .map(|c| Output::of_cpu_batch(&c.lights, &c.fragment))
-        .collect();
-    let cpu_batch_time = start.elapsed();
-    let bounds = match job.kind {
-        Kind::Intervals => {
-            let inputs: Vec<_> = cases.iter().map(|c| (&c.lights, &c.fragment)).collect();
+    p.cpu_batch.extend(
+        cases
+            .iter()
+            .map(|c| Output::of_cpu_batch(&c.lights, &c.fragment)),
+    );
+    p.cpu_batch_time += start.elapsed();
+    if job.kind == Kind::Intervals {
+        let inputs: Vec<_> = cases.iter().map(|c| (&c.lights, &c.fragment)).collect();
+        p.bounds.extend(
             interval::shade_unclamped_all(&inputs)
                 .into_iter()
-                .map(|b| b.to_array())
-                .collect()
-        }
-        Kind::Tolerance => Vec::new(),
-    };
-    Answers {
-        tolerance: cases
-            .iter()
-            .map(|c| job.rule.tolerance(c.fragment.material.shininess))
-            .collect(),
-        bounds,
-        oracle: cases
-            .iter()
-            .map(|c| oracle::shade_unclamped(&c.lights, &c.fragment))
-            .collect(),
-        reference,
-        reference_time,
-        cpu_batch,
-        cpu_batch_time,
+                .map(|b| b.to_array()),
+        );
     }
+    p.tolerance.extend(
+        cases
+            .iter()
+            .map(|c| job.rule.tolerance(c.fragment.material.shininess)),
+    );
+    p.oracle.extend(
+        cases
+            .iter()
+            .map(|c| oracle::shade_unclamped(&c.lights, &c.fragment)),
+    );
+    p.batch.push_cases(cases.iter().map(Case::inputs));
 }
 
-/// Evaluates `cases` and packs them for the GPU, on the calling thread.
-fn prepare(ids: Vec<CaseId>, cases: &[Case], expect: Vec<Expect>, job: Job) -> Prepared {
-    let all = answers(cases, job);
-    Prepared {
-        ids,
-        kind: job.kind,
-        tolerance: all.tolerance,
-        bounds: all.bounds,
-        expect,
-        oracle: all.oracle,
-        reference: all.reference,
-        cpu_batch: all.cpu_batch,
-        batch: Batch::from_cases(cases.iter().map(Case::inputs)),
-        reference_time: all.reference_time,
-        cpu_batch_time: all.cpu_batch_time,
-        produce_time: Duration::ZERO,
+/// Cases drawn and answered at a time: they and their answers stay in the caches.
+const BLOCK: usize = 512;
+
+impl Prepared {
+    /// A batch with no case yet, judged by `kind`.
+    fn empty(kind: Kind) -> Prepared {
+        Prepared {
+            ids: Vec::new(),
+            tolerance: Vec::new(),
+            kind,
+            bounds: Vec::new(),
+            expect: Vec::new(),
+            oracle: Vec::new(),
+            reference: Vec::new(),
+            cpu_batch: Vec::new(),
+            batch: Batch::default(),
+            reference_time: Duration::ZERO,
+            cpu_batch_time: Duration::ZERO,
+            produce_time: Duration::ZERO,
+        }
     }
 }
 
@@ -126,34 +114,46 @@ enum BatchOf {
 }
 
 impl BatchOf {
-    /// Draws the batch's cases (random ones of `seed`, over the cases in `scratch`, whose
-    /// light vectors keep their memory from batch to batch) and their answers, timed.
+    /// Draws the batch's cases (random ones of `seed`, [`BLOCK`] at a time over the cases
+    /// in `scratch`, whose light vectors keep their memory from block to block) and their
+    /// answers, timed.
     fn prepare(self, seed: u64, job: Job, scratch: &mut Vec<Case>) -> Prepared {
         let start = Instant::now();
-        let mut p = match self {
+        let mut p = Prepared::empty(job.kind);
+        match self {
             BatchOf::Catalogue => {
                 let cat = cases::catalogue();
-                let ids = cat.iter().map(|c| CaseId::Catalogue(c.name)).collect();
-                let expect = cat.iter().map(|c| c.expect).collect();
+                p.ids.extend(cat.iter().map(|c| CaseId::Catalogue(c.name)));
+                p.expect.extend(cat.iter().map(|c| c.expect));
                 let cases: Vec<Case> = cat.into_iter().map(|c| c.case).collect();
-                prepare(ids, &cases, expect, job)
+                add_answers(&mut p, &cases, job);
             }
             BatchOf::Random(range) => {
-                let n = (range.end - range.start) as usize;
-                scratch.truncate(n);
-                let reused = scratch.len() as u64;
-                for (case, i) in scratch.iter_mut().zip(range.clone()) {
-                    cases::random_case_into(seed, i, case);
+                let mut next = range.start;
+                while next < range.end {
+                    let block = next..(next + BLOCK as u64).min(range.end);
+                    draw(seed, block.clone(), scratch);
+                    p.ids.extend(block.map(CaseId::Random));
+                    add_answers(&mut p, scratch, job);
+                    next += scratch.len() as u64;
                 }
-                scratch
-                    .extend((range.start + reused..range.end).map(|i| cases::random_case(seed, i)));
-                let expect = vec![Expect::Oracle; n];
-                prepare(range.map(CaseId::Random).collect(), scratch, expect, job)
+                p.expect = vec![Expect::Oracle; p.ids.len()];
             }
-        };
+        }
         p.produce_time = start.elapsed();
         p
     }
+}
+
+/// Random cases `indices` of `seed` in `cases`, over the cases already there.
+fn draw(seed: u64, indices: std::ops::Range<u64>, cases: &mut Vec<Case>) {
+    let n = (indices.end - indices.start) as usize;
+    cases.truncate(n);
+    let reused = cases.len() as u64;
+    for (case, i) in cases.iter_mut().zip(indices.clone()) {
+        cases::random_case_into(seed, i, case);
+    }
+    cases.extend((indices.start + reused..indices.end).map(|i| cases::random_case(seed, i)));
 }
 
 /// The batches of `shard` of a run of `total` random cases, in order: the catalogue
