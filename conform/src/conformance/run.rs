@@ -1,6 +1,8 @@
-//! The streaming conformance run: cases are generated, evaluated on the CPU (reference
-//! and oracle) and packed on one thread while the GPU runs the previous batch, so memory
-//! stays bounded by a few batches whatever the number of cases.
+//! The streaming conformance run: one producer thread per core draws whole batches of
+//! cases, evaluates them on the CPU (reference, cpu-batch, oracle, intervals) and packs
+//! them, 512 cases at a time, while the GPU runs an earlier batch; the batches are judged
+//! in order, so the report does not depend on the number of producers, and memory stays
+//! bounded by a few batches whatever the number of cases.
 
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
@@ -33,8 +35,8 @@ struct Prepared {
     batch: Batch,
     reference_time: Duration,
     cpu_batch_time: Duration,
-    /// Wall time the producer spent on this batch: the cases, every CPU answer (reference,
-    /// cpu-batch, oracle, intervals) and the packing, on every core.
+    /// Wall time its producer thread spent on this batch: the cases, every CPU answer
+    /// (reference, cpu-batch, oracle, intervals) and the packing.
     produce_time: Duration,
 }
 
@@ -97,6 +99,38 @@ impl Prepared {
             produce_time: Duration::ZERO,
         }
     }
+
+    /// This batch emptied for the next, its vectors keeping their memory.
+    fn cleared(mut self) -> Prepared {
+        let Prepared {
+            ids,
+            tolerance,
+            bounds,
+            expect,
+            oracle,
+            reference,
+            cpu_batch,
+            batch,
+            ..
+        } = &mut self;
+        ids.clear();
+        tolerance.clear();
+        bounds.clear();
+        expect.clear();
+        oracle.clear();
+        reference.clear();
+        cpu_batch.clear();
+        batch.cases.clear();
+        batch.directional.clear();
+        batch.point.clear();
+        batch.spot.clear();
+        Prepared {
+            reference_time: Duration::ZERO,
+            cpu_batch_time: Duration::ZERO,
+            produce_time: Duration::ZERO,
+            ..self
+        }
+    }
 }
 
 /// How every batch of a run is judged.
@@ -116,10 +150,9 @@ enum BatchOf {
 impl BatchOf {
     /// Draws the batch's cases (random ones of `seed`, [`BLOCK`] at a time over the cases
     /// in `scratch`, whose light vectors keep their memory from block to block) and their
-    /// answers, timed.
-    fn prepare(self, seed: u64, job: Job, scratch: &mut Vec<Case>) -> Prepared {
+    /// answers into `p` (an empty batch, perhaps one judged before), timed.
+    fn prepare(self, seed: u64, job: Job, scratch: &mut Vec<Case>, mut p: Prepared) -> Prepared {
         let start = Instant::now();
-        let mut p = Prepared::empty(job.kind);
         match self {
             BatchOf::Catalogue => {
                 let cat = cases::catalogue();
@@ -231,26 +264,31 @@ pub fn run(
         // Producer `k` prepares batches k, k + producers, ... on its own core, one batch
         // ahead of the GPU; the batches are judged in order, so the report does not depend
         // on the number of producers.
+        // Each producer gets its judged batches back to fill again, so a run allocates
+        // for its first few batches only.
         let queues: Vec<_> = (0..producers)
             .map(|k| {
                 let (tx, rx) = mpsc::sync_channel::<Prepared>(1);
+                let (back, judged) = mpsc::channel::<Prepared>();
                 scope.spawn(move || {
                     let mut scratch = Vec::new();
                     for j in (k..batches.len()).step_by(producers as usize) {
-                        if tx
-                            .send(batches.get(j).prepare(seed, job, &mut scratch))
-                            .is_err()
-                        {
+                        let empty = judged
+                            .try_recv()
+                            .map_or_else(|_| Prepared::empty(job.kind), Prepared::cleared);
+                        let p = batches.get(j).prepare(seed, job, &mut scratch, empty);
+                        if tx.send(p).is_err() {
                             return;
                         }
                     }
                 });
-                rx
+                (rx, back)
             })
             .collect();
         let mut done = 0;
         for j in 0..batches.len() {
-            let Ok(prepared) = queues[(j % producers) as usize].recv() else {
+            let (queue, back) = &queues[(j % producers) as usize];
+            let Ok(prepared) = queue.recv() else {
                 unreachable!("a producer sends each of its batches unless the run stopped")
             };
             produced += prepared.produce_time;
@@ -258,6 +296,8 @@ pub fn run(
             judge_batch(&prepared, &gpu, &mut stats);
             done += prepared.ids.len() as u64;
             progress(done);
+            // The producer may have finished: then the batch is dropped here.
+            let _ = back.send(prepared);
         }
         Ok(())
     })?;

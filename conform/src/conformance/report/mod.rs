@@ -41,9 +41,9 @@ pub struct Report {
     pub tolerance: BTreeMap<String, f64>,
     /// Wall-clock seconds of the whole run (of a merged report: the sum over its shards).
     pub seconds: f64,
-    /// Wall-clock seconds the producer (cases, reference, cpu-batch, oracle, intervals,
-    /// packing, on every core) spent, beside the GPU rows' dispatches (a merged report:
-    /// the sum over its shards).
+    /// Wall-clock seconds the producer threads (one per core: cases, reference, cpu-batch,
+    /// oracle, intervals, packing) spent on their batches, summed over the threads, beside
+    /// the GPU rows' dispatches (a merged report: the sum over its shards).
     #[serde(default)]
     pub producer_seconds: f64,
     /// Peak resident memory of the process in MiB (Linux `VmHWM`), when known.

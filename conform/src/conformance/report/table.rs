@@ -104,7 +104,7 @@ impl Report {
             .sum();
         let _ = writeln!(
             t,
-            "{} in {:.1} s{memory} (GPU rows busy {busy:.1} s; the producer of cases and CPU answers {:.1} s beside them); reproduce a case with `phongkit conform --seed {} --case CASE`",
+            "{} in {:.1} s{memory} (GPU rows busy {busy:.1} s; the threads drawing cases and computing the CPU answers busy {:.1} s in all beside them); reproduce a case with `phongkit conform --seed {} --case CASE`",
             if self.passed { "PASSED" } else { "FAILED" },
             self.seconds,
             self.producer_seconds,
