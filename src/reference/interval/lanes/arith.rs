@@ -92,8 +92,12 @@ impl I4 {
     #[target_feature(enable = "avx2")]
     pub fn input(x: [f32; N]) -> I4 {
         let d = D4::from_f32(x);
-        let sub = M4::from_bools(x.map(|x| x != 0.0 && x.is_subnormal()));
         let zero = D4::splat(0.0);
+        // Subnormal: 0 < |x| < f32::MIN_POSITIVE (false for NaN, as `is_subnormal`).
+        let sub = d
+            .abs()
+            .lt(D4::splat(f64::from(f32::MIN_POSITIVE)))
+            .and_not(d.eq(zero));
         I4 {
             lo: D4::select(sub, d.min(zero), d),
             hi: D4::select(sub, d.max(zero), d),

@@ -316,17 +316,4 @@ impl M4 {
             _mm256_castsi256_pd(_mm256_set1_epi64x(-1)),
         ))
     }
-
-    /// Lane flags from bools.
-    #[inline]
-    #[target_feature(enable = "avx2")]
-    pub fn from_bools(b: [bool; 4]) -> M4 {
-        let f = |x: bool| -i64::from(x);
-        M4(_mm256_castsi256_pd(_mm256_setr_epi64x(
-            f(b[0]),
-            f(b[1]),
-            f(b[2]),
-            f(b[3]),
-        )))
-    }
 }
