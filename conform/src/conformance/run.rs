@@ -170,7 +170,7 @@ impl BatchOf {
                     add_answers(&mut p, scratch, job);
                     next += scratch.len() as u64;
                 }
-                p.expect = vec![Expect::Oracle; p.ids.len()];
+                p.expect.resize(p.ids.len(), Expect::Oracle);
             }
         }
         p.produce_time = start.elapsed();
@@ -263,9 +263,8 @@ pub fn run(
     std::thread::scope(|scope| -> Result<(), RunError> {
         // Producer `k` prepares batches k, k + producers, ... on its own core, one batch
         // ahead of the GPU; the batches are judged in order, so the report does not depend
-        // on the number of producers.
-        // Each producer gets its judged batches back to fill again, so a run allocates
-        // for its first few batches only.
+        // on the number of producers. Each producer gets its judged batches back to fill
+        // again, so a run allocates for its first few batches only.
         let queues: Vec<_> = (0..producers)
             .map(|k| {
                 let (tx, rx) = mpsc::sync_channel::<Prepared>(1);
@@ -288,9 +287,8 @@ pub fn run(
         let mut done = 0;
         for j in 0..batches.len() {
             let (queue, back) = &queues[(j % producers) as usize];
-            let Ok(prepared) = queue.recv() else {
-                unreachable!("a producer sends each of its batches unless the run stopped")
-            };
+            // A producer stops early only by panicking; the scope then passes its panic on.
+            let Ok(prepared) = queue.recv() else { break };
             produced += prepared.produce_time;
             let gpu = runner.run(&prepared.batch)?;
             judge_batch(&prepared, &gpu, &mut stats);
