@@ -58,8 +58,7 @@ fn eval_reads_json_on_stdin_and_toml_by_extension() {
         colors(&phongkit(&["eval", "--scene", "-"], json)),
         vec![[0.5; 3]]
     );
-    let dir = std::env::temp_dir().join(format!("phongkit-eval-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = crate::common::tools::scratch("eval");
     let toml = dir.join("scene.toml");
     std::fs::write(
         &toml,
@@ -71,7 +70,6 @@ fn eval_reads_json_on_stdin_and_toml_by_extension() {
         colors(&phongkit(&["eval", "--scene", toml.to_str().unwrap()], "")),
         vec![[0.5; 3]]
     );
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
@@ -157,8 +155,7 @@ fn bad_input_exits_2_with_one_line_naming_the_field() {
 
 #[test]
 fn toml_errors_name_the_field_or_the_line() {
-    let dir = std::env::temp_dir().join(format!("phongkit-toml-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = crate::common::tools::scratch("toml");
     for (text, needle) in [
         ("camera = [0, 0, nan]\n", "camera"),
         ("camera = [0, 0\n", "line 1"),
@@ -175,7 +172,6 @@ fn toml_errors_name_the_field_or_the_line() {
         assert_eq!(stderr.trim_end().lines().count(), 1, "{text}: {stderr}");
         assert!(stderr.contains(needle), "{text}: {stderr}");
     }
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]

@@ -14,10 +14,10 @@
 //!
 //! A block right after `<!-- not run: REASON -->` is skipped; the reason must be given.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
-use crate::common::tools::scratch;
+use crate::common::tools::{Scratch, scratch};
 
 const REPO: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
@@ -80,7 +80,7 @@ fn copy_dir(from: &Path, to: &Path) {
 }
 
 /// A scratch directory for one page, with the copies its commands read.
-fn workdir(page: &str) -> PathBuf {
+fn workdir(page: &str) -> Scratch {
     let dir = scratch(&format!("docs-{}", page.replace(['/', '.'], "-")));
     copy_dir(
         &Path::new(REPO).join("docs/scenes"),

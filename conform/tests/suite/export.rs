@@ -111,7 +111,6 @@ fn every_include_compiles_with_glslang_in_a_host_shader() {
             spirv_val(&spv);
         }
     }
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
@@ -137,7 +136,6 @@ fn the_450_include_works_through_the_include_directive() {
         "#include of glsl/phong-450.glsl, twice (include guard)",
     );
     spirv_val(&spv);
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
@@ -156,7 +154,6 @@ fn spirv_module_validates_and_disassembles() {
             "OpName or OpMemberName {name} missing"
         );
     }
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
@@ -236,7 +233,6 @@ fn cli_writes_files_and_stdout() {
             .unwrap()
             .contains("OpCapability Shader")
     );
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
@@ -266,7 +262,8 @@ fn cli_bad_targets_and_paths_exit_2_with_one_line() {
 
 #[test]
 fn export_all_creates_a_missing_out_dir() {
-    let dir = scratch("export-new-dir").join("a/b");
+    let base = scratch("export-new-dir");
+    let dir = base.join("a/b");
     let out = phongkit(&["export", "--all", "--out-dir", dir.to_str().unwrap()]);
     assert!(
         out.status.success(),
@@ -289,5 +286,4 @@ fn atomic_write_replaces_whole_files_and_cleans_up() {
         1,
         "only out.txt remains"
     );
-    std::fs::remove_dir_all(dir).unwrap();
 }

@@ -141,8 +141,7 @@ fn eval_on_each_gpu_backend_matches_the_reference() {
 
 #[test]
 fn conform_cli_reports_json_and_reproduces_cases() {
-    let dir = std::env::temp_dir().join(format!("phongkit-conform-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = crate::common::tools::scratch("conform");
     let report = dir.join("report.json");
     let out = phongkit(&[
         "conform",
@@ -201,7 +200,6 @@ fn conform_cli_reports_json_and_reproduces_cases() {
         "wgsl",
     ]);
     assert!(String::from_utf8(named.stdout).unwrap().contains("R.V -"));
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
@@ -347,7 +345,7 @@ fn the_gl_backend_without_egl_fails_naming_the_packages() {
     }
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_phongkit"))
         .args(["conform", "--cases", "10", "--backends", "gl"])
-        .env("LD_LIBRARY_PATH", &dir)
+        .env("LD_LIBRARY_PATH", &*dir)
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);

@@ -219,7 +219,6 @@ fn every_scene_shader_compiles_in_every_target() {
             spirv_val(&spv);
         }
     }
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
@@ -459,7 +458,6 @@ fn export_scene_cli() {
         assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
         assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr}");
     }
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 /// The public bind group layout entries build pipelines of the exported scene shaders:

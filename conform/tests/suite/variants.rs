@@ -101,7 +101,6 @@ fn every_variant_exports_to_every_target() {
             }
         }
     }
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 /// How far lavapipe's f16 may be from the f16 mirror, which rounds every operation: the
@@ -309,7 +308,6 @@ fn variant_cli() {
     );
     let out = phongkit(&["stress", "--cases", "0"]);
     assert_eq!(out.status.code(), Some(2));
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]

@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use crate::common::tools::scratch;
+use crate::common::tools::{Scratch, scratch};
 use phongkit::variant::Variant;
 use phongkit_conform::browser::{Browser, Module, Pipeline};
 
@@ -159,7 +159,7 @@ fn the_packed_package_installs_and_serves_node_wesl_tint_and_typescript() {
 }
 
 /// The demo's page and script with freshly generated assets, in a directory of its own.
-fn demo_site() -> (PathBuf, Vec<(String, phongkit::scene::Scene)>) {
+fn demo_site() -> (Scratch, Vec<(String, phongkit::scene::Scene)>) {
     let dir = scratch("web-demo");
     for f in [
         "index.html",

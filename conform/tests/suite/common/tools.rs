@@ -25,12 +25,33 @@ pub fn run_ok(tool: &str, args: &[&str], what: &str) {
     );
 }
 
-/// A fresh scratch directory under the system temp dir, named for the test.
-pub fn scratch(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("phongkit-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// A scratch directory of a test: created exclusively under the system temp dir, with a
+/// random name that starts with the test's, and removed with everything in it when
+/// dropped. It derefs to its path.
+pub struct Scratch(tempfile::TempDir);
+
+impl std::ops::Deref for Scratch {
+    type Target = Path;
+
+    fn deref(&self) -> &Path {
+        self.0.path()
+    }
+}
+
+impl AsRef<Path> for Scratch {
+    fn as_ref(&self) -> &Path {
+        self.0.path()
+    }
+}
+
+/// A fresh [`Scratch`] directory named for the test.
+pub fn scratch(name: &str) -> Scratch {
+    Scratch(
+        tempfile::Builder::new()
+            .prefix(&format!("phongkit-{name}-"))
+            .tempdir()
+            .unwrap(),
+    )
 }
 
 /// `spirv-val` on a SPIR-V file.
