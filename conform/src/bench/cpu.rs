@@ -20,10 +20,11 @@ pub const DEFAULT_SIZES: [usize; 3] = [4096, 65_536, 1 << 20];
 
 /// Floating-point operations of one point-light evaluation in the lanes, counted in
 /// `reference/lanes.rs` with add, sub, mul, div and sqrt one each (compares, selects,
-/// max, min and integer work not counted): the vector to the light 3, its normalisation
-/// 9, its length 6, attenuation 6, diffuse 11, specular 59 (of which pow 36: log2 16,
-/// the product 1, exp2 19), the light's sum, scale and accumulation 9.
-pub const POINT_LIGHT_FLOP: usize = 103;
+/// max, min and integer work not counted): the vector to the light 3, its length 6 and
+/// the normalisation by it 3 (the length computed once for the normalisation and the
+/// attenuation), attenuation 6, diffuse 11, specular 59 (of which pow 36: log2 16, the
+/// product 1, exp2 19), the light's sum, scale and accumulation 9.
+pub const POINT_LIGHT_FLOP: usize = 97;
 
 /// What a kernel runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -196,7 +196,13 @@ struct Materials<L> {
 /// Mirrors `phong_safe_normalize` ([`super::f32::safe_normalize`]).
 #[inline(always)]
 fn safe_normalize<L: Lane>(v: V3<L>) -> V3<L> {
-    let len = v.dot(v).sqrt();
+    normalize_by(v, v.dot(v).sqrt())
+}
+
+/// `safe_normalize(v)` given `len = sqrt(v . v)` (computed once where the length is also
+/// needed: the same operations, so the same bits).
+#[inline(always)]
+fn normalize_by<L: Lane>(v: V3<L>, len: L) -> V3<L> {
     let ok = len.ge(L::splat(1.0842022e-19));
     V3 {
         x: v.x / len,
@@ -304,8 +310,9 @@ fn point<L: Lane>(
     v: V3<L>,
 ) -> V3<L> {
     let to_light = V3::splat(light.position).sub(position);
-    let l = safe_normalize(to_light);
-    let a = attenuation(to_light.dot(to_light).sqrt(), light.attenuation);
+    let distance = to_light.dot(to_light).sqrt();
+    let l = normalize_by(to_light, distance);
+    let a = attenuation(distance, light.attenuation);
     terms(n, l, v, m, light.color, light.specular).scale(a)
 }
 
@@ -318,9 +325,9 @@ fn spot<L: Lane>(
     v: V3<L>,
 ) -> V3<L> {
     let to_light = V3::splat(light.position).sub(position);
-    let l = safe_normalize(to_light);
-    let factor =
-        spot_factor(light, l) * attenuation(to_light.dot(to_light).sqrt(), light.attenuation);
+    let distance = to_light.dot(to_light).sqrt();
+    let l = normalize_by(to_light, distance);
+    let factor = spot_factor(light, l) * attenuation(distance, light.attenuation);
     terms(n, l, v, m, light.color, light.specular).scale(factor)
 }
 
