@@ -100,36 +100,22 @@ impl Prepared {
         }
     }
 
-    /// This batch emptied for the next, its vectors keeping their memory.
-    fn cleared(mut self) -> Prepared {
-        let Prepared {
-            ids,
-            tolerance,
-            bounds,
-            expect,
-            oracle,
-            reference,
-            cpu_batch,
-            batch,
-            ..
-        } = &mut self;
-        ids.clear();
-        tolerance.clear();
-        bounds.clear();
-        expect.clear();
-        oracle.clear();
-        reference.clear();
-        cpu_batch.clear();
-        batch.cases.clear();
-        batch.directional.clear();
-        batch.point.clear();
-        batch.spot.clear();
-        Prepared {
-            reference_time: Duration::ZERO,
-            cpu_batch_time: Duration::ZERO,
-            produce_time: Duration::ZERO,
-            ..self
-        }
+    /// Empties this batch for the next, its vectors keeping their memory.
+    fn clear(&mut self) {
+        self.ids.clear();
+        self.tolerance.clear();
+        self.bounds.clear();
+        self.expect.clear();
+        self.oracle.clear();
+        self.reference.clear();
+        self.cpu_batch.clear();
+        self.batch.cases.clear();
+        self.batch.directional.clear();
+        self.batch.point.clear();
+        self.batch.spot.clear();
+        self.reference_time = Duration::ZERO;
+        self.cpu_batch_time = Duration::ZERO;
+        self.produce_time = Duration::ZERO;
     }
 }
 
@@ -165,10 +151,10 @@ impl BatchOf {
                 let mut next = range.start;
                 while next < range.end {
                     let block = next..(next + BLOCK as u64).min(range.end);
+                    next = block.end;
                     draw(seed, block.clone(), scratch);
                     p.ids.extend(block.map(CaseId::Random));
                     add_answers(&mut p, scratch, job);
-                    next += scratch.len() as u64;
                 }
                 p.expect.resize(p.ids.len(), Expect::Oracle);
             }
@@ -272,9 +258,10 @@ pub fn run(
                 scope.spawn(move || {
                     let mut scratch = Vec::new();
                     for j in (k..batches.len()).step_by(producers as usize) {
-                        let empty = judged
+                        let mut empty = judged
                             .try_recv()
-                            .map_or_else(|_| Prepared::empty(job.kind), Prepared::cleared);
+                            .unwrap_or_else(|_| Prepared::empty(job.kind));
+                        empty.clear();
                         let p = batches.get(j).prepare(seed, job, &mut scratch, empty);
                         if tx.send(p).is_err() {
                             return;

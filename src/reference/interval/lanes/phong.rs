@@ -261,13 +261,15 @@ trait Term: Sized {
     fn to_light(&self, position: DVec3) -> DVec3;
 }
 
-/// Which side of `specular_by`'s branches a light takes at `frame`, guessed in plain f64:
-/// 0 behind the surface, 1 in front with its reflection away from the camera, 2 lit.
-/// [`terms`] puts the pairs of each guess side by side, so whole groups of four skip the
-/// specular term ([`specular_by`]); a wrong guess costs time, never bits.
-fn guessed_side(frame: &Frame, to_light: DVec3) -> u8 {
+/// Which side of `specular_by`'s branches `light` takes at `frame`, guessed in plain f64
+/// from the intervals' lower bounds: 0 behind the surface, 1 in front with its reflection
+/// away from the camera, 2 lit. [`terms`] puts the pairs of each guess side by side, so
+/// whole groups of four skip the specular term ([`specular_by`]); a wrong guess costs
+/// time, never bits.
+fn guessed_side<L: Term>(frame: &Frame, light: &L) -> u8 {
     let lo = |v: &IVec3| DVec3::new(v.x.lo, v.y.lo, v.z.lo);
     let (n, v) = (lo(&frame.n), lo(&frame.v));
+    let to_light = light.to_light(lo(&frame.position));
     let n_dot_l = n.dot(to_light);
     // R.V for R = 2 (N.L) N - L, times |L| (N is about unit).
     if n_dot_l <= 0.0 {
@@ -401,11 +403,7 @@ fn terms<L: Term>(
 ) -> Vec<IVec3> {
     let sides: Vec<u8> = pairs
         .iter()
-        .map(|&(c, light)| {
-            let frame = &frames[c];
-            let p = &frame.position;
-            guessed_side(frame, light.to_light(DVec3::new(p.x.lo, p.y.lo, p.z.lo)))
-        })
+        .map(|&(c, light)| guessed_side(&frames[c], light))
         .collect();
     // Each side's pairs in case order, so the cases are still read front to back.
     let sides = &sides;
