@@ -13,7 +13,11 @@ use glam::Vec3;
 pub use validate::{SceneError, limits, one_line};
 
 /// Surface reflection coefficients (k_a, k_d, k_s) and the Phong exponent.
-#[derive(Clone, Copy, Debug, PartialEq)]
+///
+/// Ten f32 in this order (`repr(C)`, no padding), so a slice of them can be cast with
+/// bytemuck.
+#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+#[repr(C)]
 pub struct Material {
     /// k_a, per channel.
     pub ambient: Vec3,
@@ -103,7 +107,11 @@ fn cos_deg(deg: f64) -> f32 {
 }
 
 /// A point to shade: where it is, its (not necessarily unit) normal, and its material.
-#[derive(Clone, Copy, Debug, PartialEq)]
+///
+/// Sixteen f32 in this order (`repr(C)`, no padding): the CPU lanes read eight fragments
+/// at a time as rows of sixteen floats.
+#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+#[repr(C)]
 pub struct Fragment {
     /// World-space position.
     pub position: Vec3,

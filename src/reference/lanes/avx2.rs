@@ -10,8 +10,7 @@
 use std::arch::x86_64::*;
 use std::ops::{Add, Div, Mul, Sub};
 
-use super::LANES;
-use super::lane::Lane;
+use super::lane::{EIGHT, Lane, ROW};
 
 /// Eight lanes in one 256-bit register; `FMA`: `mul_add` fused.
 #[derive(Clone, Copy)]
@@ -42,6 +41,7 @@ avx_op!(Mul, mul, _mm256_mul_ps);
 avx_op!(Div, div, _mm256_div_ps);
 
 impl<const FMA: bool> Lane for Avx2<FMA> {
+    const WIDTH: usize = EIGHT;
     type Mask = __m256;
 
     #[inline(always)]
@@ -49,18 +49,42 @@ impl<const FMA: bool> Lane for Avx2<FMA> {
         Avx2(avx!(_mm256_set1_ps(x)))
     }
     #[inline(always)]
-    fn from_array(a: [f32; LANES]) -> Self {
-        Avx2(avx!(_mm256_loadu_ps(a.as_ptr())))
+    fn load(a: &[f32]) -> Self {
+        Avx2(avx!(_mm256_loadu_ps(a[..EIGHT].as_ptr())))
     }
     #[inline(always)]
-    fn to_array(self) -> [f32; LANES] {
-        let mut a = [0.0; LANES];
-        avx!(_mm256_storeu_ps(a.as_mut_ptr(), self.0));
-        a
+    fn store(self, out: &mut [f32]) {
+        avx!(_mm256_storeu_ps(out[..EIGHT].as_mut_ptr(), self.0));
     }
     #[inline(always)]
     fn sqrt(self) -> Self {
         Avx2(avx!(_mm256_sqrt_ps(self.0)))
+    }
+    #[inline(always)]
+    fn transpose(rows: &[[f32; ROW]]) -> [Self; ROW] {
+        let rows = &rows[..EIGHT];
+        let mut out = [Avx2(avx!(_mm256_setzero_ps())); ROW];
+        // Four columns at a time: row i's in the low half and row i + 4's in the high
+        // half of one register, then a 4 x 4 transpose within each half.
+        for c in (0..ROW).step_by(4) {
+            let x: [__m256; 4] = std::array::from_fn(|i| {
+                avx!(_mm256_loadu2_m128(
+                    rows[i + 4][c..c + 4].as_ptr(),
+                    rows[i][c..c + 4].as_ptr()
+                ))
+            });
+            avx!({
+                let t0 = _mm256_unpacklo_ps(x[0], x[1]);
+                let t1 = _mm256_unpackhi_ps(x[0], x[1]);
+                let t2 = _mm256_unpacklo_ps(x[2], x[3]);
+                let t3 = _mm256_unpackhi_ps(x[2], x[3]);
+                out[c] = Avx2(_mm256_shuffle_ps::<0x44>(t0, t2));
+                out[c + 1] = Avx2(_mm256_shuffle_ps::<0xee>(t0, t2));
+                out[c + 2] = Avx2(_mm256_shuffle_ps::<0x44>(t1, t3));
+                out[c + 3] = Avx2(_mm256_shuffle_ps::<0xee>(t1, t3));
+            });
+        }
+        out
     }
     #[inline(always)]
     fn max(self, o: Self) -> Self {
@@ -91,8 +115,8 @@ impl<const FMA: bool> Lane for Avx2<FMA> {
         avx!(_mm256_andnot_ps(b, a))
     }
     #[inline(always)]
-    fn bits(m: Self::Mask) -> u8 {
-        avx!(_mm256_movemask_ps(m)) as u8
+    fn bits(m: Self::Mask) -> u32 {
+        avx!(_mm256_movemask_ps(m)) as u32
     }
     #[inline(always)]
     fn select(m: Self::Mask, a: Self, b: Self) -> Self {

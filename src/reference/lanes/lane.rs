@@ -1,6 +1,7 @@
-//! Eight f32 lanes: what the Phong mirror and `pow` need of them ([`Lane`]), and the
-//! portable implementation ([`Portable`]), an array of eight that LLVM vectorises for
-//! the build's target (SSE2 on x86-64: two 128-bit halves per operation).
+//! f32 lanes: what the Phong mirror and `pow` need of them ([`Lane`]); the portable
+//! implementation ([`Portable`]), an array of eight that LLVM vectorises for the build's
+//! target (SSE2 on x86-64: two 128-bit halves per operation); and [`Pair`], two of any
+//! lanes side by side.
 //!
 //! Every implementation gives the same bits (but the fused `mul_add` of
 //! [`super::Isa::Avx2Fma`]): IEEE add, sub, mul, div and sqrt per lane;
@@ -9,19 +10,28 @@
 
 use std::ops::{Add, Div, Mul, Sub};
 
-use super::LANES;
+/// The lanes of one `Portable` or `Avx2` value.
+pub(super) const EIGHT: usize = 8;
+/// The floats of one [`crate::scene::Fragment`], a row of [`Lane::transpose`].
+pub(super) const ROW: usize = 16;
 
-/// Eight f32 lanes and their conditions.
+/// f32 lanes and their conditions.
 pub(super) trait Lane:
     Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self>
 {
-    /// Eight lane conditions.
+    /// How many lanes.
+    const WIDTH: usize;
+    /// The lane conditions.
     type Mask: Copy;
 
     fn splat(x: f32) -> Self;
-    fn from_array(a: [f32; LANES]) -> Self;
-    fn to_array(self) -> [f32; LANES];
+    /// The lanes from `a[..WIDTH]`.
+    fn load(a: &[f32]) -> Self;
+    /// The lanes into `out[..WIDTH]`.
+    fn store(self, out: &mut [f32]);
     fn sqrt(self) -> Self;
+    /// The columns of `rows[..WIDTH]`: lane i of the k-th is `rows[i][k]`.
+    fn transpose(rows: &[[f32; ROW]]) -> [Self; ROW];
     /// `self > o ? self : o` per lane.
     fn max(self, o: Self) -> Self;
     /// `self < o ? self : o` per lane.
@@ -34,7 +44,7 @@ pub(super) trait Lane:
     /// `a && !b` per lane.
     fn and_not(a: Self::Mask, b: Self::Mask) -> Self::Mask;
     /// Bit i set where lane i's condition holds.
-    fn bits(m: Self::Mask) -> u8;
+    fn bits(m: Self::Mask) -> u32;
     /// `a` where the condition holds, `b` elsewhere.
     fn select(m: Self::Mask, a: Self, b: Self) -> Self;
     /// For normal positive lanes, `(e, m)` with `self = 2^e m`, m in [1, 2), e as f32.
@@ -51,7 +61,7 @@ pub(super) trait Lane:
 
 /// The portable lanes: an array the compiler vectorises.
 #[derive(Clone, Copy)]
-pub(super) struct Portable([f32; LANES]);
+pub(super) struct Portable([f32; EIGHT]);
 
 impl Portable {
     #[inline(always)]
@@ -60,7 +70,7 @@ impl Portable {
     }
 
     #[inline(always)]
-    fn test(self, o: Portable, f: impl Fn(f32, f32) -> bool) -> [bool; LANES] {
+    fn test(self, o: Portable, f: impl Fn(f32, f32) -> bool) -> [bool; EIGHT] {
         std::array::from_fn(|i| f(self.0[i], o.0[i]))
     }
 }
@@ -88,23 +98,28 @@ fn two_to(k: f32) -> f32 {
 }
 
 impl Lane for Portable {
-    type Mask = [bool; LANES];
+    const WIDTH: usize = EIGHT;
+    type Mask = [bool; EIGHT];
 
     #[inline(always)]
     fn splat(x: f32) -> Self {
-        Portable([x; LANES])
+        Portable([x; EIGHT])
     }
     #[inline(always)]
-    fn from_array(a: [f32; LANES]) -> Self {
-        Portable(a)
+    fn load(a: &[f32]) -> Self {
+        Portable(std::array::from_fn(|i| a[i]))
     }
     #[inline(always)]
-    fn to_array(self) -> [f32; LANES] {
-        self.0
+    fn store(self, out: &mut [f32]) {
+        out[..EIGHT].copy_from_slice(&self.0);
     }
     #[inline(always)]
     fn sqrt(self) -> Self {
         Portable(self.0.map(f32::sqrt))
+    }
+    #[inline(always)]
+    fn transpose(rows: &[[f32; ROW]]) -> [Self; ROW] {
+        std::array::from_fn(|k| Portable(std::array::from_fn(|i| rows[i][k])))
     }
     #[inline(always)]
     fn max(self, o: Self) -> Self {
@@ -135,8 +150,8 @@ impl Lane for Portable {
         std::array::from_fn(|i| a[i] & !b[i])
     }
     #[inline(always)]
-    fn bits(m: Self::Mask) -> u8 {
-        m.iter().rev().fold(0, |b, &m| (b << 1) | u8::from(m))
+    fn bits(m: Self::Mask) -> u32 {
+        m.iter().rev().fold(0, |b, &m| (b << 1) | u32::from(m))
     }
     #[inline(always)]
     fn select(m: Self::Mask, a: Self, b: Self) -> Self {
@@ -153,5 +168,103 @@ impl Lane for Portable {
     #[inline(always)]
     fn times_pow2(self, k: Self) -> Self {
         self.zip(k, |x, k| x * two_to(k))
+    }
+}
+
+/// Two lanes side by side: every operation twice, on independent registers, so that a
+/// core overlaps two dependency chains where one alone would wait on latency.
+#[derive(Clone, Copy)]
+pub(super) struct Pair<L>(L, L);
+
+macro_rules! pair_op {
+    ($trait:ident, $f:ident) => {
+        impl<L: Lane> $trait for Pair<L> {
+            type Output = Pair<L>;
+            #[inline(always)]
+            fn $f(self, o: Pair<L>) -> Pair<L> {
+                Pair(self.0.$f(o.0), self.1.$f(o.1))
+            }
+        }
+    };
+}
+pair_op!(Add, add);
+pair_op!(Sub, sub);
+pair_op!(Mul, mul);
+pair_op!(Div, div);
+
+impl<L: Lane> Lane for Pair<L> {
+    const WIDTH: usize = 2 * L::WIDTH;
+    type Mask = (L::Mask, L::Mask);
+
+    #[inline(always)]
+    fn splat(x: f32) -> Self {
+        Pair(L::splat(x), L::splat(x))
+    }
+    #[inline(always)]
+    fn load(a: &[f32]) -> Self {
+        Pair(L::load(a), L::load(&a[L::WIDTH..]))
+    }
+    #[inline(always)]
+    fn store(self, out: &mut [f32]) {
+        self.0.store(out);
+        self.1.store(&mut out[L::WIDTH..]);
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        Pair(self.0.sqrt(), self.1.sqrt())
+    }
+    #[inline(always)]
+    fn transpose(rows: &[[f32; ROW]]) -> [Self; ROW] {
+        let (a, b) = (L::transpose(rows), L::transpose(&rows[L::WIDTH..]));
+        std::array::from_fn(|k| Pair(a[k], b[k]))
+    }
+    #[inline(always)]
+    fn max(self, o: Self) -> Self {
+        Pair(self.0.max(o.0), self.1.max(o.1))
+    }
+    #[inline(always)]
+    fn min(self, o: Self) -> Self {
+        Pair(self.0.min(o.0), self.1.min(o.1))
+    }
+    #[inline(always)]
+    fn gt(self, o: Self) -> Self::Mask {
+        (self.0.gt(o.0), self.1.gt(o.1))
+    }
+    #[inline(always)]
+    fn ge(self, o: Self) -> Self::Mask {
+        (self.0.ge(o.0), self.1.ge(o.1))
+    }
+    #[inline(always)]
+    fn le(self, o: Self) -> Self::Mask {
+        (self.0.le(o.0), self.1.le(o.1))
+    }
+    #[inline(always)]
+    fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask {
+        (L::and(a.0, b.0), L::and(a.1, b.1))
+    }
+    #[inline(always)]
+    fn and_not(a: Self::Mask, b: Self::Mask) -> Self::Mask {
+        (L::and_not(a.0, b.0), L::and_not(a.1, b.1))
+    }
+    #[inline(always)]
+    fn bits(m: Self::Mask) -> u32 {
+        L::bits(m.0) | L::bits(m.1) << L::WIDTH
+    }
+    #[inline(always)]
+    fn select(m: Self::Mask, a: Self, b: Self) -> Self {
+        Pair(L::select(m.0, a.0, b.0), L::select(m.1, a.1, b.1))
+    }
+    #[inline(always)]
+    fn exponent_mantissa(self) -> (Self, Self) {
+        let ((e0, m0), (e1, m1)) = (self.0.exponent_mantissa(), self.1.exponent_mantissa());
+        (Pair(e0, e1), Pair(m0, m1))
+    }
+    #[inline(always)]
+    fn times_pow2(self, k: Self) -> Self {
+        Pair(self.0.times_pow2(k.0), self.1.times_pow2(k.1))
+    }
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        Pair(self.0.mul_add(b.0, c.0), self.1.mul_add(b.1, c.1))
     }
 }

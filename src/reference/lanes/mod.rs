@@ -1,14 +1,21 @@
-//! The f32 reference eight fragments at a time, for the CPU batch evaluator
-//! ([`crate::specialise::shade_batch`]): structure of arrays in eight lanes, mirroring
+//! The f32 reference sixteen fragments at a time, for the CPU batch evaluator
+//! ([`crate::specialise::shade_batch`]): structure of arrays in sixteen lanes, mirroring
 //! `wgsl/phong.wgsl` through [`super::f32`] operation by operation.
 //!
 //! Every lane runs the scalar reference's operations in its order: IEEE add, sub, mul,
 //! div and sqrt round the same in a lane as in a scalar, and branches become masks. The
-//! lanes come in two implementations of one trait (`lane.rs`): an array that LLVM
-//! vectorises for the build's target ([`Isa::Baseline`], SSE2 on x86-64), and one AVX2
-//! register (`avx2.rs`, [`Isa::Avx2`], chosen at run time where the CPU has it). Nothing
-//! is fused (FMA would change the bits between them), so both give the same bits; a third,
+//! lanes come in two implementations of one trait (`lane.rs`): an array of eight that
+//! LLVM vectorises for the build's target ([`Isa::Baseline`], SSE2 on x86-64), and one
+//! AVX2 register (`avx2.rs`, [`Isa::Avx2`], chosen at run time where the CPU has it). Both
+//! run as a `Pair`, two groups of eight side by side: every operation twice on independent
+//! registers, so that a core overlaps two dependency chains (one light's chain, from the
+//! vector to the light through its square root and divisions to `pow`, is long enough
+//! that a core runs out of independent work on one group alone). Nothing is fused (FMA
+//! would change the bits between them), so both give the same bits; a third,
 //! [`Isa::Avx2Fma`], fuses the multiply-adds, for measuring what FMA buys.
+//!
+//! The sixteen fragments are read as rows of sixteen floats (a [`Fragment`] is
+//! `repr(C)`) and transposed in registers (`Lane::transpose`).
 //!
 //! The one operation that is not the scalar reference's is `pow`. [`Pow::Lanes`] computes
 //! `exp2(y * log2(x))` in the lanes (`pow.rs`), within WGSL's accuracy rule for pow;
@@ -23,10 +30,10 @@ mod pow;
 use glam::Vec3;
 
 use crate::scene::{DirectionalLight, Fragment, Lights, PointLight, SpotLight};
-use lane::{Lane, Portable};
+use lane::{Lane, Pair, Portable};
 
-/// How many fragments one call shades.
-pub const LANES: usize = 8;
+/// How many fragments are shaded at once (a group; a last, partial group is padded).
+pub const LANES: usize = 16;
 
 /// How the lanes compute `pow`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -113,16 +120,6 @@ impl<L: Lane> V3<L> {
     }
 
     #[inline(always)]
-    fn gather(items: &[Fragment; LANES], f: impl Fn(&Fragment) -> Vec3) -> V3<L> {
-        let v: [Vec3; LANES] = std::array::from_fn(|i| f(&items[i]));
-        V3 {
-            x: L::from_array(v.map(|v| v.x)),
-            y: L::from_array(v.map(|v| v.y)),
-            z: L::from_array(v.map(|v| v.z)),
-        }
-    }
-
-    #[inline(always)]
     fn add(self, o: V3<L>) -> V3<L> {
         V3 {
             x: self.x + o.x,
@@ -177,14 +174,25 @@ impl<L: Lane> V3<L> {
         }
     }
 
+    /// The first `out.len()` lanes into `out`, clamped to [0, 1] if `clamp`.
     #[inline(always)]
-    fn to_vec3s(self) -> [Vec3; LANES] {
-        let (x, y, z) = (self.x.to_array(), self.y.to_array(), self.z.to_array());
-        std::array::from_fn(|i| Vec3::new(x[i], y[i], z[i]))
+    fn write(self, out: &mut [Vec3], clamp: bool) {
+        let (mut x, mut y, mut z) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        self.x.store(&mut x);
+        self.y.store(&mut y);
+        self.z.store(&mut z);
+        for (i, o) in out.iter_mut().enumerate() {
+            let c = Vec3::new(x[i], y[i], z[i]);
+            *o = if clamp {
+                c.clamp(Vec3::ZERO, Vec3::ONE)
+            } else {
+                c
+            };
+        }
     }
 }
 
-/// The materials of eight fragments, and how `pow` is computed for them.
+/// The materials of a group's fragments, and how `pow` is computed for them.
 struct Materials<L> {
     ambient: V3<L>,
     diffuse: V3<L>,
@@ -246,14 +254,17 @@ fn specular<L: Lane>(
     let p = match m.pow {
         Pow::Lanes => pow::pow(r_dot_v, m.shininess),
         Pow::Libm => {
-            let (base, exponent) = (r_dot_v.to_array(), m.shininess.to_array());
-            L::from_array(std::array::from_fn(|i| {
+            let (mut base, mut exponent) = ([0.0; LANES], [0.0; LANES]);
+            r_dot_v.store(&mut base);
+            m.shininess.store(&mut exponent);
+            let p: [f32; LANES] = std::array::from_fn(|i| {
                 if lanes & (1 << i) != 0 {
                     base[i].powf(exponent[i])
                 } else {
                     0.0
                 }
-            }))
+            });
+            L::load(&p)
         }
     };
     coefficient.scale(p).keep(active)
@@ -331,19 +342,27 @@ fn spot<L: Lane>(
     terms(n, l, v, m, light.color, light.specular).scale(factor)
 }
 
-/// The unclamped colours of eight fragments (mirrors [`super::f32::shade_unclamped`]).
+/// The unclamped colours of a group (mirrors [`super::f32::shade_unclamped`]).
 #[inline(always)]
-fn shade_unclamped<L: Lane>(lights: &Lights, fragments: &[Fragment; LANES], pow: Pow) -> V3<L> {
-    let position = V3::gather(fragments, |f| f.position);
+fn shade_unclamped<L: Lane>(lights: &Lights, group: &[Fragment; LANES], pow: Pow) -> V3<L> {
+    // Column k of the rows: the fragments' k-th floats (position 0..3, normal 3..6,
+    // ambient 6..9, diffuse 9..12, specular 12..15, shininess 15).
+    let c = L::transpose(bytemuck::cast_slice(group));
+    let v3 = |k: usize| V3 {
+        x: c[k],
+        y: c[k + 1],
+        z: c[k + 2],
+    };
+    let position = v3(0);
     let m = Materials {
-        ambient: V3::gather(fragments, |f| f.material.ambient),
-        diffuse: V3::gather(fragments, |f| f.material.diffuse),
-        specular: V3::gather(fragments, |f| f.material.specular),
-        shininess: L::from_array(std::array::from_fn(|i| fragments[i].material.shininess)),
+        ambient: v3(6),
+        diffuse: v3(9),
+        specular: v3(12),
+        shininess: c[15],
         pow,
     };
     // The scalar reference normalises these once per light; the result is the same.
-    let n = safe_normalize(V3::gather(fragments, |f| f.normal));
+    let n = safe_normalize(v3(3));
     let v = safe_normalize(V3::splat(lights.camera).sub(position));
     let mut color = V3::splat(lights.ambient_light).mul(m.ambient);
     for light in &lights.directional {
@@ -358,8 +377,8 @@ fn shade_unclamped<L: Lane>(lights: &Lights, fragments: &[Fragment; LANES], pow:
     color
 }
 
-/// Shades any number of fragments, eight at a time (the last group padded with copies of
-/// its last fragment), into `out`, with [`Pow::Lanes`] on [`Isa::detected`]: the clamped
+/// Shades any number of fragments, [`LANES`] at a time (the last group padded with copies
+/// of its last fragment), into `out`, with [`Pow::Lanes`] on [`Isa::detected`]: the clamped
 /// colours, each within its WGSL interval. Precondition: `out.len() ==
 /// fragments.len()`.
 pub fn shade_all(lights: &Lights, fragments: &[Fragment], out: &mut [Vec3]) {
@@ -407,7 +426,7 @@ fn dispatch(
         return;
     }
     let _ = isa;
-    shade_groups::<Portable>(lights, fragments, out, pow, clamp);
+    shade_groups::<Pair<Portable>>(lights, fragments, out, pow, clamp);
 }
 
 /// [`shade_groups`] on AVX2 registers, compiled for AVX2: call it only where the CPU
@@ -421,7 +440,7 @@ fn shade_all_avx2(
     pow: Pow,
     clamp: bool,
 ) {
-    shade_groups::<avx2::Avx2<false>>(lights, fragments, out, pow, clamp);
+    shade_groups::<Pair<avx2::Avx2<false>>>(lights, fragments, out, pow, clamp);
 }
 
 /// [`shade_groups`] on AVX2 registers with fused multiply-adds, compiled for AVX2 and
@@ -435,10 +454,10 @@ fn shade_all_avx2_fma(
     pow: Pow,
     clamp: bool,
 ) {
-    shade_groups::<avx2::Avx2<true>>(lights, fragments, out, pow, clamp);
+    shade_groups::<Pair<avx2::Avx2<true>>>(lights, fragments, out, pow, clamp);
 }
 
-/// The loop over groups of eight, inlined into each instruction set's function.
+/// The loop over groups, inlined into each instruction set's function.
 #[inline(always)]
 fn shade_groups<L: Lane>(
     lights: &Lights,
@@ -448,14 +467,14 @@ fn shade_groups<L: Lane>(
     clamp: bool,
 ) {
     for (f, o) in fragments.chunks(LANES).zip(out.chunks_mut(LANES)) {
-        let group: [Fragment; LANES] = std::array::from_fn(|i| f[i.min(f.len() - 1)]);
-        let colors = shade_unclamped::<L>(lights, &group, pow).to_vec3s();
-        for (o, c) in o.iter_mut().zip(colors) {
-            *o = if clamp {
-                c.clamp(Vec3::ZERO, Vec3::ONE)
-            } else {
-                c
-            };
-        }
+        let padded: [Fragment; LANES];
+        let group = match f.try_into() {
+            Ok(group) => group,
+            Err(_) => {
+                padded = std::array::from_fn(|i| f[i.min(f.len() - 1)]);
+                &padded
+            }
+        };
+        shade_unclamped::<L>(lights, group, pow).write(o, clamp);
     }
 }

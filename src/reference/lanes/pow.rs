@@ -32,10 +32,10 @@ fn log2<L: Lane>(x: L) -> L {
     let s2 = s * s;
     let c = |k: f32| L::splat(1.0 / k);
     // Horner's rule as multiply-adds: `c + x * p` (`mul_add` rounds twice unless fused).
-    let p = s2.mul_add(
-        s2.mul_add(s2.mul_add(s2.mul_add(c(9.0), c(7.0)), c(5.0)), c(3.0)),
-        one,
-    );
+    // 1 + s2 (c3 + c5 s2 + s4 (c7 + c9 s2)): Estrin's scheme inside, as multiply-adds.
+    let s4 = s2 * s2;
+    let q = s4.mul_add(s2.mul_add(c(9.0), c(7.0)), s2.mul_add(c(5.0), c(3.0)));
+    let p = s2.mul_add(q, one);
     (L::splat(2.0 * std::f32::consts::LOG2_E) * s).mul_add(p, e)
 }
 
@@ -60,34 +60,38 @@ fn exp2<L: Lane>(t: L) -> L {
     let t = t.max(L::splat(-152.0)).min(L::splat(130.0));
     let k = (t + round) - round;
     let r = t - k;
-    let p = (c(6)
-        .mul_add(r, c(5))
-        .mul_add(r, c(4))
-        .mul_add(r, c(3))
-        .mul_add(r, c(2)))
-    .mul_add(r, c(1))
-    .mul_add(r, c(0))
-    .mul_add(r, L::splat(1.0));
+    // 1 + r (C0 + C1 r + ... + C6 r^6): Estrin's scheme inside (a shorter chain than
+    // Horner's rule), as multiply-adds.
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let lo = c(3).mul_add(r, c(2)).mul_add(r2, c(1).mul_add(r, c(0)));
+    let hi = c(6).mul_add(r2, c(5).mul_add(r, c(4)));
+    let p = hi.mul_add(r4, lo).mul_add(r, L::splat(1.0));
     let k1 = k.max(L::splat(-126.0)).min(L::splat(127.0));
     p.times_pow2(k1).times_pow2(k - k1)
 }
 
 #[cfg(test)]
 mod tests {
-    use super::super::LANES;
-    use super::super::lane::Portable;
+    use super::super::lane::{EIGHT as LANES, Portable};
     use super::*;
     use crate::reference::interval::{self, Interval};
 
+    /// `pow(x, y)` on lanes `L`.
+    fn on<L: Lane>(x: f32, y: [f32; LANES]) -> [f32; LANES] {
+        let mut p = [0.0; LANES];
+        pow(L::splat(x), L::load(&y)).store(&mut p);
+        p
+    }
+
     /// `pow` on the portable lanes, and on AVX2 where the CPU has it (the same bits).
     fn pow8(x: f32, y: [f32; LANES]) -> [f32; LANES] {
-        let p = pow(Portable::splat(x), Portable::from_array(y)).to_array();
+        let p = on::<Portable>(x, y);
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             #[target_feature(enable = "avx2")]
             fn on_avx2(x: f32, y: [f32; LANES]) -> [f32; LANES] {
-                use super::super::avx2::Avx2;
-                pow(Avx2::<false>::splat(x), Avx2::from_array(y)).to_array()
+                on::<super::super::avx2::Avx2<false>>(x, y)
             }
             // SAFETY: the CPU has AVX2.
             let q = unsafe { on_avx2(x, y) };
