@@ -61,6 +61,30 @@ fn with_libm_pow_the_lanes_equal_the_scalar_reference_bit_for_bit() {
     }
 }
 
+/// A last, partial group is padded: any count of fragments shades as the scalar
+/// reference does, every output written and nothing past it.
+#[test]
+fn partial_groups_equal_the_scalar_reference() {
+    let lights = random_case(12, 0).lights;
+    let frags: Vec<Fragment> = (0..3 * LANES as u64 + 5)
+        .map(|i| random_case(12, i).fragment)
+        .collect();
+    for n in [1, 7, LANES - 1, LANES + 1, 2 * LANES + 3, frags.len()] {
+        for isa in [Isa::Baseline, Isa::Avx2] {
+            let mut out = vec![Vec3::NAN; n + 1];
+            shade_all_with(&lights, &frags[..n], &mut out[..n], Pow::Libm, isa);
+            for (f, c) in frags.iter().zip(&out[..n]) {
+                assert_eq!(
+                    *c,
+                    phongkit::reference::f32::shade(&lights, f),
+                    "{n} {isa:?}"
+                );
+            }
+            assert!(out[n].is_nan(), "{n} {isa:?}: wrote past the end");
+        }
+    }
+}
+
 /// Every clamped colour in `colors` (of `group`, lit by `lights`) lies in its WGSL
 /// interval; `what` names the group in a failure.
 fn assert_in_intervals(lights: &Lights, group: &[Fragment; LANES], colors: &[Vec3], what: &str) {

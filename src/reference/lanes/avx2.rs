@@ -10,7 +10,7 @@
 use std::arch::x86_64::*;
 use std::ops::{Add, Div, Mul, Sub};
 
-use super::lane::{EIGHT, Lane, ROW};
+use super::lane::{ABOVE_SQRT_HALF, EIGHT, Lane, ROW};
 
 /// Eight lanes in one 256-bit register; `FMA`: `mul_add` fused.
 #[derive(Clone, Copy)]
@@ -59,6 +59,35 @@ impl<const FMA: bool> Lane for Avx2<FMA> {
     #[inline(always)]
     fn sqrt(self) -> Self {
         Avx2(avx!(_mm256_sqrt_ps(self.0)))
+    }
+    #[inline(always)]
+    fn store_interleaved(x: Self, y: Self, z: Self, out: &mut [f32]) {
+        let out = &mut out[..3 * EIGHT];
+        avx!({
+            // Each of the three registers written: x, y and z each permuted by the same
+            // indices (so that their lanes land where the register wants them), then
+            // blended (bit i of the mask: lane i from the second operand).
+            let permuted = |i: [i32; 8]| {
+                let i = _mm256_setr_epi32(i[0], i[1], i[2], i[3], i[4], i[5], i[6], i[7]);
+                (
+                    _mm256_permutevar8x32_ps(x.0, i),
+                    _mm256_permutevar8x32_ps(y.0, i),
+                    _mm256_permutevar8x32_ps(z.0, i),
+                )
+            };
+            // x0 y0 z0 x1 y1 z1 x2 y2
+            let (x0, y0, z0) = permuted([0, 0, 0, 1, 1, 1, 2, 2]);
+            let o0 = _mm256_blend_ps::<0b0010_0100>(_mm256_blend_ps::<0b1001_0010>(x0, y0), z0);
+            // z2 x3 y3 z3 x4 y4 z4 x5
+            let (x1, y1, z1) = permuted([2, 3, 3, 3, 4, 4, 4, 5]);
+            let o1 = _mm256_blend_ps::<0b0100_1001>(_mm256_blend_ps::<0b0010_0100>(x1, y1), z1);
+            // y5 z5 x6 y6 z6 x7 y7 z7
+            let (x2, y2, z2) = permuted([5, 5, 6, 6, 6, 7, 7, 7]);
+            let o2 = _mm256_blend_ps::<0b1001_0010>(_mm256_blend_ps::<0b0100_1001>(x2, y2), z2);
+            _mm256_storeu_ps(out.as_mut_ptr(), o0);
+            _mm256_storeu_ps(out[8..].as_mut_ptr(), o1);
+            _mm256_storeu_ps(out[16..].as_mut_ptr(), o2);
+        });
     }
     #[inline(always)]
     fn transpose(rows: &[[f32; ROW]]) -> [Self; ROW] {
@@ -126,13 +155,10 @@ impl<const FMA: bool> Lane for Avx2<FMA> {
     fn exponent_mantissa(self) -> (Self, Self) {
         avx!({
             let bits = _mm256_castps_si256(self.0);
-            let biased = _mm256_and_si256(_mm256_srli_epi32::<23>(bits), _mm256_set1_epi32(0xff));
-            let e = _mm256_cvtepi32_ps(_mm256_sub_epi32(biased, _mm256_set1_epi32(127)));
-            let m = _mm256_or_si256(
-                _mm256_and_si256(bits, _mm256_set1_epi32(0x007f_ffff)),
-                _mm256_set1_epi32(0x3f80_0000),
-            );
-            (Avx2(e), Avx2(_mm256_castsi256_ps(m)))
+            let e =
+                _mm256_srai_epi32::<23>(_mm256_sub_epi32(bits, _mm256_set1_epi32(ABOVE_SQRT_HALF)));
+            let m = _mm256_sub_epi32(bits, _mm256_slli_epi32::<23>(e));
+            (Avx2(_mm256_cvtepi32_ps(e)), Avx2(_mm256_castsi256_ps(m)))
         })
     }
     #[inline(always)]
@@ -146,11 +172,16 @@ impl<const FMA: bool> Lane for Avx2<FMA> {
     #[inline(always)]
     fn times_pow2(self, k: Self) -> Self {
         avx!({
-            let k = _mm256_add_epi32(_mm256_cvttps_epi32(k.0), _mm256_set1_epi32(127));
-            Avx2(_mm256_mul_ps(
-                self.0,
-                _mm256_castsi256_ps(_mm256_slli_epi32::<23>(k)),
-            ))
+            let k = _mm256_cvttps_epi32(k.0);
+            let half = _mm256_srai_epi32::<1>(k);
+            let two_to = |k| {
+                _mm256_castsi256_ps(_mm256_slli_epi32::<23>(_mm256_add_epi32(
+                    k,
+                    _mm256_set1_epi32(127),
+                )))
+            };
+            let first = _mm256_mul_ps(self.0, two_to(half));
+            Avx2(_mm256_mul_ps(first, two_to(_mm256_sub_epi32(k, half))))
         })
     }
 }

@@ -30,6 +30,8 @@ pub(super) trait Lane:
     /// The lanes into `out[..WIDTH]`.
     fn store(self, out: &mut [f32]);
     fn sqrt(self) -> Self;
+    /// `x[0], y[0], z[0], x[1], ...` into `out[..3 * WIDTH]`.
+    fn store_interleaved(x: Self, y: Self, z: Self, out: &mut [f32]);
     /// The columns of `rows[..WIDTH]`: lane i of the k-th is `rows[i][k]`.
     fn transpose(rows: &[[f32; ROW]]) -> [Self; ROW];
     /// `self > o ? self : o` per lane.
@@ -47,9 +49,14 @@ pub(super) trait Lane:
     fn bits(m: Self::Mask) -> u32;
     /// `a` where the condition holds, `b` elsewhere.
     fn select(m: Self::Mask, a: Self, b: Self) -> Self;
-    /// For normal positive lanes, `(e, m)` with `self = 2^e m`, m in [1, 2), e as f32.
+    /// For normal positive lanes, `(e, m)` with `self = 2^e m`, e an integer as f32 and
+    /// m in [SQRT_2 / 2, SQRT_2] (the f32 constants; above SQRT_2 it halves), as `pow`'s
+    /// log2 wants it.
     fn exponent_mantissa(self) -> (Self, Self);
-    /// `self * 2^k` for lanes of `k` integers in [-126, 127].
+    /// `self * 2^k` for lanes of `k` integers in [-252, 254]: two multiplications by
+    /// normal powers of two, 2^(k >> 1) and then 2^(k - (k >> 1)), so that for `self`
+    /// near 1 the first is exact and the result rounds once (into the subnormals, or to
+    /// infinity).
     fn times_pow2(self, k: Self) -> Self;
     /// `self * b + c`: two roundings (the product, then the sum), except in lanes that
     /// fuse them (`Avx2<true>`, [`super::Isa::Avx2Fma`]), where it rounds once.
@@ -93,9 +100,14 @@ portable_op!(Div, div, /);
 
 /// The f32 `2^k` for an integer k in [-126, 127].
 #[inline(always)]
-fn two_to(k: f32) -> f32 {
-    f32::from_bits(((k as i32 + 127) as u32) << 23)
+fn two_to(k: i32) -> f32 {
+    f32::from_bits(((k + 127) as u32) << 23)
 }
+
+/// The bits of the f32 after `SQRT_2 / 2`: subtracted from a positive normal float's
+/// bits, it leaves in the exponent field the power of two that brings the float into
+/// [SQRT_2 / 2, SQRT_2] ([`Lane::exponent_mantissa`]).
+pub(super) const ABOVE_SQRT_HALF: i32 = 0x3f35_04f4;
 
 impl Lane for Portable {
     const WIDTH: usize = EIGHT;
@@ -116,6 +128,12 @@ impl Lane for Portable {
     #[inline(always)]
     fn sqrt(self) -> Self {
         Portable(self.0.map(f32::sqrt))
+    }
+    #[inline(always)]
+    fn store_interleaved(x: Self, y: Self, z: Self, out: &mut [f32]) {
+        for (i, o) in out[..3 * EIGHT].chunks_exact_mut(3).enumerate() {
+            o.copy_from_slice(&[x.0[i], y.0[i], z.0[i]]);
+        }
     }
     #[inline(always)]
     fn transpose(rows: &[[f32; ROW]]) -> [Self; ROW] {
@@ -159,15 +177,17 @@ impl Lane for Portable {
     }
     #[inline(always)]
     fn exponent_mantissa(self) -> (Self, Self) {
-        let e = self.0.map(|x| ((x.to_bits() >> 23) & 0xff) as i32 - 127);
-        let m = self
-            .0
-            .map(|x| f32::from_bits((x.to_bits() & 0x007f_ffff) | 0x3f80_0000));
+        let bits = self.0.map(|x| x.to_bits() as i32);
+        let e = bits.map(|b| (b - ABOVE_SQRT_HALF) >> 23);
+        let m = std::array::from_fn(|i| f32::from_bits((bits[i] - (e[i] << 23)) as u32));
         (Portable(e.map(|e| e as f32)), Portable(m))
     }
     #[inline(always)]
     fn times_pow2(self, k: Self) -> Self {
-        self.zip(k, |x, k| x * two_to(k))
+        self.zip(k, |x, k| {
+            let k = k as i32;
+            x * two_to(k >> 1) * two_to(k - (k >> 1))
+        })
     }
 }
 
@@ -212,6 +232,11 @@ impl<L: Lane> Lane for Pair<L> {
     #[inline(always)]
     fn sqrt(self) -> Self {
         Pair(self.0.sqrt(), self.1.sqrt())
+    }
+    #[inline(always)]
+    fn store_interleaved(x: Self, y: Self, z: Self, out: &mut [f32]) {
+        L::store_interleaved(x.0, y.0, z.0, out);
+        L::store_interleaved(x.1, y.1, z.1, &mut out[3 * L::WIDTH..]);
     }
     #[inline(always)]
     fn transpose(rows: &[[f32; ROW]]) -> [Self; ROW] {

@@ -174,21 +174,25 @@ impl<L: Lane> V3<L> {
         }
     }
 
-    /// The first `out.len()` lanes into `out`, clamped to [0, 1] if `clamp`.
+    /// The first `out.len()` lanes into `out`, clamped to [0, 1] if `clamp` (as
+    /// `Vec3::clamp`: NaN to 0).
     #[inline(always)]
     fn write(self, out: &mut [Vec3], clamp: bool) {
-        let (mut x, mut y, mut z) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
-        self.x.store(&mut x);
-        self.y.store(&mut y);
-        self.z.store(&mut z);
-        for (i, o) in out.iter_mut().enumerate() {
-            let c = Vec3::new(x[i], y[i], z[i]);
-            *o = if clamp {
-                c.clamp(Vec3::ZERO, Vec3::ONE)
-            } else {
-                c
-            };
-        }
+        let c = if clamp {
+            let (zero, one) = (L::splat(0.0), L::splat(1.0));
+            V3 {
+                x: self.x.max(zero).min(one),
+                y: self.y.max(zero).min(one),
+                z: self.z.max(zero).min(one),
+            }
+        } else {
+            self
+        };
+        let mut interleaved = [0.0; 3 * LANES];
+        L::store_interleaved(c.x, c.y, c.z, &mut interleaved);
+        let out: &mut [f32] = bytemuck::cast_slice_mut(out);
+        let n = out.len();
+        out.copy_from_slice(&interleaved[..n]);
     }
 }
 
@@ -227,47 +231,109 @@ fn diffuse<L: Lane>(n: V3<L>, l: V3<L>, kd: V3<L>, light_color: V3<L>) -> V3<L> 
     kd.mul(light_color).scale(n_dot_l)
 }
 
-/// Mirrors `phong_specular`; `pow` only where both branches pass and the coefficient is
-/// not zero (there it would multiply a finite power by 0).
+/// One light's diffuse and specular terms up to `pow` ([`lit`]); [`Lit::finish`] adds
+/// them. The split puts no branch in [`lit`], so that two lights' [`lit`]s form one
+/// block of independent work the compiler can interleave ([`add_lights`]).
+struct Lit<L: Lane> {
+    diffuse: V3<L>,
+    /// k_s i_s.
+    coefficient: V3<L>,
+    r_dot_v: L,
+    /// Where `pow` is needed: both branches of `phong_specular` pass and the
+    /// coefficient is not zero (elsewhere it would multiply a finite power by 0).
+    active: L::Mask,
+    /// Attenuation (times the spot factor); `None` for directional lights.
+    scale: Option<L>,
+}
+
+/// Mirrors `phong_diffuse` and `phong_specular` up to its `pow`, for a light from
+/// direction `l` (unit or zero).
 #[inline(always)]
-fn specular<L: Lane>(
+fn lit<L: Lane>(
     n: V3<L>,
     l: V3<L>,
     v: V3<L>,
     m: &Materials<L>,
-    light_specular: V3<L>,
-) -> V3<L> {
+    color: Vec3,
+    specular_color: Vec3,
+    scale: Option<L>,
+) -> Lit<L> {
     let zero = L::splat(0.0);
+    let diffuse = diffuse(n, l, m.diffuse, V3::splat(color));
     let n_dot_l = n.dot(l);
     let r = n.scale(L::splat(2.0) * n_dot_l).sub(l);
     let r_dot_v = r.dot(v);
-    let coefficient = m.specular.mul(light_specular);
+    let coefficient = m.specular.mul(V3::splat(specular_color));
     let no_coefficient = L::and(
         L::and(coefficient.x.le(zero), coefficient.y.le(zero)),
         coefficient.z.le(zero),
     );
     let active = L::and_not(L::and(n_dot_l.gt(zero), r_dot_v.gt(zero)), no_coefficient);
-    let lanes = L::bits(active);
-    if lanes == 0 {
-        return V3::zero();
+    Lit {
+        diffuse,
+        coefficient,
+        r_dot_v,
+        active,
+        scale,
     }
-    let p = match m.pow {
-        Pow::Lanes => pow::pow(r_dot_v, m.shininess),
-        Pow::Libm => {
-            let (mut base, mut exponent) = ([0.0; LANES], [0.0; LANES]);
-            r_dot_v.store(&mut base);
-            m.shininess.store(&mut exponent);
-            let p: [f32; LANES] = std::array::from_fn(|i| {
-                if lanes & (1 << i) != 0 {
-                    base[i].powf(exponent[i])
-                } else {
-                    0.0
-                }
-            });
-            L::load(&p)
+}
+
+impl<L: Lane> Lit<L> {
+    /// Diffuse plus specular, times the attenuation.
+    #[inline(always)]
+    fn finish(self, m: &Materials<L>) -> V3<L> {
+        let terms = self.diffuse.add(self.specular(m));
+        match self.scale {
+            Some(a) => terms.scale(a),
+            None => terms,
         }
-    };
-    coefficient.scale(p).keep(active)
+    }
+
+    /// The rest of `phong_specular`: `pow` where some lane is active.
+    #[inline(always)]
+    fn specular(&self, m: &Materials<L>) -> V3<L> {
+        let lanes = L::bits(self.active);
+        if lanes == 0 {
+            return V3::zero();
+        }
+        let p = match m.pow {
+            Pow::Lanes => pow::pow(self.r_dot_v, m.shininess),
+            Pow::Libm => {
+                let (mut base, mut exponent) = ([0.0; LANES], [0.0; LANES]);
+                self.r_dot_v.store(&mut base);
+                m.shininess.store(&mut exponent);
+                let p: [f32; LANES] = std::array::from_fn(|i| {
+                    if lanes & (1 << i) != 0 {
+                        base[i].powf(exponent[i])
+                    } else {
+                        0.0
+                    }
+                });
+                L::load(&p)
+            }
+        };
+        self.coefficient.scale(p).keep(self.active)
+    }
+}
+
+/// `color` plus each light's terms, in order (as the scalar reference sums them), two
+/// lights' [`lit`] at a time: measured faster than one (`docs/variants.md`).
+#[inline(always)]
+fn add_lights<L: Lane, T>(
+    mut color: V3<L>,
+    m: &Materials<L>,
+    lights: &[T],
+    lit: impl Fn(&T) -> Lit<L>,
+) -> V3<L> {
+    let mut two = lights.chunks_exact(2);
+    for pair in &mut two {
+        let (a, b) = (lit(&pair[0]), lit(&pair[1]));
+        color = color.add(a.finish(m)).add(b.finish(m));
+    }
+    for light in two.remainder() {
+        color = color.add(lit(light).finish(m));
+    }
+    color
 }
 
 /// Mirrors `phong_attenuation`.
@@ -293,23 +359,10 @@ fn spot_factor<L: Lane>(light: &SpotLight, l: V3<L>) -> L {
         .min(L::splat(1.0))
 }
 
-/// Diffuse plus specular of one light from direction `l` (unit or zero).
 #[inline(always)]
-fn terms<L: Lane>(
-    n: V3<L>,
-    l: V3<L>,
-    v: V3<L>,
-    m: &Materials<L>,
-    color: Vec3,
-    specular_color: Vec3,
-) -> V3<L> {
-    diffuse(n, l, m.diffuse, V3::splat(color)).add(specular(n, l, v, m, V3::splat(specular_color)))
-}
-
-#[inline(always)]
-fn directional<L: Lane>(light: &DirectionalLight, m: &Materials<L>, n: V3<L>, v: V3<L>) -> V3<L> {
+fn directional<L: Lane>(light: &DirectionalLight, m: &Materials<L>, n: V3<L>, v: V3<L>) -> Lit<L> {
     let l = V3::splat(super::f32::safe_normalize(-light.direction));
-    terms(n, l, v, m, light.color, light.specular)
+    lit(n, l, v, m, light.color, light.specular, None)
 }
 
 #[inline(always)]
@@ -319,12 +372,12 @@ fn point<L: Lane>(
     position: V3<L>,
     n: V3<L>,
     v: V3<L>,
-) -> V3<L> {
+) -> Lit<L> {
     let to_light = V3::splat(light.position).sub(position);
     let distance = to_light.dot(to_light).sqrt();
     let l = normalize_by(to_light, distance);
     let a = attenuation(distance, light.attenuation);
-    terms(n, l, v, m, light.color, light.specular).scale(a)
+    lit(n, l, v, m, light.color, light.specular, Some(a))
 }
 
 #[inline(always)]
@@ -334,12 +387,12 @@ fn spot<L: Lane>(
     position: V3<L>,
     n: V3<L>,
     v: V3<L>,
-) -> V3<L> {
+) -> Lit<L> {
     let to_light = V3::splat(light.position).sub(position);
     let distance = to_light.dot(to_light).sqrt();
     let l = normalize_by(to_light, distance);
     let factor = spot_factor(light, l) * attenuation(distance, light.attenuation);
-    terms(n, l, v, m, light.color, light.specular).scale(factor)
+    lit(n, l, v, m, light.color, light.specular, Some(factor))
 }
 
 /// The unclamped colours of a group (mirrors [`super::f32::shade_unclamped`]).
@@ -364,17 +417,30 @@ fn shade_unclamped<L: Lane>(lights: &Lights, group: &[Fragment; LANES], pow: Pow
     // The scalar reference normalises these once per light; the result is the same.
     let n = safe_normalize(v3(3));
     let v = safe_normalize(V3::splat(lights.camera).sub(position));
-    let mut color = V3::splat(lights.ambient_light).mul(m.ambient);
-    for light in &lights.directional {
-        color = color.add(directional(light, &m, n, v));
-    }
-    for light in &lights.point {
-        color = color.add(point(light, &m, position, n, v));
-    }
-    for light in &lights.spot {
-        color = color.add(spot(light, &m, position, n, v));
-    }
-    color
+    let color = V3::splat(lights.ambient_light).mul(m.ambient);
+    // The closures are inlined into the instruction set's function (a closure does not
+    // inherit its `target_feature`s, and called out of line it would not vectorise).
+    let color = add_lights(
+        color,
+        &m,
+        &lights.directional,
+        #[inline(always)]
+        |l| directional(l, &m, n, v),
+    );
+    let color = add_lights(
+        color,
+        &m,
+        &lights.point,
+        #[inline(always)]
+        |l| point(l, &m, position, n, v),
+    );
+    add_lights(
+        color,
+        &m,
+        &lights.spot,
+        #[inline(always)]
+        |l| spot(l, &m, position, n, v),
+    )
 }
 
 /// Shades any number of fragments, [`LANES`] at a time (the last group padded with copies

@@ -13,7 +13,7 @@ pub(super) fn pow<L: Lane>(x: L, y: L) -> L {
 }
 
 /// log2 of a positive finite f32, subnormals included: x = 2^e m with m in
-/// [sqrt(1/2), sqrt(2)), and log2(m) = (2 / ln 2) s (1 + s^2/3 + s^4/5 + s^6/7 + s^8/9)
+/// [sqrt(1/2), sqrt(2)] ([`Lane::exponent_mantissa`]), and log2(m) = (2 / ln 2) s (1 + s^2/3 + s^4/5 + s^6/7 + s^8/9)
 /// with s = (m - 1) / (m + 1), |s| <= 0.172, the series truncated below 2^-27 relative.
 /// m - 1 is exact, so the result is accurate relative to log2(m) near m = 1.
 #[inline(always)]
@@ -24,14 +24,10 @@ fn log2<L: Lane>(x: L) -> L {
     let x = L::select(small, x * L::splat(8_388_608.0), x);
     let (e, m) = x.exponent_mantissa();
     let e = e - L::select(small, L::splat(23.0), zero);
-    let big = m.gt(L::splat(std::f32::consts::SQRT_2));
-    let m = L::select(big, m * L::splat(0.5), m);
-    let e = e + L::select(big, one, zero);
     let f = m - one;
     let s = f / (L::splat(2.0) + f);
     let s2 = s * s;
     let c = |k: f32| L::splat(1.0 / k);
-    // Horner's rule as multiply-adds: `c + x * p` (`mul_add` rounds twice unless fused).
     // 1 + s2 (c3 + c5 s2 + s4 (c7 + c9 s2)): Estrin's scheme inside, as multiply-adds.
     let s4 = s2 * s2;
     let q = s4.mul_add(s2.mul_add(c(9.0), c(7.0)), s2.mul_add(c(5.0), c(3.0)));
@@ -40,8 +36,9 @@ fn log2<L: Lane>(x: L) -> L {
 }
 
 /// 2^t: t = k + r with k = round(t) and |r| <= 1/2 (exact), 2^r by its Taylor polynomial
-/// of degree 7 (truncated below 2^-27 relative), times 2^k in two exact power-of-two
-/// steps, so results overflow to infinity and underflow through the subnormals to 0.
+/// of degree 7 (truncated below 2^-27 relative), times 2^k ([`Lane::times_pow2`], which
+/// rounds once), so results overflow to infinity and underflow through the subnormals
+/// to 0.
 #[inline(always)]
 fn exp2<L: Lane>(t: L) -> L {
     // ln(2)^n / n!, n = 1..=7.
@@ -67,8 +64,7 @@ fn exp2<L: Lane>(t: L) -> L {
     let lo = c(3).mul_add(r, c(2)).mul_add(r2, c(1).mul_add(r, c(0)));
     let hi = c(6).mul_add(r2, c(5).mul_add(r, c(4)));
     let p = hi.mul_add(r4, lo).mul_add(r, L::splat(1.0));
-    let k1 = k.max(L::splat(-126.0)).min(L::splat(127.0));
-    p.times_pow2(k1).times_pow2(k - k1)
+    p.times_pow2(k)
 }
 
 #[cfg(test)]
