@@ -11,7 +11,7 @@ use glam::Vec3;
 
 use super::peak::{self, Peak};
 use super::scenes::{BenchScene, fragments, patch_size, scenes};
-use super::stats::{clock_ghz, cpuinfo, markdown_table, median, per_fragment_light_ns};
+use super::stats::{clock_ghz, cpuinfo, markdown_table, median, per_fragment_light_ns, spread};
 use phongkit::reference::lanes::{self, Isa, Pow};
 use phongkit::specialise::batch;
 
@@ -111,7 +111,15 @@ pub struct Measured {
     /// The measured peaks on the same threads ([`peak`]): kernel, instruction set,
     /// GFLOP/s (`None` where the CPU lacks the instructions).
     pub peaks: Vec<(Peak, Isa, Option<f64>)>,
+    /// Round by round at 4 point lights and the largest size: the batch evaluator's
+    /// kernel's M evaluations/s and the multiply + add peak of its instruction set
+    /// measured right after it (GFLOP/s), so that a fraction compares the two under the
+    /// same load of a shared machine.
+    pub rounds_of_four: Vec<(f64, f64)>,
 }
+
+/// Iterations of the peak kernel measured in each round (a tenth of [`PEAK_ITERATIONS`]).
+const ROUND_PEAK_ITERATIONS: u64 = PEAK_ITERATIONS / 10;
 
 /// Iterations of each peak kernel per thread (about 0.1-0.3 s on 2-core machines).
 const PEAK_ITERATIONS: u64 = 50_000_000;
@@ -134,7 +142,11 @@ fn peaks(threads: usize) -> Vec<(Peak, Isa, Option<f64>)> {
 /// a kernel's time is the median of its round medians.
 pub fn run(sizes: &[usize], rounds: usize, repetitions: usize) -> Measured {
     let kernels = kernels();
+    let batch_kernel = kernels
+        .iter()
+        .position(|&k| k == Kernel::Lanes(Pow::Lanes, Isa::detected()));
     let mut rows = Vec::new();
+    let mut rounds_of_four = Vec::new();
     for scene in scenes()
         .into_iter()
         .filter(|s| matches!(s.name, "4 point" | "8 mixed"))
@@ -158,6 +170,21 @@ pub fn run(sizes: &[usize], rounds: usize, repetitions: usize) -> Measured {
                     }
                     round_medians[k].push(median(t));
                 }
+                let largest = Some(&n) == sizes.last();
+                if let (true, "4 point", Some(k)) = (largest, scene.name, batch_kernel) {
+                    let rate = (n * scene.lights.count()) as f64
+                        / round_medians[k]
+                            .last()
+                            .map_or(f64::NAN, Duration::as_secs_f64)
+                        / 1e6;
+                    let peak = peak::gflops(
+                        Peak::MulAdd,
+                        Isa::detected(),
+                        batch::threads(),
+                        ROUND_PEAK_ITERATIONS,
+                    );
+                    rounds_of_four.push((rate, peak.unwrap_or(f64::NAN)));
+                }
             }
             for (k, m) in round_medians.into_iter().enumerate() {
                 times[k].push(median(m));
@@ -177,7 +204,29 @@ pub fn run(sizes: &[usize], rounds: usize, repetitions: usize) -> Measured {
         kernels,
         scenes: rows,
         peaks: peaks(batch::threads()),
+        rounds_of_four,
     }
+}
+
+/// The fraction of the peak round by round: each round's kernel rate against the peak
+/// measured right after it. `None` without rounds.
+fn rounds_line(rounds: &[(f64, f64)], size: usize) -> Option<String> {
+    if rounds.is_empty() {
+        return None;
+    }
+    let fractions: Vec<f64> = rounds
+        .iter()
+        .map(|&(rate, peak)| 100.0 * rate * POINT_LIGHT_FLOP as f64 / 1e3 / peak)
+        .collect();
+    let rates: Vec<f64> = rounds.iter().map(|r| r.0).collect();
+    let peaks: Vec<f64> = rounds.iter().map(|r| r.1).collect();
+    Some(format!(
+        "Round by round at {size} fragments (each round's 4-point-light median against the multiply + add peak measured right after it, so that both see the same load of a shared machine; {} rounds, median (min..max)): the fraction of the peak in percent **{}**; the kernel {} M evaluations/s, the peak {} GFLOP/s.",
+        rounds.len(),
+        spread(&fractions, 1),
+        spread(&rates, 1),
+        spread(&peaks, 1)
+    ))
 }
 
 /// The Markdown table of `m`, and the batch evaluator's fraction of peak.
@@ -271,6 +320,9 @@ pub fn table(m: &Measured) -> String {
             t,
             "\nFraction of peak, 4 point lights: {best:.1} M evaluations/s x {POINT_LIGHT_FLOP} flop (counted in `conform/src/bench/cpu.rs`) = {achieved:.1} GFLOP/s. The lanes use no FMA (it would change the bits between instruction sets), so the multiply + add peak of their instruction set is the one they can reach."
         );
+        if let Some(line) = rounds_line(&m.rounds_of_four, *m.sizes.last().unwrap_or(&0)) {
+            let _ = writeln!(t, "\n{line}");
+        }
         if let Some(fused) = rate_of(Kernel::Lanes(Pow::Lanes, Isa::Avx2Fma)) {
             let gflops = fused * POINT_LIGHT_FLOP as f64 / 1e3;
             let of = |peak: Peak| {
@@ -290,4 +342,20 @@ pub fn table(m: &Measured) -> String {
         }
     }
     t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rounds_line_gives_the_median_fraction_and_its_spread() {
+        // 100M evaluations/s x 97 flop = 9.7 GFLOP/s: 10% of 97, 5% of 194.
+        let rounds = [(100.0, 97.0), (100.0, 194.0), (200.0, 97.0)];
+        let line = rounds_line(&rounds, 1024).unwrap();
+        assert!(line.contains("percent **10.0 (5.0..20.0)**"), "{line}");
+        assert!(line.contains("3 rounds"), "{line}");
+        assert!(line.contains("at 1024 fragments"), "{line}");
+        assert!(rounds_line(&[], 1024).is_none());
+    }
 }

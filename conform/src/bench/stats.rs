@@ -55,10 +55,18 @@ pub fn intercept(sizes: &[usize], times: &[Duration]) -> f64 {
 
 /// `median (min..max)` of ratios, to two decimals.
 pub fn ratio_spread(ratios: &[f64]) -> String {
-    let mut v = ratios.to_vec();
+    spread(ratios, 2)
+}
+
+/// `median (min..max)` of `values` (the upper median of an even count), to `decimals`
+/// decimals; `n/a` for none.
+pub fn spread(values: &[f64], decimals: usize) -> String {
+    let mut v = values.to_vec();
     v.sort_by(f64::total_cmp);
     match (v.first(), v.get(v.len() / 2), v.last()) {
-        (Some(lo), Some(mid), Some(hi)) => format!("{mid:.2} ({lo:.2}..{hi:.2})"),
+        (Some(lo), Some(mid), Some(hi)) => {
+            format!("{mid:.decimals$} ({lo:.decimals$}..{hi:.decimals$})")
+        }
         _ => "n/a".into(),
     }
 }
