@@ -1,8 +1,9 @@
-//! The CPU batch evaluator: the f32 reference eight fragments at a time (structure of
+//! The CPU batch evaluator: the f32 reference sixteen fragments at a time (structure of
 //! arrays in SIMD lanes, [`crate::reference::lanes`]) on every core.
 //!
 //! Fragments are split into one contiguous chunk per core (scoped threads, no pool), each
-//! a multiple of eight fragments; each thread shades its chunk eight lanes at a time, with
+//! a multiple of [`crate::reference::lanes::LANES`] fragments; each thread shades its
+//! chunk that many lanes at a time, with
 //! AVX2 where the CPU has it (detected at run time) and `pow` in the lanes. Each colour
 //! lies inside its WGSL interval; it differs from [`crate::reference::f32::shade`] only
 //! through `pow`, by a few ULP of the specular power.
@@ -82,7 +83,7 @@ pub fn shade_batch_on(
 }
 
 /// Runs `shade(chunk, out_chunk)` on up to `threads` scoped threads, one contiguous chunk
-/// of `fragments` (a multiple of eight, at least 4,096 fragments unless
+/// of `fragments` (a multiple of [`lanes::LANES`], at least 4,096 fragments unless
 /// there are fewer) and the matching part of `out` each. Precondition: `out` is as long
 /// as `fragments`. The batch evaluator and the CPU benchmark's baseline share it.
 pub fn on_threads(
