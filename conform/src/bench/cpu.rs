@@ -26,6 +26,18 @@ pub const DEFAULT_SIZES: [usize; 3] = [4096, 65_536, 1 << 20];
 /// product 1, exp2 19), the light's sum, scale and accumulation 9.
 pub const POINT_LIGHT_FLOP: usize = 97;
 
+/// M fragment-light evaluations per second: `fragments` fragments of `lights` lights
+/// each in `time` (NaN without a time).
+fn m_evaluations_per_s(fragments: usize, lights: usize, time: Option<Duration>) -> f64 {
+    (fragments * lights) as f64 / time.map_or(f64::NAN, |t| t.as_secs_f64()) / 1e6
+}
+
+/// GFLOP/s of `m_evaluations` M point-light evaluations per second
+/// ([`POINT_LIGHT_FLOP`] each).
+fn point_light_gflops(m_evaluations: f64) -> f64 {
+    m_evaluations * POINT_LIGHT_FLOP as f64 / 1e3
+}
+
 /// What a kernel runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kernel {
@@ -172,11 +184,11 @@ pub fn run(sizes: &[usize], rounds: usize, repetitions: usize) -> Measured {
                 }
                 let largest = Some(&n) == sizes.last();
                 if let (true, "4 point", Some(k)) = (largest, scene.name, batch_kernel) {
-                    let rate = (n * scene.lights.count()) as f64
-                        / round_medians[k]
-                            .last()
-                            .map_or(f64::NAN, Duration::as_secs_f64)
-                        / 1e6;
+                    let rate = m_evaluations_per_s(
+                        n,
+                        scene.lights.count(),
+                        round_medians[k].last().copied(),
+                    );
                     let peak = peak::gflops(
                         Peak::MulAdd,
                         Isa::detected(),
@@ -216,7 +228,7 @@ fn rounds_line(rounds: &[(f64, f64)], size: usize) -> Option<String> {
     }
     let fractions: Vec<f64> = rounds
         .iter()
-        .map(|&(rate, peak)| 100.0 * rate * POINT_LIGHT_FLOP as f64 / 1e3 / peak)
+        .map(|&(rate, peak)| 100.0 * point_light_gflops(rate) / peak)
         .collect();
     let rates: Vec<f64> = rounds.iter().map(|r| r.0).collect();
     let peaks: Vec<f64> = rounds.iter().map(|r| r.1).collect();
@@ -250,8 +262,7 @@ pub fn table(m: &Measured) -> String {
     header.push(format!("speed-up ({})", sizes.join(" / ")));
     let mut rows = Vec::new();
     let rate = |times: &[Duration], lights: usize| {
-        let n = *m.sizes.last().unwrap_or(&0) as f64 * lights as f64;
-        n / times.last().map_or(f64::NAN, Duration::as_secs_f64) / 1e6
+        m_evaluations_per_s(*m.sizes.last().unwrap_or(&0), lights, times.last().copied())
     };
     for s in &m.scenes {
         let before = &s.times[1];
@@ -285,7 +296,7 @@ pub fn table(m: &Measured) -> String {
                 .map(|i| rate(&four.times[i], four.lights))
         };
         let best = rate_of(Kernel::Lanes(Pow::Lanes, Isa::detected())).unwrap_or(f64::NAN);
-        let achieved = best * POINT_LIGHT_FLOP as f64 / 1e3;
+        let achieved = point_light_gflops(best);
         let _ = writeln!(
             t,
             "\nMeasured peaks on the same {} threads (`conform/src/bench/peak.rs`: independent chains of 128- or 256-bit operations in registers, the best of 3 runs; nominal clock {} from /proc/cpuinfo, which turbo exceeds):\n",
@@ -324,7 +335,7 @@ pub fn table(m: &Measured) -> String {
             let _ = writeln!(t, "\n{line}");
         }
         if let Some(fused) = rate_of(Kernel::Lanes(Pow::Lanes, Isa::Avx2Fma)) {
-            let gflops = fused * POINT_LIGHT_FLOP as f64 / 1e3;
+            let gflops = point_light_gflops(fused);
             let of = |peak: Peak| {
                 m.peaks
                     .iter()

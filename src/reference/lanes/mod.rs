@@ -532,6 +532,8 @@ fn shade_groups<L: Lane>(
     pow: Pow,
     clamp: bool,
 ) {
+    // A group is as wide as the lanes (`transpose` reads `L::WIDTH` rows).
+    const { assert!(L::WIDTH == LANES) };
     for (f, o) in fragments.chunks(LANES).zip(out.chunks_mut(LANES)) {
         let padded: [Fragment; LANES];
         let group = match f.try_into() {
