@@ -1,12 +1,16 @@
 //! The CPU batch evaluator: the f32 reference sixteen fragments at a time (structure of
 //! arrays in SIMD lanes, [`crate::reference::lanes`]) on every core.
 //!
-//! Fragments are split into one contiguous chunk per core (scoped threads, no pool), each
-//! a multiple of [`crate::reference::lanes::LANES`] fragments; each thread shades its
-//! chunk that many lanes at a time, with
+//! Fragments are split into chunks (each a multiple of [`crate::reference::lanes::LANES`]
+//! fragments, about sixteen per thread) that the calling thread and one scoped thread per
+//! further core take in turn until none is left (no pool), so that a core slowed by other
+//! work on a shared machine does not hold the batch back; each shades its chunks that
+//! many lanes at a time, with
 //! AVX2 where the CPU has it (detected at run time) and `pow` in the lanes. Each colour
 //! lies inside its WGSL interval; it differs from [`crate::reference::f32::shade`] only
 //! through `pow`, by a few ULP of the specular power.
+
+use std::sync::{Mutex, PoisonError};
 
 use glam::Vec3;
 
@@ -82,10 +86,16 @@ pub fn shade_batch_on(
     Ok(())
 }
 
-/// Runs `shade(chunk, out_chunk)` on up to `threads` scoped threads, one contiguous chunk
-/// of `fragments` (a multiple of [`lanes::LANES`], at least 4,096 fragments unless
-/// there are fewer) and the matching part of `out` each. Precondition: `out` is as long
-/// as `fragments`. The batch evaluator and the CPU benchmark's baseline share it.
+/// Chunks per thread: enough that the threads finish close together when one of them is
+/// slowed, few enough that taking one costs nothing next to shading it.
+const CHUNKS_PER_THREAD: usize = 16;
+
+/// Runs `shade(chunk, out_chunk)` over `fragments` and the matching parts of `out` on up
+/// to `threads` threads (the calling thread and scoped threads; at least 4,096 fragments
+/// each unless there are fewer), each taking the next chunk until none is left. Chunks
+/// are multiples of [`lanes::LANES`] fragments, 1,024 to 16,384 of them. Precondition:
+/// `out` is as long as `fragments`. The batch evaluator and the CPU benchmark's baseline
+/// share it.
 pub fn on_threads(
     fragments: &[Fragment],
     out: &mut [Vec3],
@@ -93,15 +103,78 @@ pub fn on_threads(
     shade: impl Fn(&[Fragment], &mut [Vec3]) + Sync,
 ) {
     let threads = threads.clamp(1, fragments.len().div_ceil(MIN_PER_THREAD).max(1));
-    let chunk = fragments
-        .len()
-        .div_ceil(threads)
-        .next_multiple_of(lanes::LANES)
-        .max(lanes::LANES);
-    let shade = &shade;
-    std::thread::scope(|s| {
-        for (f, o) in fragments.chunks(chunk).zip(out.chunks_mut(chunk)) {
-            s.spawn(move || shade(f, o));
+    if threads == 1 {
+        shade(fragments, out);
+        return;
+    }
+    let chunk = (fragments.len() / (threads * CHUNKS_PER_THREAD))
+        .clamp(1024, 16384)
+        .next_multiple_of(lanes::LANES);
+    let chunks = Mutex::new(fragments.chunks(chunk).zip(out.chunks_mut(chunk)));
+    let work = || loop {
+        // The lock is held only to take a chunk; `next` cannot panic, so the lock is
+        // never poisoned (and a poisoned one still hands out the remaining chunks).
+        let next = chunks.lock().unwrap_or_else(PoisonError::into_inner).next();
+        match next {
+            Some((f, o)) => shade(f, o),
+            None => break,
         }
+    };
+    let work = &work;
+    std::thread::scope(|s| {
+        for _ in 1..threads {
+            s.spawn(work);
+        }
+        work();
     });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::Material;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    #[test]
+    fn every_fragment_is_shaded_once_into_its_own_place() {
+        for (n, threads) in [
+            (0, 2),
+            (1, 4),
+            (4097, 2),
+            (8195, 3),
+            (100_000, 2),
+            (300_001, 7),
+        ] {
+            let fragments: Vec<Fragment> = (0..n)
+                .map(|i| Fragment {
+                    position: Vec3::splat(i as f32),
+                    normal: Vec3::Y,
+                    material: Material::diffuse(Vec3::ONE),
+                })
+                .collect();
+            let mut out = vec![Vec3::NAN; n];
+            let (calls, shaded) = (AtomicUsize::new(0), AtomicUsize::new(0));
+            on_threads(&fragments, &mut out, threads, |f, o| {
+                assert_eq!(f.len(), o.len());
+                // Whole groups of lanes, but for the last chunk.
+                let last = f.as_ptr_range().end == fragments.as_ptr_range().end;
+                assert!(last || f.len() % lanes::LANES == 0, "{} fragments", f.len());
+                calls.fetch_add(1, Ordering::Relaxed);
+                shaded.fetch_add(f.len(), Ordering::Relaxed);
+                for (f, o) in f.iter().zip(o) {
+                    assert!(o.is_nan(), "shaded twice");
+                    *o = f.position;
+                }
+            });
+            assert_eq!(shaded.into_inner(), n, "{n} fragments, {threads} threads");
+            assert!(
+                out.iter()
+                    .enumerate()
+                    .all(|(i, o)| *o == Vec3::splat(i as f32))
+            );
+            // At least 1,024 fragments a chunk.
+            let calls = calls.into_inner();
+            assert!(calls <= n.div_ceil(1024).max(1), "{calls} chunks for {n}");
+        }
+    }
 }
