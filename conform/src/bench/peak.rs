@@ -17,6 +17,7 @@
 //! ```
 
 use std::hint::black_box;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 use phongkit::reference::lanes::Isa;
@@ -146,22 +147,36 @@ fn kernel(peak: Peak, isa: Isa, iterations: u64) -> Option<f32> {
     }
 }
 
-/// GFLOP/s of `peak` on `isa` with `threads` threads running at once, `iterations` each:
-/// the best of three runs. `None` where this CPU lacks the instructions.
+/// Chunks per thread of a run: the work is shared out as the batch evaluator shares out
+/// fragments (`phongkit::specialise::batch::on_threads`), so that on a shared machine a
+/// core slowed by other work slows the peak as much as it slows the lanes.
+const CHUNKS_PER_THREAD: u64 = 16;
+
+/// GFLOP/s of `peak` on `isa` with `threads` threads running at once (the calling thread
+/// and scoped threads), `iterations` per thread in all, taken a chunk at a time until
+/// none is left: the best of three runs. `None` where this CPU lacks the instructions.
 pub fn gflops(peak: Peak, isa: Isa, threads: usize, iterations: u64) -> Option<f64> {
     kernel(peak, isa, 1)?;
+    let threads = threads.max(1);
+    let chunk = (iterations / CHUNKS_PER_THREAD).max(1);
+    let chunks = (iterations * threads as u64).div_ceil(chunk);
     let mut best: f64 = 0.0;
     for _ in 0..3 {
+        let taken = AtomicU64::new(0);
+        let work = || {
+            while taken.fetch_add(1, Ordering::Relaxed) < chunks {
+                black_box(kernel(peak, isa, black_box(chunk)));
+            }
+        };
+        let work = &work;
         let start = Instant::now();
         std::thread::scope(|s| {
-            let runs: Vec<_> = (0..threads.max(1))
-                .map(|_| s.spawn(move || black_box(kernel(peak, isa, black_box(iterations)))))
-                .collect();
-            for r in runs {
-                let _ = r.join();
+            for _ in 1..threads {
+                s.spawn(work);
             }
+            work();
         });
-        let flop = flop_per_iteration(peak, isa) as f64 * iterations as f64 * threads.max(1) as f64;
+        let flop = flop_per_iteration(peak, isa) as f64 * (chunks * chunk) as f64;
         best = best.max(flop / start.elapsed().as_secs_f64() / 1e9);
     }
     Some(best)
