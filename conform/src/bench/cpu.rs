@@ -18,13 +18,25 @@ use phongkit::specialise::batch;
 /// The default fragment counts.
 pub const DEFAULT_SIZES: [usize; 3] = [4096, 65_536, 1 << 20];
 
-/// Floating-point operations of one point-light evaluation in the lanes, counted in
-/// `reference/lanes.rs` with add, sub, mul, div and sqrt one each (compares, selects,
-/// max, min and integer work not counted): the vector to the light 3, its length 6 and
-/// the normalisation by it 3 (the length computed once for the normalisation and the
-/// attenuation), attenuation 6, diffuse 11, specular 59 (of which pow 36: log2 16, the
-/// product 1, exp2 19), the light's sum, scale and accumulation 9.
-pub const POINT_LIGHT_FLOP: usize = 97;
+/// Floating-point operations of one point-light evaluation in the lanes with its `pow`,
+/// counted in `src/reference/lanes/` with add, sub, mul, div and sqrt one each
+/// (compares, selects, max, min and integer work not counted): the vector to the light
+/// 3, its length 6 and the normalisation by it 3 (the length computed once for the
+/// normalisation and the attenuation), attenuation 6, diffuse 11 (with N.L, which the
+/// specular term shares), specular 54 ([`POW_FLOP`] and the rest of R.V), the light's
+/// sum, scale and accumulation 9. The per-fragment work (normalising N and V, the
+/// ambient term: 24) is not counted.
+pub const POINT_LIGHT_FLOP: f64 = 92.0;
+
+/// Of [`POINT_LIGHT_FLOP`], what the lanes skip where no fragment of a group needs `pow`
+/// for a light: pow 36 (log2 16, the product 1, exp2 19) and its product with k_s i_s 3.
+pub const POW_FLOP: f64 = 39.0;
+
+/// Flop per point-light evaluation as the lanes ran them, `pow` in `runs.ran` of
+/// `runs.of` group-lights ([`lanes::pow_runs`]).
+fn flop_run(runs: lanes::PowRuns) -> f64 {
+    POINT_LIGHT_FLOP - POW_FLOP * (runs.of - runs.ran) as f64 / runs.of.max(1) as f64
+}
 
 /// M fragment-light evaluations per second: `fragments` fragments of `lights` lights
 /// each in `time` (NaN without a time).
@@ -32,10 +44,9 @@ fn m_evaluations_per_s(fragments: usize, lights: usize, time: Option<Duration>) 
     (fragments * lights) as f64 / time.map_or(f64::NAN, |t| t.as_secs_f64()) / 1e6
 }
 
-/// GFLOP/s of `m_evaluations` M point-light evaluations per second
-/// ([`POINT_LIGHT_FLOP`] each).
-fn point_light_gflops(m_evaluations: f64) -> f64 {
-    m_evaluations * POINT_LIGHT_FLOP as f64 / 1e3
+/// GFLOP/s of `m_evaluations` M point-light evaluations per second of `flop` each.
+fn gflops(m_evaluations: f64, flop: f64) -> f64 {
+    m_evaluations * flop / 1e3
 }
 
 /// What a kernel runs.
@@ -128,6 +139,8 @@ pub struct Measured {
     /// measured right after it (GFLOP/s), so that a fraction compares the two under the
     /// same load of a shared machine.
     pub rounds_of_four: Vec<(f64, f64)>,
+    /// How often the lanes ran `pow` for the 4 point lights at the largest size.
+    pub pow_runs_of_four: lanes::PowRuns,
 }
 
 /// Iterations of the peak kernel measured in each round (a tenth of [`PEAK_ITERATIONS`]).
@@ -159,6 +172,7 @@ pub fn run(sizes: &[usize], rounds: usize, repetitions: usize) -> Measured {
         .position(|&k| k == Kernel::Lanes(Pow::Lanes, Isa::detected()));
     let mut rows = Vec::new();
     let mut rounds_of_four = Vec::new();
+    let mut pow_runs_of_four = lanes::PowRuns { of: 0, ran: 0 };
     for scene in scenes()
         .into_iter()
         .filter(|s| matches!(s.name, "4 point" | "8 mixed"))
@@ -166,6 +180,9 @@ pub fn run(sizes: &[usize], rounds: usize, repetitions: usize) -> Measured {
         let mut times = vec![Vec::new(); kernels.len()];
         for &n in sizes {
             let frags = fragments(n, patch_size(&scene), scene.material);
+            if scene.name == "4 point" && Some(&n) == sizes.last() {
+                pow_runs_of_four = lanes::pow_runs(&scene.lights, &frags);
+            }
             let mut out = vec![Vec3::ZERO; n];
             let mut round_medians = vec![Vec::new(); kernels.len()];
             for k in &kernels {
@@ -217,25 +234,30 @@ pub fn run(sizes: &[usize], rounds: usize, repetitions: usize) -> Measured {
         scenes: rows,
         peaks: peaks(batch::threads()),
         rounds_of_four,
+        pow_runs_of_four,
     }
 }
 
 /// The fraction of the peak round by round: each round's kernel rate against the peak
-/// measured right after it. `None` without rounds.
-fn rounds_line(rounds: &[(f64, f64)], size: usize) -> Option<String> {
+/// measured right after it, counting [`POINT_LIGHT_FLOP`] per evaluation and counting
+/// the flop run (`pow` as in `runs`). `None` without rounds.
+fn rounds_line(rounds: &[(f64, f64)], size: usize, runs: lanes::PowRuns) -> Option<String> {
     if rounds.is_empty() {
         return None;
     }
-    let fractions: Vec<f64> = rounds
-        .iter()
-        .map(|&(rate, peak)| 100.0 * point_light_gflops(rate) / peak)
-        .collect();
+    let fractions = |flop: f64| -> Vec<f64> {
+        rounds
+            .iter()
+            .map(|&(rate, peak)| 100.0 * gflops(rate, flop) / peak)
+            .collect()
+    };
     let rates: Vec<f64> = rounds.iter().map(|r| r.0).collect();
     let peaks: Vec<f64> = rounds.iter().map(|r| r.1).collect();
     Some(format!(
-        "Round by round at {size} fragments (each round's 4-point-light median against the multiply + add peak measured right after it, so that both see the same load of a shared machine; {} rounds, median (min..max)): the fraction of the peak in percent **{}**; the kernel {} M evaluations/s, the peak {} GFLOP/s.",
+        "Round by round at {size} fragments (each round's 4-point-light median against the multiply + add peak measured right after it, so that both see the same load of a shared machine; {} rounds, median (min..max)): the fraction of the peak in percent **{}** counting the flop run, {} counting every evaluation's pow; the kernel {} M evaluations/s, the peak {} GFLOP/s.",
         rounds.len(),
-        spread(&fractions, 1),
+        spread(&fractions(flop_run(runs)), 1),
+        spread(&fractions(POINT_LIGHT_FLOP), 1),
         spread(&rates, 1),
         spread(&peaks, 1)
     ))
@@ -296,18 +318,27 @@ pub fn table(m: &Measured) -> String {
                 .map(|i| rate(&four.times[i], four.lights))
         };
         let best = rate_of(Kernel::Lanes(Pow::Lanes, Isa::detected())).unwrap_or(f64::NAN);
-        let achieved = point_light_gflops(best);
+        let run = flop_run(m.pow_runs_of_four);
+        let peak_of = |peak: Peak, isa: Isa| {
+            m.peaks
+                .iter()
+                .find(|(p, i, _)| (*p, *i) == (peak, isa))
+                .and_then(|(.., g)| *g)
+        };
+        // The fraction of `peak` that `rate` M evaluations/s of `flop` each reach.
+        let percent = |rate: f64, flop: f64, peak: Option<f64>| {
+            peak.map_or("n/a".to_string(), |g| {
+                format!("{:.1}%", 100.0 * gflops(rate, flop) / g)
+            })
+        };
         let _ = writeln!(
             t,
-            "\nMeasured peaks on the same {} threads (`conform/src/bench/peak.rs`: independent chains of 128- or 256-bit operations in registers, the best of 3 runs; nominal clock {} from /proc/cpuinfo, which turbo exceeds):\n",
+            "\nMeasured peaks on the same {} threads (`conform/src/bench/peak.rs`: independent chains of 128- or 256-bit operations in registers, shared out in chunks as the fragments are, the best of 3 runs; nominal clock {} from /proc/cpuinfo, which turbo exceeds):\n",
             m.threads,
             clock_ghz().map_or("unknown".to_string(), |g| format!("{g:.2} GHz"))
         );
         let mut rows = Vec::new();
-        for (p, isa, g) in &m.peaks {
-            let fraction = g.map_or("n/a".to_string(), |g| {
-                format!("{:.1}%", 100.0 * achieved / g)
-            });
+        for &(p, isa, g) in &m.peaks {
             let per_cycle = match (g, clock_ghz()) {
                 (Some(g), Some(ghz)) => format!("{:.1}", g / ghz / m.threads as f64),
                 _ => "n/a".into(),
@@ -316,39 +347,40 @@ pub fn table(m: &Measured) -> String {
                 format!("{}, {}", p.name(), isa.name()),
                 g.map_or("not on this CPU".into(), |g| format!("{g:.1}")),
                 per_cycle,
-                fraction,
+                percent(best, run, g),
+                percent(best, POINT_LIGHT_FLOP, g),
             ]);
         }
         let header = [
             "peak kernel",
             "GFLOP/s",
             "flop per cycle per thread",
-            "4 point lights (lanes, lane pow, bit-identical ISA) of it",
+            "4 point lights (lanes, lane pow, bit-identical ISA) of it, the flop run",
+            "counting every evaluation's pow",
         ]
         .map(String::from);
         t.push_str(&markdown_table(&header, &rows));
+        let runs = m.pow_runs_of_four;
         let _ = writeln!(
             t,
-            "\nFraction of peak, 4 point lights: {best:.1} M evaluations/s x {POINT_LIGHT_FLOP} flop (counted in `conform/src/bench/cpu.rs`) = {achieved:.1} GFLOP/s. The lanes use no FMA (it would change the bits between instruction sets), so the multiply + add peak of their instruction set is the one they can reach."
+            "\nFraction of peak, 4 point lights: {best:.1} M evaluations/s. An evaluation with its pow is {POINT_LIGHT_FLOP} flop (counted in `conform/src/bench/cpu.rs`); the lanes ran pow in {} of {} group-lights ({:.1}%, `phongkit::reference::lanes::pow_runs`) and skip its {POW_FLOP} flop in the others, so they ran {run:.1} flop per evaluation: {:.1} GFLOP/s ({:.1} counting every evaluation's pow). The lanes use no FMA (it would change the bits between instruction sets), so the multiply + add peak of their instruction set is the one they can reach.",
+            runs.ran,
+            runs.of,
+            100.0 * runs.ran as f64 / runs.of.max(1) as f64,
+            gflops(best, run),
+            gflops(best, POINT_LIGHT_FLOP),
         );
-        if let Some(line) = rounds_line(&m.rounds_of_four, *m.sizes.last().unwrap_or(&0)) {
+        if let Some(line) = rounds_line(&m.rounds_of_four, *m.sizes.last().unwrap_or(&0), runs) {
             let _ = writeln!(t, "\n{line}");
         }
         if let Some(fused) = rate_of(Kernel::Lanes(Pow::Lanes, Isa::Avx2Fma)) {
-            let gflops = point_light_gflops(fused);
-            let of = |peak: Peak| {
-                m.peaks
-                    .iter()
-                    .find(|(p, isa, _)| *p == peak && *isa == Isa::Avx2)
-                    .and_then(|(.., g)| *g)
-                    .map_or("n/a".to_string(), |g| format!("{:.1}%", 100.0 * gflops / g))
-            };
             let _ = writeln!(
                 t,
-                "\nWith FMA (`avx2+fma`: the dot products, the attenuation and pow's polynomials fused; the same {POINT_LIGHT_FLOP} flop, an FMA counted as two; its colours lie in the WGSL intervals, `conform/tests/suite/library_fixtures.rs`): {fused:.1} M evaluations/s = {gflops:.1} GFLOP/s, {:.2}x the bit-identical lanes, {} of the FMA peak and {} of the multiply + add peak.",
+                "\nWith FMA (`avx2+fma`: the dot products, the attenuation and pow's polynomials fused; the same flop, an FMA counted as two; its colours lie in the WGSL intervals, `conform/tests/suite/library_fixtures.rs`): {fused:.1} M evaluations/s = {:.1} GFLOP/s of the flop run, {:.2}x the bit-identical lanes, {} of the FMA peak and {} of the multiply + add peak.",
+                gflops(fused, run),
                 fused / best,
-                of(Peak::Fma),
-                of(Peak::MulAdd)
+                percent(fused, run, peak_of(Peak::Fma, Isa::Avx2)),
+                percent(fused, run, peak_of(Peak::MulAdd, Isa::Avx2))
             );
         }
     }
@@ -361,12 +393,24 @@ mod tests {
 
     #[test]
     fn rounds_line_gives_the_median_fraction_and_its_spread() {
-        // 100M evaluations/s x 97 flop = 9.7 GFLOP/s: 10% of 97, 5% of 194.
-        let rounds = [(100.0, 97.0), (100.0, 194.0), (200.0, 97.0)];
-        let line = rounds_line(&rounds, 1024).unwrap();
-        assert!(line.contains("percent **10.0 (5.0..20.0)**"), "{line}");
+        // pow in half the group-lights: 92 - 39 / 2 = 72.5 flop run per evaluation, so
+        // 100M evaluations/s = 7.25 GFLOP/s: 10% of 72.5, 5% of 145; counting every
+        // pow (92 flop), 12.7% and 6.3%.
+        let half = lanes::PowRuns { of: 8, ran: 4 };
+        let rounds = [(100.0, 72.5), (100.0, 145.0), (200.0, 72.5)];
+        let line = rounds_line(&rounds, 1024, half).unwrap();
+        assert!(line.contains("percent **10.0 (5.0..20.0)** counting the flop run, 12.7 (6.3..25.4) counting every"), "{line}");
         assert!(line.contains("3 rounds"), "{line}");
         assert!(line.contains("at 1024 fragments"), "{line}");
-        assert!(rounds_line(&[], 1024).is_none());
+        assert!(rounds_line(&[], 1024, half).is_none());
+    }
+
+    #[test]
+    fn the_flop_run_leaves_out_pow_where_it_did_not_run() {
+        let flop = |ran| flop_run(lanes::PowRuns { of: 10, ran });
+        assert_eq!(flop(10), POINT_LIGHT_FLOP);
+        assert_eq!(flop(0), POINT_LIGHT_FLOP - POW_FLOP);
+        assert_eq!(flop(4), 92.0 - 0.6 * 39.0);
+        assert_eq!(flop_run(lanes::PowRuns { of: 0, ran: 0 }), POINT_LIGHT_FLOP);
     }
 }

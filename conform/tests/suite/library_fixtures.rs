@@ -85,6 +85,57 @@ fn partial_groups_equal_the_scalar_reference() {
     }
 }
 
+/// `pow_runs` counts the (group, light) pairs in which some fragment's specular term is
+/// not zero, by the scalar reference (with shininess 1, x^1 = x, so a term is zero only
+/// where the reference skips pow).
+#[test]
+fn pow_runs_counts_the_groups_whose_specular_needs_pow() {
+    use phongkit::reference::f32::{safe_normalize, specular};
+    let (mut ran, mut skipped) = (0, 0);
+    for scene in scenes() {
+        let material = phongkit::scene::Material {
+            shininess: 1.0,
+            ..scene.material
+        };
+        let frags = bench::fragments(3 * LANES + 5, bench::patch_size(&scene), material);
+        let lights = &scene.lights;
+        let needs_pow = |f: &Fragment, l: Vec3, is: Vec3| {
+            let n = safe_normalize(f.normal);
+            let v = safe_normalize(lights.camera - f.position);
+            specular(n, l, v, material.specular, 1.0, is) != Vec3::ZERO
+        };
+        let expected: usize = frags
+            .chunks(LANES)
+            .map(|group| {
+                let any = |l: &dyn Fn(&Fragment) -> (Vec3, Vec3)| {
+                    group.iter().any(|f| {
+                        let (l, is) = l(f);
+                        needs_pow(f, l, is)
+                    }) as usize
+                };
+                let d = lights
+                    .directional
+                    .iter()
+                    .map(|d| any(&|_: &Fragment| (safe_normalize(-d.direction), d.specular)));
+                let p = lights.point.iter().map(|p| {
+                    any(&|f: &Fragment| (safe_normalize(p.position - f.position), p.specular))
+                });
+                let s = lights.spot.iter().map(|s| {
+                    any(&|f: &Fragment| (safe_normalize(s.position - f.position), s.specular))
+                });
+                d.chain(p).chain(s).sum::<usize>()
+            })
+            .sum();
+        let runs = phongkit::reference::lanes::pow_runs(lights, &frags);
+        assert_eq!(runs.of, 4 * lights.count(), "{}", scene.name);
+        assert_eq!(runs.ran, expected, "{}", scene.name);
+        skipped += runs.of - runs.ran;
+        ran += runs.ran;
+    }
+    // Both kinds of pair occur, so the count can be wrong either way.
+    assert!(ran > 0 && skipped > 0, "{ran} ran, {skipped} skipped");
+}
+
 /// Every clamped colour in `colors` (of `group`, lit by `lights`) lies in its WGSL
 /// interval; `what` names the group in a failure.
 fn assert_in_intervals(lights: &Lights, group: &[Fragment; LANES], colors: &[Vec3], what: &str) {

@@ -395,52 +395,169 @@ fn spot<L: Lane>(
     lit(n, l, v, m, light.color, light.specular, Some(factor))
 }
 
+/// A group's fragments as lanes: what every light of [`shade_unclamped`] reads.
+struct Group<L: Lane> {
+    position: V3<L>,
+    /// The unit normals.
+    n: V3<L>,
+    /// The unit vectors to the camera.
+    v: V3<L>,
+    m: Materials<L>,
+}
+
+impl<L: Lane> Group<L> {
+    /// Transposes the group's rows into lanes and normalises its normals and view vectors.
+    #[inline(always)]
+    fn new(lights: &Lights, group: &[Fragment; LANES], pow: Pow) -> Group<L> {
+        // Column k of the rows: the fragments' k-th floats (position 0..3, normal 3..6,
+        // ambient 6..9, diffuse 9..12, specular 12..15, shininess 15).
+        let c = L::transpose(bytemuck::cast_slice(group));
+        let v3 = |k: usize| V3 {
+            x: c[k],
+            y: c[k + 1],
+            z: c[k + 2],
+        };
+        let position = v3(0);
+        // The scalar reference normalises these once per light; the result is the same.
+        Group {
+            position,
+            n: safe_normalize(v3(3)),
+            v: safe_normalize(V3::splat(lights.camera).sub(position)),
+            m: Materials {
+                ambient: v3(6),
+                diffuse: v3(9),
+                specular: v3(12),
+                shininess: c[15],
+                pow,
+            },
+        }
+    }
+
+    /// `start` folded over every light's [`Lit`], directional, point then spot lights:
+    /// the group's colour ([`Colour`]) or how many lights run `pow` ([`PowCount`]).
+    #[inline(always)]
+    fn fold<F: Fold<L>>(&self, lights: &Lights, start: F) -> F {
+        let Group {
+            position,
+            n,
+            v,
+            ref m,
+        } = *self;
+        // The closures are inlined into the instruction set's function (a closure does
+        // not inherit its `target_feature`s, and called out of line it would not
+        // vectorise).
+        let f = start.fold(
+            m,
+            &lights.directional,
+            #[inline(always)]
+            |l| directional(l, m, n, v),
+        );
+        let f = f.fold(
+            m,
+            &lights.point,
+            #[inline(always)]
+            |l| point(l, m, position, n, v),
+        );
+        f.fold(
+            m,
+            &lights.spot,
+            #[inline(always)]
+            |l| spot(l, m, position, n, v),
+        )
+    }
+}
+
+/// What [`Group::fold`] does with each kind of light's [`Lit`]s.
+trait Fold<L: Lane> {
+    fn fold<T>(self, m: &Materials<L>, lights: &[T], lit: impl Fn(&T) -> Lit<L>) -> Self;
+}
+
+/// The colour so far: the lights' terms added in order ([`add_lights`]).
+struct Colour<L>(V3<L>);
+
+impl<L: Lane> Fold<L> for Colour<L> {
+    #[inline(always)]
+    fn fold<T>(self, m: &Materials<L>, lights: &[T], lit: impl Fn(&T) -> Lit<L>) -> Self {
+        Colour(add_lights(self.0, m, lights, lit))
+    }
+}
+
+/// How many lights so far run `pow` for the group (some lane is active).
+struct PowCount(usize);
+
+impl<L: Lane> Fold<L> for PowCount {
+    #[inline(always)]
+    fn fold<T>(self, _: &Materials<L>, lights: &[T], lit: impl Fn(&T) -> Lit<L>) -> Self {
+        PowCount(
+            self.0
+                + lights
+                    .iter()
+                    .filter(|l| L::bits(lit(l).active) != 0)
+                    .count(),
+        )
+    }
+}
+
 /// The unclamped colours of a group (mirrors [`super::f32::shade_unclamped`]).
 #[inline(always)]
 fn shade_unclamped<L: Lane>(lights: &Lights, group: &[Fragment; LANES], pow: Pow) -> V3<L> {
-    // Column k of the rows: the fragments' k-th floats (position 0..3, normal 3..6,
-    // ambient 6..9, diffuse 9..12, specular 12..15, shininess 15).
-    let c = L::transpose(bytemuck::cast_slice(group));
-    let v3 = |k: usize| V3 {
-        x: c[k],
-        y: c[k + 1],
-        z: c[k + 2],
-    };
-    let position = v3(0);
-    let m = Materials {
-        ambient: v3(6),
-        diffuse: v3(9),
-        specular: v3(12),
-        shininess: c[15],
-        pow,
-    };
-    // The scalar reference normalises these once per light; the result is the same.
-    let n = safe_normalize(v3(3));
-    let v = safe_normalize(V3::splat(lights.camera).sub(position));
-    let color = V3::splat(lights.ambient_light).mul(m.ambient);
-    // The closures are inlined into the instruction set's function (a closure does not
-    // inherit its `target_feature`s, and called out of line it would not vectorise).
-    let color = add_lights(
-        color,
-        &m,
-        &lights.directional,
-        #[inline(always)]
-        |l| directional(l, &m, n, v),
-    );
-    let color = add_lights(
-        color,
-        &m,
-        &lights.point,
-        #[inline(always)]
-        |l| point(l, &m, position, n, v),
-    );
-    add_lights(
-        color,
-        &m,
-        &lights.spot,
-        #[inline(always)]
-        |l| spot(l, &m, position, n, v),
-    )
+    let group = Group::<L>::new(lights, group, pow);
+    let ambient = V3::splat(lights.ambient_light).mul(group.m.ambient);
+    group.fold(lights, Colour(ambient)).0
+}
+
+/// How often the lanes run `pow` in shading `fragments` lit by `lights`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PowRuns {
+    /// Pairs of a group of [`LANES`] fragments (the last one padded) and a light.
+    pub of: usize,
+    /// Those in which some fragment's specular term needs `pow` (N.L > 0, R.V > 0 and
+    /// k_s i_s not zero): the lanes run `pow` for the whole group there and skip it in
+    /// the others.
+    pub ran: usize,
+}
+
+/// [`PowRuns`] for `fragments` lit by `lights`, by the lanes' own conditions (the same
+/// on every instruction set), without shading them: how `phongkit bench cpu` counts the
+/// flop the lanes run.
+///
+/// ```
+/// use glam::{Vec3, vec3};
+/// use phongkit::reference::lanes::{LANES, pow_runs};
+/// use phongkit::scene::{Fragment, Lights, Material, PointLight};
+///
+/// let light = PointLight {
+///     position: vec3(0.0, 2.0, 0.0),
+///     color: Vec3::ONE,
+///     specular: Vec3::ONE,
+///     attenuation: vec3(1.0, 0.0, 0.0),
+/// };
+/// let lights = Lights { camera: vec3(0.0, 5.0, 0.0), point: vec![light], ..Lights::default() };
+/// let shiny = Material { specular: Vec3::ONE, ..Material::diffuse(Vec3::ONE) };
+/// let facing = |y: f32| Fragment { position: Vec3::ZERO, normal: vec3(0.0, y, 0.0), material: shiny };
+/// // A group facing the light and camera, then one facing away from both.
+/// let fragments: Vec<Fragment> = (0..2 * LANES).map(|i| facing(if i < LANES { 1.0 } else { -1.0 })).collect();
+/// let runs = pow_runs(&lights, &fragments);
+/// assert_eq!((runs.ran, runs.of), (1, 2));
+/// ```
+pub fn pow_runs(lights: &Lights, fragments: &[Fragment]) -> PowRuns {
+    let ran = fragments
+        .chunks(LANES)
+        .map(|f| {
+            Group::<Pair<Portable>>::new(lights, &padded(f), Pow::Lanes)
+                .fold(lights, PowCount(0))
+                .0
+        })
+        .sum();
+    PowRuns {
+        of: fragments.len().div_ceil(LANES) * lights.count(),
+        ran,
+    }
+}
+
+/// A group of up to [`LANES`] fragments, padded with copies of its last one.
+fn padded(f: &[Fragment]) -> [Fragment; LANES] {
+    std::array::from_fn(|i| f[i.min(f.len() - 1)])
 }
 
 /// Shades any number of fragments, [`LANES`] at a time (the last group padded with copies
@@ -535,12 +652,12 @@ fn shade_groups<L: Lane>(
     // A group is as wide as the lanes (`transpose` reads `L::WIDTH` rows).
     const { assert!(L::WIDTH == LANES) };
     for (f, o) in fragments.chunks(LANES).zip(out.chunks_mut(LANES)) {
-        let padded: [Fragment; LANES];
+        let last: [Fragment; LANES];
         let group = match f.try_into() {
             Ok(group) => group,
             Err(_) => {
-                padded = std::array::from_fn(|i| f[i.min(f.len() - 1)]);
-                &padded
+                last = padded(f);
+                &last
             }
         };
         shade_unclamped::<L>(lights, group, pow).write(o, clamp);
