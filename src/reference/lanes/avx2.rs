@@ -61,6 +61,12 @@ impl<const FMA: bool> Lane for Avx2<FMA> {
         Avx2(avx!(_mm256_sqrt_ps(self.0)))
     }
     #[inline(always)]
+    fn round(self) -> Self {
+        Avx2(avx!(_mm256_round_ps::<
+            { _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC },
+        >(self.0)))
+    }
+    #[inline(always)]
     fn store_interleaved(x: Self, y: Self, z: Self, out: &mut [f32]) {
         let out = &mut out[..3 * EIGHT];
         avx!({

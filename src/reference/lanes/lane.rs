@@ -58,6 +58,15 @@ pub(super) trait Lane:
     /// near 1 the first is exact and the result rounds once (into the subnormals, or to
     /// infinity).
     fn times_pow2(self, k: Self) -> Self;
+    /// The nearest integer, ties to even, for |self| < 2^22: adding and subtracting
+    /// 1.5 * 2^23 rounds so. AVX2 rounds in one instruction, to the same value but for
+    /// the sign of a zero (-0.5 < self < 0 gives -0.0 there, +0.0 here), which
+    /// `self - round` and the integer do not see.
+    #[inline(always)]
+    fn round(self) -> Self {
+        let r = Self::splat(12_582_912.0);
+        (self + r) - r
+    }
     /// `self * b + c`: two roundings (the product, then the sum), except in lanes that
     /// fuse them (`Avx2<true>`, [`super::Isa::Avx2Fma`]), where it rounds once.
     #[inline(always)]
@@ -232,6 +241,10 @@ impl<L: Lane> Lane for Pair<L> {
     #[inline(always)]
     fn sqrt(self) -> Self {
         Pair(self.0.sqrt(), self.1.sqrt())
+    }
+    #[inline(always)]
+    fn round(self) -> Self {
+        Pair(self.0.round(), self.1.round())
     }
     #[inline(always)]
     fn store_interleaved(x: Self, y: Self, z: Self, out: &mut [f32]) {

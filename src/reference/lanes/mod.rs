@@ -188,11 +188,16 @@ impl<L: Lane> V3<L> {
         } else {
             self
         };
-        let mut interleaved = [0.0; 3 * LANES];
-        L::store_interleaved(c.x, c.y, c.z, &mut interleaved);
         let out: &mut [f32] = bytemuck::cast_slice_mut(out);
-        let n = out.len();
-        out.copy_from_slice(&interleaved[..n]);
+        if out.len() == 3 * L::WIDTH {
+            L::store_interleaved(c.x, c.y, c.z, out);
+        } else {
+            // A last, partial group: through a full group's worth of floats.
+            let mut interleaved = [0.0; 3 * LANES];
+            L::store_interleaved(c.x, c.y, c.z, &mut interleaved);
+            let n = out.len();
+            out.copy_from_slice(&interleaved[..n]);
+        }
     }
 }
 

@@ -19,11 +19,15 @@ pub(super) fn pow<L: Lane>(x: L, y: L) -> L {
 #[inline(always)]
 fn log2<L: Lane>(x: L) -> L {
     let (zero, one) = (L::splat(0.0), L::splat(1.0));
-    // Subnormals times 2^23 are normal.
+    // Subnormals times 2^23 are normal; the branch (rarely taken: R.V below 2^-126)
+    // keeps the scaling out of the common case's instructions.
     let small = L::splat(f32::MIN_POSITIVE).gt(x);
-    let x = L::select(small, x * L::splat(8_388_608.0), x);
-    let (e, m) = x.exponent_mantissa();
-    let e = e - L::select(small, L::splat(23.0), zero);
+    let (e, m) = if L::bits(small) == 0 {
+        x.exponent_mantissa()
+    } else {
+        let (e, m) = L::select(small, x * L::splat(8_388_608.0), x).exponent_mantissa();
+        (e - L::select(small, L::splat(23.0), zero), m)
+    };
     let f = m - one;
     let s = f / (L::splat(2.0) + f);
     let s2 = s * s;
@@ -51,11 +55,9 @@ fn exp2<L: Lane>(t: L) -> L {
         0.000_154_035_3,
         0.000_015_252_734,
     ];
-    // 1.5 * 2^23: adding and subtracting it rounds |t| < 2^22 to the nearest integer.
-    let round = L::splat(12_582_912.0);
     let c = |i: usize| L::splat(C[i]);
     let t = t.max(L::splat(-152.0)).min(L::splat(130.0));
-    let k = (t + round) - round;
+    let k = t.round();
     let r = t - k;
     // 1 + r (C0 + C1 r + ... + C6 r^6): Estrin's scheme inside (a shorter chain than
     // Horner's rule), as multiply-adds.
@@ -131,6 +133,42 @@ mod tests {
         }
         assert!(worst <= 3.0, "{worst} ULP per 1 + |y log2 x| from libm");
         println!("lane pow: at most {worst:.2} (1 + |y log2 x|) ULP from libm's powf");
+    }
+
+    /// exp2's rounding: ties to even, on the portable lanes (adding and subtracting
+    /// 1.5 * 2^23) as in AVX2's one instruction, over exp2's range. They differ only in
+    /// the sign of a zero (for -0.5 < t <= 0), which exp2 does not see: its results are
+    /// the same bits.
+    #[test]
+    fn round_takes_ties_to_even_and_exp2_agrees_on_every_isa() {
+        let ts: Vec<f32> = (-152 * 8..=130 * 8)
+            .map(|i| i as f32 / 8.0)
+            .chain([0.49999997, -0.49999997, 2.5000002, 1e-30, -0.0])
+            .collect();
+        for chunk in ts.chunks(LANES) {
+            let t: [f32; LANES] = std::array::from_fn(|i| chunk[i.min(chunk.len() - 1)]);
+            let (mut k, mut p) = ([0.0; LANES], [0.0; LANES]);
+            Portable::load(&t).round().store(&mut k);
+            exp2(Portable::load(&t)).store(&mut p);
+            for (t, k) in t.iter().zip(k) {
+                assert_eq!(k, t.round_ties_even(), "{t}");
+            }
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx2") {
+                #[target_feature(enable = "avx2")]
+                fn on_avx2(t: [f32; LANES]) -> ([f32; LANES], [f32; LANES]) {
+                    let (mut k, mut p) = ([0.0; LANES], [0.0; LANES]);
+                    let t = super::super::avx2::Avx2::<false>::load(&t);
+                    t.round().store(&mut k);
+                    exp2(t).store(&mut p);
+                    (k, p)
+                }
+                // SAFETY: the CPU has AVX2.
+                let (k2, p2) = unsafe { on_avx2(t) };
+                assert_eq!(k, k2, "{t:?}");
+                assert_eq!(p.map(f32::to_bits), p2.map(f32::to_bits), "{t:?}");
+            }
+        }
     }
 
     #[test]
