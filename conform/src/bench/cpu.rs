@@ -32,10 +32,19 @@ pub const POINT_LIGHT_FLOP: f64 = 92.0;
 /// for a light: pow 36 (log2 16, the product 1, exp2 19) and its product with k_s i_s 3.
 pub const POW_FLOP: f64 = 39.0;
 
+/// The share of group-lights in which the lanes ran `pow` (1 with none).
+fn pow_share(runs: lanes::PowRuns) -> f64 {
+    if runs.of == 0 {
+        1.0
+    } else {
+        runs.ran as f64 / runs.of as f64
+    }
+}
+
 /// Flop per point-light evaluation as the lanes ran them, `pow` in `runs.ran` of
 /// `runs.of` group-lights ([`lanes::pow_runs`]).
 fn flop_run(runs: lanes::PowRuns) -> f64 {
-    POINT_LIGHT_FLOP - POW_FLOP * (runs.of - runs.ran) as f64 / runs.of.max(1) as f64
+    POINT_LIGHT_FLOP - POW_FLOP * (1.0 - pow_share(runs))
 }
 
 /// M fragment-light evaluations per second: `fragments` fragments of `lights` lights
@@ -47,6 +56,12 @@ fn m_evaluations_per_s(fragments: usize, lights: usize, time: Option<Duration>) 
 /// GFLOP/s of `m_evaluations` M point-light evaluations per second of `flop` each.
 fn gflops(m_evaluations: f64, flop: f64) -> f64 {
     m_evaluations * flop / 1e3
+}
+
+/// The percentage of `peak` GFLOP/s that `m_evaluations` M evaluations per second of
+/// `flop` each reach.
+fn percent_of_peak(m_evaluations: f64, flop: f64, peak: f64) -> f64 {
+    100.0 * gflops(m_evaluations, flop) / peak
 }
 
 /// What a kernel runs.
@@ -180,7 +195,9 @@ pub fn run(sizes: &[usize], rounds: usize, repetitions: usize) -> Measured {
         let mut times = vec![Vec::new(); kernels.len()];
         for &n in sizes {
             let frags = fragments(n, patch_size(&scene), scene.material);
-            if scene.name == "4 point" && Some(&n) == sizes.last() {
+            // The 4 point lights at the largest size: where the fraction of peak is taken.
+            let four_at_largest = scene.name == "4 point" && Some(&n) == sizes.last();
+            if four_at_largest {
                 pow_runs_of_four = lanes::pow_runs(&scene.lights, &frags);
             }
             let mut out = vec![Vec3::ZERO; n];
@@ -199,8 +216,7 @@ pub fn run(sizes: &[usize], rounds: usize, repetitions: usize) -> Measured {
                     }
                     round_medians[k].push(median(t));
                 }
-                let largest = Some(&n) == sizes.last();
-                if let (true, "4 point", Some(k)) = (largest, scene.name, batch_kernel) {
+                if let (true, Some(k)) = (four_at_largest, batch_kernel) {
                     let rate = m_evaluations_per_s(
                         n,
                         scene.lights.count(),
@@ -248,7 +264,7 @@ fn rounds_line(rounds: &[(f64, f64)], size: usize, runs: lanes::PowRuns) -> Opti
     let fractions = |flop: f64| -> Vec<f64> {
         rounds
             .iter()
-            .map(|&(rate, peak)| 100.0 * gflops(rate, flop) / peak)
+            .map(|&(rate, peak)| percent_of_peak(rate, flop, peak))
             .collect()
     };
     let rates: Vec<f64> = rounds.iter().map(|r| r.0).collect();
@@ -328,7 +344,7 @@ pub fn table(m: &Measured) -> String {
         // The fraction of `peak` that `rate` M evaluations/s of `flop` each reach.
         let percent = |rate: f64, flop: f64, peak: Option<f64>| {
             peak.map_or("n/a".to_string(), |g| {
-                format!("{:.1}%", 100.0 * gflops(rate, flop) / g)
+                format!("{:.1}%", percent_of_peak(rate, flop, g))
             })
         };
         let _ = writeln!(
@@ -366,7 +382,7 @@ pub fn table(m: &Measured) -> String {
             "\nFraction of peak, 4 point lights: {best:.1} M evaluations/s. An evaluation with its pow is {POINT_LIGHT_FLOP} flop (counted in `conform/src/bench/cpu.rs`); the lanes ran pow in {} of {} group-lights ({:.1}%, `phongkit::reference::lanes::pow_runs`) and skip its {POW_FLOP} flop in the others, so they ran {run:.1} flop per evaluation: {:.1} GFLOP/s ({:.1} counting every evaluation's pow). The lanes use no FMA (it would change the bits between instruction sets), so the multiply + add peak of their instruction set is the one they can reach.",
             runs.ran,
             runs.of,
-            100.0 * runs.ran as f64 / runs.of.max(1) as f64,
+            100.0 * pow_share(runs),
             gflops(best, run),
             gflops(best, POINT_LIGHT_FLOP),
         );

@@ -60,8 +60,8 @@ pub(super) trait Lane:
     fn times_pow2(self, k: Self) -> Self;
     /// The nearest integer, ties to even, for |self| < 2^22: adding and subtracting
     /// 1.5 * 2^23 rounds so. AVX2 rounds in one instruction, to the same value but for
-    /// the sign of a zero (-0.5 < self < 0 gives -0.0 there, +0.0 here), which
-    /// `self - round` and the integer do not see.
+    /// the sign of a zero (-0.5 <= self <= -0.0 gives -0.0 there, +0.0 here), which
+    /// exp2 does not see (it takes the integer, and 1 + r p is 1 for r = self - k = +-0).
     #[inline(always)]
     fn round(self) -> Self {
         let r = Self::splat(12_582_912.0);

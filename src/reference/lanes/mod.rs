@@ -294,10 +294,16 @@ impl<L: Lane> Lit<L> {
         }
     }
 
+    /// Bit i set where lane i needs `pow`: none, and the group skips it.
+    #[inline(always)]
+    fn pow_lanes(&self) -> u32 {
+        L::bits(self.active)
+    }
+
     /// The rest of `phong_specular`: `pow` where some lane is active.
     #[inline(always)]
     fn specular(&self, m: &Materials<L>) -> V3<L> {
-        let lanes = L::bits(self.active);
+        let lanes = self.pow_lanes();
         if lanes == 0 {
             return V3::zero();
         }
@@ -493,13 +499,7 @@ struct PowCount(usize);
 impl<L: Lane> Fold<L> for PowCount {
     #[inline(always)]
     fn fold<T>(self, _: &Materials<L>, lights: &[T], lit: impl Fn(&T) -> Lit<L>) -> Self {
-        PowCount(
-            self.0
-                + lights
-                    .iter()
-                    .filter(|l| L::bits(lit(l).active) != 0)
-                    .count(),
-        )
+        PowCount(self.0 + lights.iter().filter(|l| lit(l).pow_lanes() != 0).count())
     }
 }
 

@@ -13,7 +13,8 @@ pub(super) fn pow<L: Lane>(x: L, y: L) -> L {
 }
 
 /// log2 of a positive finite f32, subnormals included: x = 2^e m with m in
-/// [sqrt(1/2), sqrt(2)] ([`Lane::exponent_mantissa`]), and log2(m) = (2 / ln 2) s (1 + s^2/3 + s^4/5 + s^6/7 + s^8/9)
+/// [sqrt(1/2), sqrt(2)] ([`Lane::exponent_mantissa`]), and
+/// log2(m) = (2 / ln 2) s (1 + s^2/3 + s^4/5 + s^6/7 + s^8/9)
 /// with s = (m - 1) / (m + 1), |s| <= 0.172, the series truncated below 2^-27 relative.
 /// m - 1 is exact, so the result is accurate relative to log2(m) near m = 1.
 #[inline(always)]
@@ -137,8 +138,8 @@ mod tests {
 
     /// exp2's rounding: ties to even, on the portable lanes (adding and subtracting
     /// 1.5 * 2^23) as in AVX2's one instruction, over exp2's range. They differ only in
-    /// the sign of a zero (for -0.5 < t <= 0), which exp2 does not see: its results are
-    /// the same bits.
+    /// the sign of a zero (for -0.5 <= t <= -0.0), which exp2 does not see: its results
+    /// are the same bits.
     #[test]
     fn round_takes_ties_to_even_and_exp2_agrees_on_every_isa() {
         let ts: Vec<f32> = (-152 * 8..=130 * 8)
