@@ -241,7 +241,14 @@ pub struct Browser {
     info: PageInfo,
     next_job: u64,
     timeout: Duration,
+    /// How each earlier launch of [`Browser::start`] exited before the page's hello.
+    crashes_at_start: Vec<String>,
 }
+
+/// How many times [`Browser::start`] launches Chromium, each with a fresh profile, when it
+/// exits before its page says hello (a crash at start, which a loaded machine sees now and
+/// then: a SIGSEGV within a second of the launch, before the page ran).
+const START_TRIES: usize = 3;
 
 /// The base time limit ([`TIMEOUT_ENV`], default 60 s).
 fn base_timeout() -> Duration {
@@ -268,14 +275,49 @@ impl Browser {
             info: PageInfo::default(),
             next_job: 0,
             timeout: base_timeout(),
+            crashes_at_start: Vec::new(),
         })
     }
 
+    /// Launches the server and Chromium on `page` and waits for `ready`, doing `doing`. A
+    /// Chromium that exits before then is launched again with a fresh profile, up to
+    /// [`START_TRIES`] launches in all; the browser keeps how the earlier ones exited.
+    fn launch_until<T>(
+        root: Option<&std::path::Path>,
+        page: &str,
+        doing: &str,
+        mut ready: impl FnMut(&mut server::State) -> Option<T>,
+    ) -> Result<(Browser, T), BrowserError> {
+        let mut crashes = Vec::new();
+        loop {
+            let mut browser = Browser::launch(root, page)?;
+            match browser.wait(doing, browser.timeout, &mut ready) {
+                Ok(t) => {
+                    browser.crashes_at_start = crashes;
+                    return Ok((browser, t));
+                }
+                Err(BrowserError::Exited { why, doing, log }) => {
+                    crashes.push(why);
+                    if crashes.len() == START_TRIES {
+                        return Err(BrowserError::Exited {
+                            why: crashes.join(", then "),
+                            doing,
+                            log,
+                        });
+                    }
+                }
+                Err(e) => return Err(e),
+            }
+        }
+    }
+
     /// Starts Chromium ([`CHROMIUM_ENV`], default `chromium`) on the page and waits for
-    /// its WebGPU adapter.
+    /// its WebGPU adapter. A Chromium that exits before the page says hello is launched
+    /// again with a fresh profile, up to three launches in all; the browser then says so in
+    /// [`Browser::describe`] and [`Browser::crashes_at_start`]. Nothing but the launch is
+    /// repeated: once the page has said hello, an exit is an error.
     pub fn start() -> Result<Browser, BrowserError> {
-        let mut browser = Browser::launch(None, "")?;
-        let hello = browser.wait("load the page", browser.timeout, Server::hello)?;
+        let (mut browser, hello) = Browser::launch_until(None, "", "load the page", Server::hello)?;
         let hello: Hello = serde_json::from_str(&hello)
             .map_err(|e| BrowserError::Protocol(format!("a hello that does not parse: {e}")))?;
         match (hello.error, hello.info) {
@@ -286,12 +328,20 @@ impl Browser {
         Ok(browser)
     }
 
+    /// How each launch before this browser's exited before its page loaded (empty when
+    /// the first launch came up).
+    pub fn crashes_at_start(&self) -> &[String] {
+        &self.crashes_at_start
+    }
+
     /// Starts Chromium on `page` (a path with its query, `index.html?test`) of a static
     /// site served from `root` on 127.0.0.1, for a page that tests itself: it posts what
     /// it finds to `/report/NAME`, which [`Browser::report`] waits for. There is no
-    /// backend page, so [`Browser::compile`] and [`Browser::run`] get no answer.
+    /// backend page, so [`Browser::compile`] and [`Browser::run`] get no answer. Returns
+    /// once Chromium has asked for the page; one that exits before then is launched again,
+    /// as [`Browser::start`] does.
     pub fn open_site(root: &std::path::Path, page: &str) -> Result<Browser, BrowserError> {
-        Browser::launch(Some(root), page)
+        Browser::launch_until(Some(root), page, "ask for the page", Server::asked).map(|(b, ())| b)
     }
 
     /// Waits (up to the base time limit) for the page to post the report `name`.
@@ -315,7 +365,8 @@ impl Browser {
         self.chromium.dir()
     }
 
-    /// Chromium's version and the page's adapter, for reports.
+    /// Chromium's version and the page's adapter, for reports, with the crashes at launch
+    /// [`Browser::start`] went past, if any.
     pub fn describe(&self) -> String {
         let version = match self.info.browser_version.as_str() {
             "" => self.info.user_agent.as_str(),
@@ -326,7 +377,16 @@ impl Browser {
             .filter_map(|k| self.info.adapter.get(*k).map(String::as_str))
             .filter(|v| !v.is_empty())
             .collect();
-        format!("{version}, Dawn/Tint on {}", adapter.join(" "))
+        let mut d = format!("{version}, Dawn/Tint on {}", adapter.join(" "));
+        if !self.crashes_at_start.is_empty() {
+            let n = self.crashes_at_start.len();
+            let s = if n == 1 { "" } else { "es" };
+            d.push_str(&format!(
+                " (started after {n} crash{s} at launch: {})",
+                self.crashes_at_start.join(", ")
+            ));
+        }
+        d
     }
 
     /// The most cases one batch may hold on the page's device.

@@ -55,6 +55,8 @@ pub(super) struct State {
     events: Vec<String>,
     /// `POST /report/NAME`: what a page of a served directory reports (its tests).
     reports: HashMap<String, Vec<u8>>,
+    /// Whether any request has arrived (the browser asked for its page).
+    asked: bool,
 }
 
 /// The server thread and what it shares with the caller.
@@ -126,6 +128,11 @@ impl Server {
                 .unwrap_or_else(|e| e.into_inner())
                 .0;
         }
+    }
+
+    /// `Some` once the browser has asked for anything (its page).
+    pub fn asked(state: &mut State) -> Option<()> {
+        state.asked.then_some(())
     }
 
     /// The page's hello, once it has posted it.
@@ -266,6 +273,9 @@ fn handle(
     let (method, path, body) = read_request(&stream)?;
     let (lock, wake) = shared;
     let state = || lock.lock().unwrap_or_else(|e| e.into_inner());
+    if !std::mem::replace(&mut state().asked, true) {
+        wake.notify_all();
+    }
     let text = |body: Vec<u8>| String::from_utf8_lossy(&body).into_owned();
     let ok = |stream: &TcpStream| respond(stream, "200 OK", "text/plain", b"ok");
     let segments: Vec<&str> = path.trim_start_matches('/').split('/').collect();

@@ -247,10 +247,15 @@ fn a_missing_crashing_hanging_or_adapterless_chromium_is_one_line_and_exit_1() {
         .unwrap();
     one_line_exit_1(&out, "apt-get install chromium");
     let dir = scratch("browser-stand-in");
-    one_line_exit_1(
-        &conform_with_chromium(&dir, "echo 'Trace/breakpoint trap' >&2; exit 133", "20"),
-        "exited",
+    // A Chromium that crashes at every launch: three launches, then one line naming each.
+    let out = conform_with_chromium(
+        &dir,
+        "echo x >> \"$(dirname \"$0\")/launches\"; echo 'Trace/breakpoint trap' >&2; exit 133",
+        "20",
     );
+    one_line_exit_1(&out, "exit status: 133), then `");
+    let launches = std::fs::read_to_string(dir.join("launches")).unwrap();
+    assert_eq!(launches.lines().count(), 3, "{launches}");
     // A hang: the stand-in (and the sleep it started, in its process group) is killed.
     let start = std::time::Instant::now();
     let out = conform_with_chromium(&dir, "echo $$ > \"$(dirname \"$0\")/pid\"; sleep 600", "2");
@@ -270,6 +275,28 @@ cat <&3 >/dev/null; sleep 600"#;
     one_line_exit_1(
         &conform_with_chromium(&dir, no_adapter, "20"),
         "has no WebGPU: navigator.gpu.requestAdapter() returned no adapter",
+    );
+}
+
+/// A Chromium that crashes at its first launch (SIGSEGV before the page loads, as a
+/// loaded machine sees now and then) is launched again: the run passes and its report
+/// says what happened.
+#[test]
+fn a_chromium_that_crashes_at_its_first_launch_is_launched_again_and_the_report_says_so() {
+    let dir = scratch("browser-crash-once");
+    let script = "marker=\"$(dirname \"$0\")/crashed\"
+if [ ! -e \"$marker\" ]; then touch \"$marker\"; kill -SEGV $$; fi
+exec chromium \"$@\"";
+    let out = conform_with_chromium(&dir, script, "60");
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert_eq!(out.status.code(), Some(0), "{stdout}{stderr}");
+    assert!(
+        stdout.contains("(started after 1 crash at launch: `")
+            && stdout.contains("` exited (signal: 11 (SIGSEGV)))"),
+        "{stdout}"
     );
 }
 
