@@ -241,13 +241,14 @@ pub struct Browser {
     info: PageInfo,
     next_job: u64,
     timeout: Duration,
-    /// How each earlier launch of [`Browser::start`] exited before the page's hello.
+    /// How each earlier launch exited before its page loaded ([`Browser::launch_until`]).
     crashes_at_start: Vec<String>,
 }
 
-/// How many times [`Browser::start`] launches Chromium, each with a fresh profile, when it
-/// exits before its page says hello (a crash at start, which a loaded machine sees now and
-/// then: a SIGSEGV within a second of the launch, before the page ran).
+/// How many times [`Browser::start`] and [`Browser::open_site`] launch Chromium, each with a
+/// fresh profile, when it exits before its page has loaded (a crash at start, which a
+/// loaded machine sees now and then: a SIGSEGV within a second of the launch, before the
+/// page ran).
 const START_TRIES: usize = 3;
 
 /// The base time limit ([`TIMEOUT_ENV`], default 60 s).
@@ -366,7 +367,7 @@ impl Browser {
     }
 
     /// Chromium's version and the page's adapter, for reports, with the crashes at launch
-    /// [`Browser::start`] went past, if any.
+    /// it went past, if any ([`Browser::crashes_at_start`]).
     pub fn describe(&self) -> String {
         let version = match self.info.browser_version.as_str() {
             "" => self.info.user_agent.as_str(),
