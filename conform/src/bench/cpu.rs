@@ -32,6 +32,22 @@ pub const POINT_LIGHT_FLOP: f64 = 92.0;
 /// for a light: pow 36 (log2 16, the product 1, exp2 19) and its product with k_s i_s 3.
 pub const POW_FLOP: f64 = 39.0;
 
+/// Divisions of one point-light evaluation in the lanes, besides `pow`'s: the
+/// normalisation of the vector to the light 3 and the attenuation 1.
+pub const POINT_LIGHT_DIVISIONS: f64 = 4.0;
+
+/// Square roots of one point-light evaluation: the distance to the light.
+pub const POINT_LIGHT_SQUARE_ROOTS: f64 = 1.0;
+
+/// `pow`'s division (log2's `f / (2 + f)`), where it runs.
+pub const POW_DIVISIONS: f64 = 1.0;
+
+/// Divisions and square roots of a fragment's own work, shared by its lights: normalising
+/// N and V.
+pub const FRAGMENT_DIVISIONS: f64 = 6.0;
+/// See [`FRAGMENT_DIVISIONS`].
+pub const FRAGMENT_SQUARE_ROOTS: f64 = 2.0;
+
 /// The share of group-lights in which the lanes ran `pow` (1 with none).
 fn pow_share(runs: lanes::PowRuns) -> f64 {
     if runs.of == 0 {
@@ -45,6 +61,24 @@ fn pow_share(runs: lanes::PowRuns) -> f64 {
 /// `runs.of` group-lights ([`lanes::pow_runs`]).
 fn flop_run(runs: lanes::PowRuns) -> f64 {
     POINT_LIGHT_FLOP - POW_FLOP * (1.0 - pow_share(runs))
+}
+
+/// Divisions and square roots per point-light evaluation of fragments lit by `lights`
+/// lights, `pow` as in `runs`, the fragments' own work shared out over their lights.
+fn divider_work(runs: lanes::PowRuns, lights: usize) -> (f64, f64) {
+    let lights = lights.max(1) as f64;
+    (
+        POINT_LIGHT_DIVISIONS + POW_DIVISIONS * pow_share(runs) + FRAGMENT_DIVISIONS / lights,
+        POINT_LIGHT_SQUARE_ROOTS + FRAGMENT_SQUARE_ROOTS / lights,
+    )
+}
+
+/// The percentage of the time the divider alone needs for `m_evaluations` M
+/// evaluations per second of `work` (divisions, square roots) each, given its measured
+/// rates in G lane-divisions and lane-square-roots per second (divisions and square
+/// roots take turns on one unit, so their times add up).
+fn divider_busy(m_evaluations: f64, work: (f64, f64), rates: (f64, f64)) -> f64 {
+    100.0 * m_evaluations / 1e3 * (work.0 / rates.0 + work.1 / rates.1)
 }
 
 /// M fragment-light evaluations per second: `fragments` fragments of `lights` lights
@@ -156,6 +190,10 @@ pub struct Measured {
     pub rounds_of_four: Vec<(f64, f64)>,
     /// How often the lanes ran `pow` for the 4 point lights at the largest size.
     pub pow_runs_of_four: lanes::PowRuns,
+    /// The divider of the batch evaluator's instruction set on the same threads
+    /// ([`Peak::Divide`], [`Peak::SquareRoot`]): G lane-divisions and lane-square-roots
+    /// per second (`None` where the CPU lacks the instructions).
+    pub divider: Option<(f64, f64)>,
 }
 
 /// Iterations of the peak kernel measured in each round (a tenth of [`PEAK_ITERATIONS`]).
@@ -163,6 +201,16 @@ const ROUND_PEAK_ITERATIONS: u64 = PEAK_ITERATIONS / 10;
 
 /// Iterations of each peak kernel per thread (about 0.1-0.3 s on 2-core machines).
 const PEAK_ITERATIONS: u64 = 50_000_000;
+
+/// Iterations of each divider kernel per thread (an iteration takes about five times a
+/// multiply + add one).
+const DIVIDER_ITERATIONS: u64 = PEAK_ITERATIONS / 8;
+
+/// The divider's rates on the batch evaluator's instruction set ([`Measured::divider`]).
+fn divider(threads: usize) -> Option<(f64, f64)> {
+    let rate = |p| peak::gflops(p, Isa::detected(), threads, DIVIDER_ITERATIONS);
+    Some((rate(Peak::Divide)?, rate(Peak::SquareRoot)?))
+}
 
 /// The peaks that bound the kernels of [`kernels`]: multiply + add on the baseline and
 /// on the detected instruction set (the lanes' mix), FMA on AVX2.
@@ -251,6 +299,7 @@ pub fn run(sizes: &[usize], rounds: usize, repetitions: usize) -> Measured {
         peaks: peaks(batch::threads()),
         rounds_of_four,
         pow_runs_of_four,
+        divider: divider(batch::threads()),
     }
 }
 
@@ -389,6 +438,20 @@ pub fn table(m: &Measured) -> String {
         if let Some(line) = rounds_line(&m.rounds_of_four, *m.sizes.last().unwrap_or(&0), runs) {
             let _ = writeln!(t, "\n{line}");
         }
+        if let Some(rates) = m.divider {
+            let work = divider_work(runs, four.lights);
+            let _ = writeln!(
+                t,
+                "\nThe divider, measured the same way (independent chains of {isa} divisions, then of square roots, on the same threads): {:.1} G lane-divisions/s and {:.1} G lane-square-roots/s. At 4 point lights the lanes run {:.2} divisions and {:.2} square roots per evaluation (per light {POINT_LIGHT_DIVISIONS} divisions, the vector to the light's normalisation and the attenuation, and its length's {POINT_LIGHT_SQUARE_ROOTS} square root; log2's {POW_DIVISIONS} division where pow runs; per fragment N's and V's normalisations, {FRAGMENT_DIVISIONS} and {FRAGMENT_SQUARE_ROOTS}, shared by its {} lights), so at {best:.1} M evaluations/s the divider alone is busy **{:.0}%** of the time (divisions and square roots take turns on one unit): the least time they take, however well the rest of the work overlaps them.",
+                rates.0,
+                rates.1,
+                work.0,
+                work.1,
+                four.lights,
+                divider_busy(best, work, rates),
+                isa = Isa::detected().name(),
+            );
+        }
         if let Some(fused) = rate_of(Kernel::Lanes(Pow::Lanes, Isa::Avx2Fma)) {
             let _ = writeln!(
                 t,
@@ -419,6 +482,20 @@ mod tests {
         assert!(line.contains("3 rounds"), "{line}");
         assert!(line.contains("at 1024 fragments"), "{line}");
         assert!(rounds_line(&[], 1024, half).is_none());
+    }
+
+    #[test]
+    fn the_divider_is_busy_for_each_division_and_square_root_at_its_measured_rate() {
+        // pow in half the group-lights, 4 lights: 4 + 0.5 + 6/4 = 6 divisions and
+        // 1 + 2/4 = 1.5 square roots per evaluation.
+        let half = lanes::PowRuns { of: 8, ran: 4 };
+        let work = divider_work(half, 4);
+        assert_eq!(work, (6.0, 1.5));
+        // 100M evaluations/s: 0.6 G divisions/s of 3 G is 20% of the time, 0.15 G
+        // square roots/s of 1 G 15% more.
+        assert!((divider_busy(100.0, work, (3.0, 1.0)) - 35.0).abs() < 1e-9);
+        // One light carries all of the fragment's own work.
+        assert_eq!(divider_work(half, 1), (10.5, 3.0));
     }
 
     #[test]

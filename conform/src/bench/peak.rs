@@ -6,7 +6,10 @@
 //! - [`Peak::MulAdd`]: separate multiplies and adds, half each, as the lanes run (they use
 //!   no FMA, so their results are the same bits on every instruction set); its peak is
 //!   what the lanes could reach;
-//! - [`Peak::Fma`]: fused multiply-adds (two flop each), the machine's nominal peak.
+//! - [`Peak::Fma`]: fused multiply-adds (two flop each), the machine's nominal peak;
+//! - [`Peak::Divide`] and [`Peak::SquareRoot`]: the divider's throughput (one flop a lane
+//!   each, as `phongkit bench cpu` counts them), which bounds the lanes' divisions and
+//!   square roots from below however well the rest of their work overlaps.
 //!
 //! ```
 //! use phongkit::reference::lanes::Isa;
@@ -14,6 +17,9 @@
 //!
 //! let g = gflops(Peak::MulAdd, Isa::Baseline, 1, 2_000_000).unwrap();
 //! assert!(g > 0.1, "{g}");
+//! // The divider: G lane-divisions per second.
+//! let d = gflops(Peak::Divide, Isa::Baseline, 1, 200_000).unwrap();
+//! assert!(d > 0.01, "{d}");
 //! ```
 
 use std::hint::black_box;
@@ -29,6 +35,10 @@ pub enum Peak {
     MulAdd,
     /// Fused multiply-adds.
     Fma,
+    /// Divisions.
+    Divide,
+    /// Square roots.
+    SquareRoot,
 }
 
 impl Peak {
@@ -37,6 +47,8 @@ impl Peak {
         match self {
             Peak::MulAdd => "multiply + add",
             Peak::Fma => "FMA",
+            Peak::Divide => "divide",
+            Peak::SquareRoot => "square root",
         }
     }
 }
@@ -45,6 +57,9 @@ impl Peak {
 const CHAINS: usize = 6;
 /// FMA chains (one operation kind, so more of them).
 const FMA_CHAINS: usize = 10;
+/// Division and square-root chains: enough to cover a latency of 10-20 cycles at one
+/// every 3-5 cycles.
+const DIVIDER_CHAINS: usize = 6;
 
 /// Flop of one iteration of `peak` on `isa`'s vectors.
 fn flop_per_iteration(peak: Peak, isa: Isa) -> u64 {
@@ -55,12 +70,13 @@ fn flop_per_iteration(peak: Peak, isa: Isa) -> u64 {
     match peak {
         Peak::MulAdd => (2 * CHAINS * lanes) as u64,
         Peak::Fma => (2 * FMA_CHAINS * lanes) as u64,
+        Peak::Divide | Peak::SquareRoot => (DIVIDER_CHAINS * lanes) as u64,
     }
 }
 
 #[cfg(target_arch = "x86_64")]
 mod x86 {
-    use super::{CHAINS, FMA_CHAINS};
+    use super::{CHAINS, DIVIDER_CHAINS, FMA_CHAINS};
     use std::arch::x86_64::*;
 
     /// SAFETY: SSE2 is part of x86-64.
@@ -120,10 +136,56 @@ mod x86 {
         }
         _mm256_cvtss_f32(s)
     }
+    /// Division chains x <- m / x (x stays near 1) if `divide`, else square-root chains
+    /// x <- sqrt(x) (x goes to 1; the divider's time does not depend on the value).
+    /// SAFETY: SSE2 is part of x86-64.
+    pub fn divider_sse2(iterations: u64, m: f32, divide: bool) -> f32 {
+        unsafe {
+            let vm = _mm_set1_ps(m);
+            let mut x = [_mm_set1_ps(1.5); DIVIDER_CHAINS];
+            for _ in 0..iterations {
+                for v in x.iter_mut() {
+                    *v = if divide {
+                        _mm_div_ps(vm, *v)
+                    } else {
+                        _mm_sqrt_ps(*v)
+                    };
+                }
+            }
+            let mut s = _mm_setzero_ps();
+            for v in x {
+                s = _mm_add_ps(s, v);
+            }
+            _mm_cvtss_f32(s)
+        }
+    }
+
+    /// [`divider_sse2`] on 256-bit registers.
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[target_feature(enable = "avx2")]
+    pub unsafe fn divider_avx2(iterations: u64, m: f32, divide: bool) -> f32 {
+        let vm = _mm256_set1_ps(m);
+        let mut x = [_mm256_set1_ps(1.5); DIVIDER_CHAINS];
+        for _ in 0..iterations {
+            for v in x.iter_mut() {
+                *v = if divide {
+                    _mm256_div_ps(vm, *v)
+                } else {
+                    _mm256_sqrt_ps(*v)
+                };
+            }
+        }
+        let mut s = _mm256_setzero_ps();
+        for v in x {
+            s = _mm256_add_ps(s, v);
+        }
+        _mm256_cvtss_f32(s)
+    }
 }
 
 /// One thread's run of `peak` on `isa`, `iterations` times; `None` where this CPU or
-/// build lacks it (FMA needs AVX2 and FMA).
+/// build lacks it (FMA needs AVX2 and FMA; FMA on the baseline is not measured).
 fn kernel(peak: Peak, isa: Isa, iterations: u64) -> Option<f32> {
     // Values that stay normal: x shrinks by 6e-8 a step, y grows by 1e-7.
     let (m, a) = (black_box(0.99999994_f32), black_box(1e-7_f32));
@@ -137,6 +199,12 @@ fn kernel(peak: Peak, isa: Isa, iterations: u64) -> Option<f32> {
                 Some(unsafe { x86::mul_add_avx2(iterations, m, a) })
             }
             (Peak::Fma, Isa::Avx2) if fma => Some(unsafe { x86::fma_avx2(iterations, m, a) }),
+            (Peak::Divide | Peak::SquareRoot, Isa::Baseline) => {
+                Some(x86::divider_sse2(iterations, m, peak == Peak::Divide))
+            }
+            (Peak::Divide | Peak::SquareRoot, Isa::Avx2) if avx2 => {
+                Some(unsafe { x86::divider_avx2(iterations, m, peak == Peak::Divide) })
+            }
             _ => None,
         }
     }

@@ -308,7 +308,7 @@ impl<L: Lane> Lit<L> {
             return V3::zero();
         }
         let p = match m.pow {
-            Pow::Lanes => pow::pow(self.r_dot_v, m.shininess),
+            Pow::Lanes => pow::pow(self.r_dot_v, m.shininess, self.active),
             Pow::Libm => {
                 let (mut base, mut exponent) = ([0.0; LANES], [0.0; LANES]);
                 self.r_dot_v.store(&mut base);

@@ -6,23 +6,26 @@
 
 use super::lane::Lane;
 
-/// `x^y` for x > 0 and finite y; other lanes get unspecified values (callers mask them).
+/// `x^y` in the lanes where `active` holds, for x > 0 and finite y there; the other lanes
+/// get unspecified values (callers mask them) and do not change the active lanes' bits.
 #[inline(always)]
-pub(super) fn pow<L: Lane>(x: L, y: L) -> L {
-    exp2(y * log2(x))
+pub(super) fn pow<L: Lane>(x: L, y: L, active: L::Mask) -> L {
+    exp2(y * log2(x, active))
 }
 
-/// log2 of a positive finite f32, subnormals included: x = 2^e m with m in
+/// log2 of a positive finite f32 in the `active` lanes, subnormals included: x = 2^e m with m in
 /// [sqrt(1/2), sqrt(2)] ([`Lane::exponent_mantissa`]), and
 /// log2(m) = (2 / ln 2) s (1 + s^2/3 + s^4/5 + s^6/7 + s^8/9)
 /// with s = (m - 1) / (m + 1), |s| <= 0.172, the series truncated below 2^-27 relative.
 /// m - 1 is exact, so the result is accurate relative to log2(m) near m = 1.
 #[inline(always)]
-fn log2<L: Lane>(x: L) -> L {
+fn log2<L: Lane>(x: L, active: L::Mask) -> L {
     let (zero, one) = (L::splat(0.0), L::splat(1.0));
     // Subnormals times 2^23 are normal; the branch (rarely taken: R.V below 2^-126)
-    // keeps the scaling out of the common case's instructions.
-    let small = L::splat(f32::MIN_POSITIVE).gt(x);
+    // keeps the scaling out of the common case's instructions. Only active lanes count:
+    // an inactive lane's R.V is often <= 0, and took the branch in 28% of the 4-point
+    // scene's pows before they were left out (`docs/variants.md`).
+    let small = L::and(L::splat(f32::MIN_POSITIVE).gt(x), active);
     let (e, m) = if L::bits(small) == 0 {
         x.exponent_mantissa()
     } else {
@@ -76,27 +79,59 @@ mod tests {
     use super::*;
     use crate::reference::interval::{self, Interval};
 
-    /// `pow(x, y)` on lanes `L`.
-    fn on<L: Lane>(x: f32, y: [f32; LANES]) -> [f32; LANES] {
+    /// `pow(x, y)` on lanes `L`, in the lanes where `active` holds.
+    fn on<L: Lane>(x: [f32; LANES], y: [f32; LANES], active: [bool; LANES]) -> [f32; LANES] {
         let mut p = [0.0; LANES];
-        pow(L::splat(x), L::load(&y)).store(&mut p);
+        let active = L::load(&active.map(|a| if a { 1.0 } else { 0.0 })).gt(L::splat(0.0));
+        pow(L::load(&x), L::load(&y), active).store(&mut p);
         p
     }
 
-    /// `pow` on the portable lanes, and on AVX2 where the CPU has it (the same bits).
-    fn pow8(x: f32, y: [f32; LANES]) -> [f32; LANES] {
-        let p = on::<Portable>(x, y);
+    /// [`on`] on the portable lanes, and on AVX2 where the CPU has it (the same bits).
+    fn pow_in(x: [f32; LANES], y: [f32; LANES], active: [bool; LANES]) -> [f32; LANES] {
+        let p = on::<Portable>(x, y, active);
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             #[target_feature(enable = "avx2")]
-            fn on_avx2(x: f32, y: [f32; LANES]) -> [f32; LANES] {
-                on::<super::super::avx2::Avx2<false>>(x, y)
+            fn on_avx2(x: [f32; LANES], y: [f32; LANES], a: [bool; LANES]) -> [f32; LANES] {
+                on::<super::super::avx2::Avx2<false>>(x, y, a)
             }
             // SAFETY: the CPU has AVX2.
-            let q = unsafe { on_avx2(x, y) };
-            assert_eq!(p.map(f32::to_bits), q.map(f32::to_bits), "pow({x}, {y:?})");
+            let q = unsafe { on_avx2(x, y, active) };
+            assert_eq!(
+                p.map(f32::to_bits),
+                q.map(f32::to_bits),
+                "pow({x:?}, {y:?})"
+            );
         }
         p
+    }
+
+    /// `pow(x, y)` in every lane, on every instruction set.
+    fn pow8(x: f32, y: [f32; LANES]) -> [f32; LANES] {
+        pow_in([x; LANES], y, [true; LANES])
+    }
+
+    #[test]
+    fn inactive_lanes_leave_the_active_ones_alone() {
+        // Inactive lanes hold what R.V holds there (zero, negative); the active ones
+        // normal and subnormal bases, which must come out as when every lane is active.
+        let tiny = 2f32.powi(-140);
+        let x = [0.5, -0.25, tiny, 0.0, 0.9, -1.0, 3.0e-39, -0.0];
+        let y = [2.0, 3.0, 0.5, 1.0, 32.0, 2.0, 0.25, 5.0];
+        let active = x.map(|x| x > 0.0);
+        let got = pow_in(x, y, active);
+        for i in (0..LANES).filter(|&i| active[i]) {
+            let alone = pow8(x[i], [y[i]; LANES])[0];
+            assert_eq!(
+                got[i].to_bits(),
+                alone.to_bits(),
+                "lane {i}: pow({}, {})",
+                x[i],
+                y[i]
+            );
+        }
+        assert_eq!(got[2], 2f32.powi(-70));
     }
 
     #[test]
