@@ -51,7 +51,8 @@ pub(super) trait Lane:
     fn select(m: Self::Mask, a: Self, b: Self) -> Self;
     /// For normal positive lanes, `(e, m)` with `self = 2^e m`, e an integer as f32 and
     /// m in [SQRT_2 / 2, SQRT_2] (the f32 constants; above SQRT_2 it halves), as `pow`'s
-    /// log2 wants it.
+    /// log2 wants it. Other lanes (zero, negative: `pow`'s inactive lanes) get unspecified
+    /// values, never a panic: the integer arithmetic wraps, as AVX2's does.
     fn exponent_mantissa(self) -> (Self, Self);
     /// `self * 2^k` for lanes of `k` integers in [-252, 254]: two multiplications by
     /// normal powers of two, 2^(k >> 1) and then 2^(k - (k >> 1)), so that for `self`
@@ -187,8 +188,8 @@ impl Lane for Portable {
     #[inline(always)]
     fn exponent_mantissa(self) -> (Self, Self) {
         let bits = self.0.map(|x| x.to_bits() as i32);
-        let e = bits.map(|b| (b - ABOVE_SQRT_HALF) >> 23);
-        let m = std::array::from_fn(|i| f32::from_bits((bits[i] - (e[i] << 23)) as u32));
+        let e = bits.map(|b| b.wrapping_sub(ABOVE_SQRT_HALF) >> 23);
+        let m = std::array::from_fn(|i| f32::from_bits(bits[i].wrapping_sub(e[i] << 23) as u32));
         (Portable(e.map(|e| e as f32)), Portable(m))
     }
     #[inline(always)]
