@@ -61,6 +61,39 @@ fn with_libm_pow_the_lanes_equal_the_scalar_reference_bit_for_bit() {
     }
 }
 
+/// A light with a negative specular colour (scene files reject it, but `Lights` is a
+/// plain struct, and "negative lights" darken in some renderers): the lanes add its
+/// specular term as the scalar reference does, rather than skipping it as if it were 0.
+#[test]
+fn a_negative_specular_light_is_shaded_as_the_scalar_reference_shades_it() {
+    use phongkit::scene::{Material, PointLight};
+    let light = PointLight {
+        position: Vec3::new(0.0, 2.0, 0.0),
+        color: Vec3::ONE,
+        specular: Vec3::splat(-1.0),
+        attenuation: Vec3::new(1.0, 0.0, 0.0),
+    };
+    let lights = Lights {
+        camera: Vec3::new(0.0, 5.0, 0.0),
+        point: vec![light],
+        ..Lights::default()
+    };
+    // Facing the light and the camera: R.V = 1, so pow(1, 32) = 1 in the lanes too.
+    let fragment = Fragment {
+        position: Vec3::ZERO,
+        normal: Vec3::Y,
+        material: Material {
+            specular: Vec3::ONE,
+            ..Material::diffuse(Vec3::splat(0.25))
+        },
+    };
+    let expected = phongkit::reference::f32::shade_unclamped(&lights, &fragment);
+    assert_eq!(expected, Vec3::splat(-0.75));
+    let mut got = [Vec3::NAN];
+    phongkit::reference::lanes::shade_all_unclamped(&lights, &[fragment], &mut got);
+    assert_eq!(got[0], expected);
+}
+
 /// A last, partial group is padded: any count of fragments shades as the scalar
 /// reference does, every output written and nothing past it.
 #[test]

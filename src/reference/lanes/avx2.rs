@@ -138,8 +138,8 @@ impl<const FMA: bool> Lane for Avx2<FMA> {
         avx!(_mm256_cmp_ps::<_CMP_GE_OQ>(self.0, o.0))
     }
     #[inline(always)]
-    fn le(self, o: Self) -> Self::Mask {
-        avx!(_mm256_cmp_ps::<_CMP_LE_OQ>(self.0, o.0))
+    fn eq(self, o: Self) -> Self::Mask {
+        avx!(_mm256_cmp_ps::<_CMP_EQ_OQ>(self.0, o.0))
     }
     #[inline(always)]
     fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask {

@@ -40,7 +40,7 @@ pub(super) trait Lane:
     fn min(self, o: Self) -> Self;
     fn gt(self, o: Self) -> Self::Mask;
     fn ge(self, o: Self) -> Self::Mask;
-    fn le(self, o: Self) -> Self::Mask;
+    fn eq(self, o: Self) -> Self::Mask;
     /// `a && b` per lane.
     fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask;
     /// `a && !b` per lane.
@@ -166,8 +166,8 @@ impl Lane for Portable {
         self.test(o, |a, b| a >= b)
     }
     #[inline(always)]
-    fn le(self, o: Self) -> Self::Mask {
-        self.test(o, |a, b| a <= b)
+    fn eq(self, o: Self) -> Self::Mask {
+        self.test(o, |a, b| a == b)
     }
     #[inline(always)]
     fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask {
@@ -274,8 +274,8 @@ impl<L: Lane> Lane for Pair<L> {
         (self.0.ge(o.0), self.1.ge(o.1))
     }
     #[inline(always)]
-    fn le(self, o: Self) -> Self::Mask {
-        (self.0.le(o.0), self.1.le(o.1))
+    fn eq(self, o: Self) -> Self::Mask {
+        (self.0.eq(o.0), self.1.eq(o.1))
     }
     #[inline(always)]
     fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask {

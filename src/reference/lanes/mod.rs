@@ -245,7 +245,9 @@ struct Lit<L: Lane> {
     coefficient: V3<L>,
     r_dot_v: L,
     /// Where `pow` is needed: both branches of `phong_specular` pass and the
-    /// coefficient is not zero (elsewhere it would multiply a finite power by 0).
+    /// coefficient is not zero (elsewhere it would multiply a finite power by 0; a
+    /// negative one, which scene files reject but the plain structs allow, is shaded as
+    /// the scalar reference shades it).
     active: L::Mask,
     /// Attenuation (times the spot factor); `None` for directional lights.
     scale: Option<L>,
@@ -270,8 +272,8 @@ fn lit<L: Lane>(
     let r_dot_v = r.dot(v);
     let coefficient = m.specular.mul(V3::splat(specular_color));
     let no_coefficient = L::and(
-        L::and(coefficient.x.le(zero), coefficient.y.le(zero)),
-        coefficient.z.le(zero),
+        L::and(coefficient.x.eq(zero), coefficient.y.eq(zero)),
+        coefficient.z.eq(zero),
     );
     let active = L::and_not(L::and(n_dot_l.gt(zero), r_dot_v.gt(zero)), no_coefficient);
     Lit {
