@@ -202,8 +202,8 @@ const ROUND_PEAK_ITERATIONS: u64 = PEAK_ITERATIONS / 10;
 /// Iterations of each peak kernel per thread (about 0.1-0.3 s on 2-core machines).
 const PEAK_ITERATIONS: u64 = 50_000_000;
 
-/// Iterations of each divider kernel per thread (an iteration takes about five times a
-/// multiply + add one).
+/// Iterations of each divider kernel per thread (an iteration takes five to ten times as
+/// long as a multiply + add one).
 const DIVIDER_ITERATIONS: u64 = PEAK_ITERATIONS / 8;
 
 /// The divider's rates on the batch evaluator's instruction set ([`Measured::divider`]).

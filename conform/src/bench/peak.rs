@@ -136,8 +136,10 @@ mod x86 {
         }
         _mm256_cvtss_f32(s)
     }
-    /// Division chains x <- m / x (x stays near 1) if `divide`, else square-root chains
-    /// x <- sqrt(x) (x goes to 1; the divider's time does not depend on the value).
+
+    /// Division chains x <- m / x (x takes turns between 1.5 and m / 1.5) if `divide`,
+    /// else square-root chains x <- sqrt(x) (x goes to 1; the divider's time does not
+    /// depend on the value).
     /// SAFETY: SSE2 is part of x86-64.
     pub fn divider_sse2(iterations: u64, m: f32, divide: bool) -> f32 {
         unsafe {
