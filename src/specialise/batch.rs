@@ -86,9 +86,10 @@ pub fn shade_batch_on(
     Ok(())
 }
 
-/// Chunks per thread: enough that the threads finish close together when one of them is
-/// slowed, few enough that taking one costs nothing next to shading it.
-const CHUNKS_PER_THREAD: usize = 16;
+/// Chunks per thread [`on_threads`] aims at: enough that the threads finish close
+/// together when one of them is slowed, few enough that taking one costs nothing next to
+/// shading it. (`phongkit bench cpu`'s peak kernels share out their work by it too.)
+pub const CHUNKS_PER_THREAD: usize = 16;
 
 /// Runs `shade(chunk, out_chunk)` over `fragments` and the matching parts of `out` on up
 /// to `threads` threads (the calling thread and scoped threads; at least 4,096 fragments

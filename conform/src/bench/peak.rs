@@ -27,6 +27,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 use phongkit::reference::lanes::Isa;
+use phongkit::specialise::batch;
 
 /// A peak kernel.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -220,7 +221,7 @@ fn kernel(peak: Peak, isa: Isa, iterations: u64) -> Option<f32> {
 /// Chunks per thread of a run: the work is shared out as the batch evaluator shares out
 /// fragments (`phongkit::specialise::batch::on_threads`), so that on a shared machine a
 /// core slowed by other work slows the peak as much as it slows the lanes.
-const CHUNKS_PER_THREAD: u64 = 16;
+const CHUNKS_PER_THREAD: u64 = batch::CHUNKS_PER_THREAD as u64;
 
 /// GFLOP/s of `peak` on `isa` with `threads` threads running at once (the calling thread
 /// and scoped threads), `iterations` per thread in all, taken a chunk at a time until
