@@ -11,7 +11,7 @@ use glam::Vec3;
 
 use super::peak::{self, Peak};
 use super::scenes::{BenchScene, fragments, patch_size, scenes};
-use super::stats::{clock_ghz, cpuinfo, markdown_table, median, per_fragment_light_ns, spread};
+use super::stats::{cpuinfo, markdown_table, median, per_fragment_light_ns, spread};
 use phongkit::reference::lanes::{self, Isa, Pow};
 use phongkit::specialise::batch;
 
@@ -96,6 +96,12 @@ fn gflops(m_evaluations: f64, flop: f64) -> f64 {
 /// `flop` each reach.
 fn percent_of_peak(m_evaluations: f64, flop: f64, peak: f64) -> f64 {
     100.0 * gflops(m_evaluations, flop) / peak
+}
+
+/// Cycles a thread takes per evaluation when `threads` threads at `ghz` GHz each run
+/// `m_evaluations` M evaluations per second between them.
+fn cycles_per_evaluation(m_evaluations: f64, threads: usize, ghz: f64) -> f64 {
+    threads as f64 * ghz * 1e3 / m_evaluations
 }
 
 /// What a kernel runs.
@@ -194,6 +200,9 @@ pub struct Measured {
     /// ([`Peak::Divide`], [`Peak::SquareRoot`]): G lane-divisions and lane-square-roots
     /// per second (`None` where the CPU lacks the instructions).
     pub divider: Option<(f64, f64)>,
+    /// The clock of each thread in GHz, measured on the same threads after the peaks
+    /// ([`peak::clock_ghz`]; `None` where it cannot be).
+    pub clock: Option<f64>,
 }
 
 /// Iterations of the peak kernel measured in each round (a tenth of [`PEAK_ITERATIONS`]).
@@ -205,6 +214,9 @@ const PEAK_ITERATIONS: u64 = 50_000_000;
 /// Iterations of each divider kernel per thread (an iteration takes five to ten times as
 /// long as a multiply + add one).
 const DIVIDER_ITERATIONS: u64 = PEAK_ITERATIONS / 8;
+
+/// Iterations of the clock's chains per thread (16 adds each: about 0.25 s at 3 GHz).
+const CLOCK_ITERATIONS: u64 = PEAK_ITERATIONS;
 
 /// The divider's rates on the batch evaluator's instruction set ([`Measured::divider`]).
 fn divider(threads: usize) -> Option<(f64, f64)> {
@@ -300,6 +312,7 @@ pub fn run(sizes: &[usize], rounds: usize, repetitions: usize) -> Measured {
         rounds_of_four,
         pow_runs_of_four,
         divider: divider(batch::threads()),
+        clock: peak::clock_ghz(batch::threads(), CLOCK_ITERATIONS),
     }
 }
 
@@ -398,13 +411,16 @@ pub fn table(m: &Measured) -> String {
         };
         let _ = writeln!(
             t,
-            "\nMeasured peaks on the same {} threads (`conform/src/bench/peak.rs`: independent chains of 128- or 256-bit operations in registers, shared out in chunks as the fragments are, the best of 3 runs; nominal clock {} from /proc/cpuinfo, which turbo exceeds):\n",
+            "\nMeasured peaks on the same {} threads (`conform/src/bench/peak.rs`: independent chains of 128- or 256-bit operations in registers, shared out in chunks as the fragments are, the best of 3 runs), per cycle at the clock measured on the same threads after them, {} (chains of dependent integer adds, one a cycle: `peak::clock_ghz`; /proc/cpuinfo's nominal clock is {}):\n",
             m.threads,
-            clock_ghz().map_or("unknown".to_string(), |g| format!("{g:.2} GHz"))
+            m.clock
+                .map_or("not measured".to_string(), |g| format!("{g:.2} GHz")),
+            super::stats::nominal_clock_ghz()
+                .map_or("unknown".to_string(), |g| format!("{g:.2} GHz"))
         );
         let mut rows = Vec::new();
         for &(p, isa, g) in &m.peaks {
-            let per_cycle = match (g, clock_ghz()) {
+            let per_cycle = match (g, m.clock) {
                 (Some(g), Some(ghz)) => format!("{:.1}", g / ghz / m.threads as f64),
                 _ => "n/a".into(),
             };
@@ -435,6 +451,17 @@ pub fn table(m: &Measured) -> String {
             gflops(best, run),
             gflops(best, POINT_LIGHT_FLOP),
         );
+        if let Some(ghz) = m.clock {
+            let cycles = cycles_per_evaluation(best, m.threads, ghz);
+            let _ = writeln!(
+                t,
+                "\nIn cycles, the figure to compare between machines: at the measured {ghz:.2} GHz on {} threads the lanes take {cycles:.2} cycles of a thread per evaluation ({:.0} per group of {} fragments and light) and run {:.2} flop a cycle a thread.",
+                m.threads,
+                cycles * lanes::LANES as f64,
+                lanes::LANES,
+                run / cycles,
+            );
+        }
         if let Some(line) = rounds_line(&m.rounds_of_four, *m.sizes.last().unwrap_or(&0), runs) {
             let _ = writeln!(t, "\n{line}");
         }
@@ -496,6 +523,13 @@ mod tests {
         assert!((divider_busy(100.0, work, (3.0, 1.0)) - 35.0).abs() < 1e-9);
         // One light carries all of the fragment's own work.
         assert_eq!(divider_work(half, 1), (10.5, 3.0));
+    }
+
+    #[test]
+    fn cycles_per_evaluation_share_the_threads_clocks_out_over_the_evaluations() {
+        // 2 threads at 3 GHz: 6e9 cycles a second for 600M evaluations, 10 each.
+        assert!((cycles_per_evaluation(600.0, 2, 3.0) - 10.0).abs() < 1e-12);
+        assert!((cycles_per_evaluation(300.0, 1, 3.0) - 10.0).abs() < 1e-12);
     }
 
     #[test]

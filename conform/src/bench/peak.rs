@@ -11,6 +11,11 @@
 //!   each, as `phongkit bench cpu` counts them), which bounds the lanes' divisions and
 //!   square roots from below however well the rest of their work overlaps.
 //!
+//! [`clock_ghz`] measures the clock the threads run at (turbo included, which the nominal
+//! clock of `/proc/cpuinfo` leaves out): chains of dependent integer adds, one a cycle on
+//! every x86-64 core, so that a rate can be turned into cycles, the figure that compares
+//! machines.
+//!
 //! ```
 //! use phongkit::reference::lanes::Isa;
 //! use phongkit_conform::bench::peak::{Peak, gflops};
@@ -20,6 +25,12 @@
 //! // The divider: G lane-divisions per second.
 //! let d = gflops(Peak::Divide, Isa::Baseline, 1, 200_000).unwrap();
 //! assert!(d > 0.01, "{d}");
+//! # #[cfg(target_arch = "x86_64")]
+//! # {
+//! // The clock, in GHz.
+//! let ghz = phongkit_conform::bench::peak::clock_ghz(1, 1_000_000).unwrap();
+//! assert!(ghz > 0.1, "{ghz}");
+//! # }
 //! ```
 
 use std::hint::black_box;
@@ -185,6 +196,31 @@ mod x86 {
         }
         _mm256_cvtss_f32(s)
     }
+
+    /// `iterations` (at least one) times [`super::CLOCK_ADDS`] dependent additions of
+    /// `step` to one register, then `x` plus all of them. An add of two registers waits one
+    /// cycle for its operand on every x86-64 core (a register operand, not an immediate,
+    /// which some renamers fold); the loop's counter is a second chain beside it.
+    pub fn add_chain(iterations: u64, step: u64, mut x: u64) -> u64 {
+        // SAFETY: registers only: the asm reads and writes its own operands, touches no
+        // memory or stack, and the compiler treats the flags as clobbered.
+        unsafe {
+            std::arch::asm!(
+                "2:",
+                ".rept {adds}",
+                "add {x}, {step}",
+                ".endr",
+                "dec {n}",
+                "jnz 2b",
+                x = inout(reg) x,
+                step = in(reg) step,
+                adds = const super::CLOCK_ADDS,
+                n = inout(reg) iterations.max(1) => _,
+                options(nomem, nostack),
+            );
+        }
+        x
+    }
 }
 
 /// One thread's run of `peak` on `isa`, `iterations` times; `None` where this CPU or
@@ -228,6 +264,43 @@ const CHUNKS_PER_THREAD: u64 = batch::CHUNKS_PER_THREAD as u64;
 /// none is left: the best of three runs. `None` where this CPU lacks the instructions.
 pub fn gflops(peak: Peak, isa: Isa, threads: usize, iterations: u64) -> Option<f64> {
     kernel(peak, isa, 1)?;
+    let flop = flop_per_iteration(peak, isa) as f64;
+    let rate = best_rate(threads, iterations, flop, |n| {
+        black_box(kernel(peak, isa, black_box(n)));
+    });
+    Some(rate / 1e9)
+}
+
+/// Dependent adds in one iteration of [`clock_ghz`]'s loop.
+const CLOCK_ADDS: u64 = 16;
+
+/// The clock in GHz of each of `threads` threads running at once, measured: chains of
+/// dependent integer adds (one a cycle), `iterations` of [`CLOCK_ADDS`] per thread in all,
+/// shared out in chunks as [`gflops`] shares its work (so a thread slowed by other work
+/// on a shared machine counts as a slower clock), the best of three runs. It is the
+/// clock of integer work: a core that lowers its clock for 256-bit arithmetic would run
+/// the peaks slower than it. `None` off x86-64.
+pub fn clock_ghz(threads: usize, iterations: u64) -> Option<f64> {
+    #[cfg(target_arch = "x86_64")]
+    {
+        let threads = threads.max(1);
+        let step = black_box(1);
+        let adds = best_rate(threads, iterations, CLOCK_ADDS as f64, |n| {
+            black_box(x86::add_chain(black_box(n), step, 0));
+        });
+        Some(adds / threads as f64 / 1e9)
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let _ = (threads, iterations);
+        None
+    }
+}
+
+/// Units per second (`per_iteration` a unit of `run`'s iterations) of `threads` threads
+/// running `run` at once, `iterations` per thread in all, taken a chunk at a time until
+/// none is left: the best of three runs.
+fn best_rate(threads: usize, iterations: u64, per_iteration: f64, run: impl Fn(u64) + Sync) -> f64 {
     let threads = threads.max(1);
     let chunk = (iterations / CHUNKS_PER_THREAD).max(1);
     let chunks = (iterations * threads as u64).div_ceil(chunk);
@@ -236,7 +309,7 @@ pub fn gflops(peak: Peak, isa: Isa, threads: usize, iterations: u64) -> Option<f
         let taken = AtomicU64::new(0);
         let work = || {
             while taken.fetch_add(1, Ordering::Relaxed) < chunks {
-                black_box(kernel(peak, isa, black_box(chunk)));
+                run(chunk);
             }
         };
         let work = &work;
@@ -247,8 +320,32 @@ pub fn gflops(peak: Peak, isa: Isa, threads: usize, iterations: u64) -> Option<f
             }
             work();
         });
-        let flop = flop_per_iteration(peak, isa) as f64 * (chunks * chunk) as f64;
-        best = best.max(flop / start.elapsed().as_secs_f64() / 1e9);
+        let units = per_iteration * (chunks * chunk) as f64;
+        best = best.max(units / start.elapsed().as_secs_f64());
     }
-    Some(best)
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_clock_loop_runs_its_adds_in_one_chain() {
+        // Each iteration adds `step` CLOCK_ADDS times to the one register.
+        assert_eq!(x86::add_chain(1000, 3, 5), 5 + 1000 * CLOCK_ADDS * 3);
+        // No iteration count runs zero iterations (the counter would wrap).
+        assert_eq!(x86::add_chain(0, 1, 0), CLOCK_ADDS);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_measured_clock_is_a_clock_a_core_can_have() {
+        // Adds that did not wait for each other would read several times the clock: four
+        // ALUs give 12-24 GHz on 3-6 GHz cores. A loaded test machine reads lower, not
+        // higher.
+        let ghz = clock_ghz(1, 2_000_000).unwrap();
+        assert!(ghz > 0.2 && ghz < 7.0, "{ghz} GHz");
+    }
 }

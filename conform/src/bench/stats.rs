@@ -78,13 +78,18 @@ pub fn cpuinfo(field: &str) -> Option<String> {
     Some(line.split(':').nth(1)?.trim().to_string())
 }
 
-/// This machine's nominal clock in GHz as `/proc/cpuinfo` reports it, if it does.
-pub fn clock_ghz() -> Option<f64> {
+/// This machine's nominal clock in GHz as `/proc/cpuinfo` reports it, if it does (turbo
+/// runs above it: [`super::peak::clock_ghz`] measures the clock).
+pub fn nominal_clock_ghz() -> Option<f64> {
     Some(cpuinfo("cpu MHz")?.parse::<f64>().ok()? / 1e3)
 }
 
-/// The machine line every benchmark report starts with: the CPU model, its threads and
-/// nominal clock, the SIMD extensions it has and the ones phongkit's CPU lanes use.
+/// Iterations of the machine line's clock measurement (about 25 ms a run at 3 GHz).
+const MACHINE_CLOCK_ITERATIONS: u64 = 5_000_000;
+
+/// The machine line every benchmark report starts with: the CPU model, its threads, its
+/// nominal clock and the clock measured on one thread now, the SIMD extensions it has and
+/// the ones phongkit's CPU lanes use.
 pub fn machine() -> String {
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let flags = cpuinfo("flags").unwrap_or_default();
@@ -93,9 +98,11 @@ pub fn machine() -> String {
         .filter(|f| flags.split_whitespace().any(|x| x == *f))
         .collect();
     format!(
-        "Machine: {}, {threads} threads, nominal clock {} (/proc/cpuinfo); SIMD: {}; phongkit's CPU lanes use {} without FMA.",
+        "Machine: {}, {threads} threads, nominal clock {} (/proc/cpuinfo), {} measured on one thread (dependent integer adds); SIMD: {}; phongkit's CPU lanes use {} without FMA.",
         cpuinfo("model name").unwrap_or_else(|| "unknown CPU".into()),
-        clock_ghz().map_or("unknown".into(), |g| format!("{g:.2} GHz")),
+        nominal_clock_ghz().map_or("unknown".into(), |g| format!("{g:.2} GHz")),
+        super::peak::clock_ghz(1, MACHINE_CLOCK_ITERATIONS)
+            .map_or("not".into(), |g| format!("{g:.2} GHz")),
         if has.is_empty() {
             "none reported".into()
         } else {
