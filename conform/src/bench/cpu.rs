@@ -347,7 +347,7 @@ pub fn table(m: &Measured) -> String {
     let _ = writeln!(t, "{}\n", super::stats::machine());
     let _ = writeln!(
         t,
-        "CPU: {}, {} threads, the batch evaluator's lanes on {}; per size, {} alternating rounds of {} runs of each kernel, the median of the round medians. M evaluations/s is fragment-light evaluations at the largest size; ns per fragment-light is the slope between the two largest sizes; ratios are speed-ups over the lanes with libm pow on the baseline instructions (the batch evaluator before pow ran in the lanes).\n",
+        "CPU: {}, {} threads, the batch evaluator's lanes on {}; per size, {} alternating rounds of {} runs of each kernel, the median of the round medians. M evaluations/s is fragment-light evaluations at the largest size; ns per fragment-light is the slope between the two largest sizes; cycles of a thread per evaluation are at the largest size and the clock measured in the run (below); ratios are speed-ups over the lanes with libm pow on the baseline instructions (the batch evaluator before pow ran in the lanes).\n",
         cpuinfo("model name").unwrap_or_else(|| "unknown model".into()),
         m.threads,
         Isa::detected().name(),
@@ -359,6 +359,7 @@ pub fn table(m: &Measured) -> String {
     header.extend(sizes.iter().map(|s| format!("ms at {s}")));
     header.push("M evaluations/s".into());
     header.push("ns per fragment-light".into());
+    header.push("cycles of a thread per evaluation".into());
     header.push(format!("speed-up ({})", sizes.join(" / ")));
     let mut rows = Vec::new();
     let rate = |times: &[Duration], lights: usize| {
@@ -378,6 +379,12 @@ pub fn table(m: &Measured) -> String {
                 "{:.2}",
                 per_fragment_light_ns(&m.sizes, times, s.lights)
             ));
+            row.push(m.clock.map_or("n/a".into(), |ghz| {
+                format!(
+                    "{:.1}",
+                    cycles_per_evaluation(rate(times, s.lights), m.threads, ghz)
+                )
+            }));
             let speed_up: Vec<String> = times
                 .iter()
                 .zip(before)
