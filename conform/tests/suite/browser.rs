@@ -341,25 +341,29 @@ fn ctrl_c_stops_chromium_and_removes_its_profile() {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    // Chromium is phongkit's child, the leader of its own process group.
+    // Chromium is phongkit's child, the leader of its own process group. Between the
+    // fork and the exec the child still reads as phongkit, so wait for the command line
+    // that names the profile.
     let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
-    let chromium = loop {
+    let (chromium, profile) = loop {
         let children = std::fs::read_to_string(format!("/proc/{0}/task/{0}/children", child.id()))
             .unwrap_or_default();
-        if let Some(pid) = children.split_whitespace().next() {
-            break pid.parse::<u32>().unwrap();
+        let launched = children.split_whitespace().find_map(|pid| {
+            let cmdline = std::fs::read(format!("/proc/{pid}/cmdline")).ok()?;
+            let profile = String::from_utf8_lossy(&cmdline)
+                .split('\0')
+                .find_map(|a| {
+                    a.strip_prefix("--user-data-dir=")
+                        .map(std::path::PathBuf::from)
+                })?;
+            Some((pid.parse::<u32>().ok()?, profile))
+        });
+        if let Some(launched) = launched {
+            break launched;
         }
         assert!(std::time::Instant::now() < deadline, "no Chromium started");
         std::thread::sleep(std::time::Duration::from_millis(50));
     };
-    let cmdline = std::fs::read(format!("/proc/{chromium}/cmdline")).unwrap();
-    let profile = String::from_utf8_lossy(&cmdline)
-        .split('\0')
-        .find_map(|a| {
-            a.strip_prefix("--user-data-dir=")
-                .map(std::path::PathBuf::from)
-        })
-        .unwrap();
     std::thread::sleep(std::time::Duration::from_secs(3)); // into the run
     unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
     let status = child.wait().unwrap();
