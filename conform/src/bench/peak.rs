@@ -275,9 +275,9 @@ pub fn gflops(peak: Peak, isa: Isa, threads: usize, iterations: u64) -> Option<f
 const CLOCK_ADDS: u64 = 16;
 
 /// The clock in GHz of each of `threads` threads running at once, measured: chains of
-/// dependent integer adds (one a cycle), `iterations` of sixteen per thread in all,
-/// shared out in chunks as [`gflops`] shares its work (so a thread slowed by other work
-/// on a shared machine counts as a slower clock), the best of three runs. It is the
+/// dependent integer adds (one a cycle), `iterations` loops of sixteen adds per thread in
+/// all, shared out in chunks as [`gflops`] shares its work (so a thread slowed by other
+/// work on a shared machine counts as a slower clock), the best of three runs. It is the
 /// clock of integer work: a core that lowers its clock for 256-bit arithmetic would run
 /// the peaks slower than it. `None` off x86-64.
 pub fn clock_ghz(threads: usize, iterations: u64) -> Option<f64> {
