@@ -374,7 +374,8 @@ pub fn table(m: &Measured) -> String {
                     .iter()
                     .map(|d| format!("{:.3}", d.as_secs_f64() * 1e3)),
             );
-            row.push(format!("{:.1}", rate(times, s.lights)));
+            let m_evaluations = rate(times, s.lights);
+            row.push(format!("{m_evaluations:.1}"));
             row.push(format!(
                 "{:.2}",
                 per_fragment_light_ns(&m.sizes, times, s.lights)
@@ -382,7 +383,7 @@ pub fn table(m: &Measured) -> String {
             row.push(m.clock.map_or("n/a".into(), |ghz| {
                 format!(
                     "{:.1}",
-                    cycles_per_evaluation(rate(times, s.lights), m.threads, ghz)
+                    cycles_per_evaluation(m_evaluations, m.threads, ghz)
                 )
             }));
             let speed_up: Vec<String> = times
