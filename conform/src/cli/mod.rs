@@ -122,13 +122,38 @@ pub(crate) fn check_outputs(outputs: &[(&str, Option<&std::path::Path>)]) -> Res
     Ok(())
 }
 
-/// Writes an output file atomically ([`crate::atomic::write`]), naming `flag` on failure.
+/// Writes an output file atomically ([`crate::atomic::write`]), naming `flag` on failure:
+/// bad input (exit status 2) where the path is at fault (a missing folder, no permission, a
+/// read-only file system), an internal failure (exit status 1) where the disk is (full, an
+/// I/O error), as for standard output ([`stdout`]).
 pub(crate) fn write_output(
     flag: &str,
     path: &std::path::Path,
     bytes: &[u8],
 ) -> Result<(), CliError> {
-    crate::atomic::write(path, bytes).map_err(|e| output_error(flag, path, e))
+    crate::atomic::write(path, bytes).map_err(|e| {
+        let path_at_fault = path_at_fault(&e);
+        match output_error(flag, path, e) {
+            CliError::Input(m) if !path_at_fault => CliError::Internal(m),
+            error => error,
+        }
+    })
+}
+
+/// Whether a failed write is the named path's fault rather than the disk's.
+fn path_at_fault(e: &std::io::Error) -> bool {
+    use std::io::ErrorKind::*;
+    matches!(
+        e.kind(),
+        NotFound
+            | PermissionDenied
+            | AlreadyExists
+            | InvalidInput
+            | InvalidFilename
+            | NotADirectory
+            | IsADirectory
+            | ReadOnlyFilesystem
+    )
 }
 
 /// Phong lighting written once in WGSL: evaluate, export, check.

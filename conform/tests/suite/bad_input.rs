@@ -267,6 +267,12 @@ fn a_failing_standard_output_never_panics_and_results_files_come_first() {
         assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
         assert!(stderr.contains("standard output"), "{stderr}");
     }
+    // An output file on a full device: the disk's failure, exit 1, one line naming the flag.
+    let out = phongkit(&["export", "--target", "wgsl", "--out", "/dev/full"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
+    assert!(stderr.contains("--out /dev/full"), "{stderr}");
     // The report was written before the table failed to print.
     let json = std::fs::read_to_string(report).unwrap();
     assert!(json.contains("\"passed\": true"), "{json}");
