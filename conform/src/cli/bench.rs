@@ -174,8 +174,8 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
                 super::write_output("--report", path, table.as_bytes())?;
             }
             if let Some(path) = plot {
-                super::plot::plot(&measured.rows, path)
-                    .map_err(|e| super::output_error("--plot", path, e))?;
+                let svg = super::plot::plot(&measured.rows).map_err(super::internal)?;
+                super::write_output("--plot", path, svg.as_bytes())?;
             }
             super::stdout(table.as_bytes())
         }

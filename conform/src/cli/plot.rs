@@ -3,8 +3,8 @@
 use crate::bench::variants::{Row, dominated};
 
 /// An SVG plot of GPU time against the 99.9th-percentile error (both log scale), the
-/// Pareto front joined by a line.
-pub(crate) fn plot(rows: &[Row], path: &std::path::Path) -> Result<(), String> {
+/// Pareto front joined by a line: the file's text, which the caller writes atomically.
+pub(crate) fn plot(rows: &[Row]) -> Result<String, String> {
     use plotters::prelude::*;
     let floor = 1e-9;
     let points: Vec<(f64, f64, String, bool)> = rows
@@ -24,9 +24,9 @@ pub(crate) fn plot(rows: &[Row], path: &std::path::Path) -> Result<(), String> {
     let (ymin, ymax) = points
         .iter()
         .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
-    let tmp = path.with_extension("svg.tmp");
+    let mut svg = String::new();
     {
-        let root = SVGBackend::new(&tmp, (800, 500)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (800, 500)).into_drawing_area();
         let e = |e: &dyn std::fmt::Display| e.to_string();
         root.fill(&WHITE).map_err(|x| e(&x))?;
         let mut chart = ChartBuilder::on(&root)
@@ -78,5 +78,5 @@ pub(crate) fn plot(rows: &[Row], path: &std::path::Path) -> Result<(), String> {
             .map_err(|x| e(&x))?;
         root.present().map_err(|x| e(&x))?;
     }
-    std::fs::rename(&tmp, path).map_err(|e| format!("cannot write {}: {e}", path.display()))
+    Ok(svg)
 }

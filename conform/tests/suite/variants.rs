@@ -260,6 +260,10 @@ fn variant_cli() {
         dir.join("variants.svg"),
         dir.join("stress.md"),
     );
+    // The plot is written as every output is (`atomic::write`): through a symbolic link
+    // into the link's target, the link left as it is, no temporary left beside it.
+    let plot_target = dir.join("plot-target.svg");
+    std::os::unix::fs::symlink(&plot_target, &plot).unwrap();
     let out = phongkit(&[
         "bench",
         "variants",
@@ -287,6 +291,14 @@ fn variant_cli() {
     }
     let svg = std::fs::read_to_string(&plot).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("Pareto front"));
+    assert!(plot.symlink_metadata().unwrap().is_symlink());
+    assert_eq!(std::fs::read_to_string(&plot_target).unwrap(), svg);
+    let mut names: Vec<String> = std::fs::read_dir(&*dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["plot-target.svg", "variants.md", "variants.svg"]);
     let out = phongkit(&[
         "stress",
         "--cases",
