@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 
 use glam::Vec3;
 
-use super::scenes::{BenchScene, fragments, patch_size, scenes};
+use super::scenes::{BenchScene, fragments, patch_size};
 use super::stats::{markdown_table, median, per_fragment_light_ns};
 use crate::gpu::{Gpu, GpuError, SceneKernel};
 use phongkit::reference;
@@ -115,12 +115,13 @@ fn cpu_times(
     Ok((median(cs), median(cg)))
 }
 
-/// Runs every scene: at each of `sizes` (ascending) fragments, `rounds` rounds in which
-/// the kernels take turns, one dispatch each, `repetitions` times over; a kernel's time
-/// at a size is the median of its round medians, on `gpu`. The CPU side shades
-/// `cpu_fragments` fragments.
+/// Runs `scenes` (every one of [`super::scenes::scenes`], or some): at each of `sizes` (ascending)
+/// fragments, `rounds` rounds in which the kernels take turns, one dispatch each,
+/// `repetitions` times over; a kernel's time at a size is the median of its round
+/// medians, on `gpu`. The CPU side shades `cpu_fragments` fragments.
 pub fn run(
     gpu: &Gpu,
+    scenes: &[BenchScene],
     sizes: &[usize],
     cpu_fragments: usize,
     rounds: usize,
@@ -128,13 +129,13 @@ pub fn run(
 ) -> Result<Measured, GpuError> {
     // The CPU side first: lavapipe's worker threads keep the other core busy for a while
     // after GPU work, which would slow whichever CPU measurement followed it.
-    let cpu = scenes()
+    let cpu = scenes
         .iter()
         .map(|s| cpu_times(s, cpu_fragments, rounds * repetitions))
         .collect::<Result<Vec<_>, _>>()?;
     let generic = SceneKernel::new(gpu, &SceneFeatures::GENERIC)?;
     let mut rows = Vec::new();
-    for (scene, cpu) in scenes().into_iter().zip(cpu) {
+    for (scene, cpu) in scenes.iter().zip(cpu) {
         let features =
             SceneFeatures::of_lights(&scene.lights, scene.material.specular != Vec3::ZERO);
         let special = SceneKernel::new(gpu, &features)?;
@@ -145,7 +146,7 @@ pub fn run(
                 ..features
             },
         )?;
-        let base = baseline(gpu, &scene)?;
+        let base = baseline(gpu, scene)?;
         // The generic shader's text with the scene's light counts as pipeline constants.
         let counts = PipelineCounts::of_lights(&SceneFeatures::GENERIC, &scene.lights)?;
         let fixed = SceneKernel::with_counts(gpu, &SceneFeatures::GENERIC, &counts)?;
@@ -155,7 +156,7 @@ pub fn run(
         let kernels = [&base, &special, &generic, &fixed, &typed, &ranged];
         // llvmpipe compiles a pipeline's shader at its first dispatch: a one-time cost,
         // paid here, untimed.
-        let warm_up = fragments(1024, patch_size(&scene), scene.material);
+        let warm_up = fragments(1024, patch_size(scene), scene.material);
         for kernel in kernels {
             kernel.run(&scene.lights, &scene.material, &warm_up, 1)?;
         }
@@ -163,7 +164,7 @@ pub fn run(
         let mut per_round = vec![Vec::new(); kernels.len()];
         let mut colors = vec![Vec::new(); kernels.len()];
         for &n in sizes {
-            let frags = fragments(n, patch_size(&scene), scene.material);
+            let frags = fragments(n, patch_size(scene), scene.material);
             let mut round_medians = vec![Vec::new(); kernels.len()];
             for _ in 0..rounds {
                 // One dispatch of each kernel in turn, so that a spell of load from

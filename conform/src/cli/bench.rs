@@ -6,6 +6,7 @@ use clap::{Args, Subcommand};
 
 use super::CliError;
 use crate::bench::cpu;
+use crate::bench::scenes::{self as bench_scenes, BenchScene};
 use crate::bench::specialisation as bench;
 use crate::bench::variants;
 
@@ -37,6 +38,10 @@ enum BenchWhat {
         /// Dispatches of each kernel per round; the kernels take turns, one dispatch each.
         #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u64).range(1..=1000))]
         repetitions: u64,
+        /// Only this scene, by its name in the report; repeat for more (`--scene "4 point"
+        /// --scene "8 mixed"`: more rounds in the same time). Every scene by default.
+        #[arg(long = "scene", value_name = "NAME", value_parser = bench_scene)]
+        scenes: Vec<String>,
         /// Also write the Markdown tables to this file.
         #[arg(long)]
         report: Option<PathBuf>,
@@ -107,13 +112,23 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
             cpu_fragments,
             rounds,
             repetitions,
+            scenes,
             report,
         } => {
             super::check_outputs(&[("--report", report.as_deref())])?;
             let sizes = ascending(sizes)?;
+            let chosen: Vec<BenchScene> = if scenes.is_empty() {
+                bench_scenes::scenes()
+            } else {
+                bench_scenes::scenes()
+                    .into_iter()
+                    .filter(|s| scenes.iter().any(|name| name == s.name))
+                    .collect()
+            };
             let gpu = super::device().map_err(super::internal)?;
             let measured = bench::run(
                 gpu,
+                &chosen,
                 &sizes,
                 *cpu_fragments as usize,
                 *rounds as usize,
@@ -123,8 +138,13 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
             let adapter = gpu.describe();
             let sizes: Vec<String> = sizes.iter().map(usize::to_string).collect();
             let table = format!(
-                "Written by `phongkit bench specialisation --sizes {} --cpu-fragments {cpu_fragments} --rounds {rounds} --repetitions {repetitions}`.\n\n{}",
+                "Written by `phongkit bench specialisation --sizes {} --cpu-fragments {cpu_fragments} --rounds {rounds} --repetitions {repetitions}{}`.\n\n{}",
                 sizes.join(","),
+                if scenes.is_empty() {
+                    String::new()
+                } else {
+                    scenes.iter().map(|s| format!(" --scene \"{s}\"")).collect()
+                },
                 bench::table(&measured, &adapter)
             );
             report_and_print(report.as_deref(), &table)
@@ -210,6 +230,24 @@ fn report_and_print(report: Option<&std::path::Path>, table: &str) -> Result<(),
 }
 
 /// `--sizes` as fragment counts: at least two, ascending.
+/// `--scenes`' value parser: the name of a benchmark scene.
+fn bench_scene(name: &str) -> Result<String, String> {
+    match bench_scenes::named(name) {
+        Some(scene) => Ok(scene.name.to_string()),
+        None => {
+            let names: Vec<String> = bench_scenes::scenes()
+                .iter()
+                .map(|s| format!("\"{}\"", s.name))
+                .collect();
+            Err(format!(
+                "unknown scene `{}`, expected one of {}",
+                super::one_line(name),
+                names.join(", ")
+            ))
+        }
+    }
+}
+
 fn ascending(sizes: &[u64]) -> Result<Vec<usize>, CliError> {
     let sizes: Vec<usize> = sizes.iter().map(|&n| n as usize).collect();
     if sizes.len() < 2 || sizes.windows(2).any(|w| w[0] >= w[1]) {

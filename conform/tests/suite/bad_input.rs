@@ -88,6 +88,10 @@ fn every_class_of_bad_command_line_input_exits_2_naming_it() {
             "--repetitions",
         ),
         (&["bench", "specialisation", "--sizes", "0"], "--sizes"),
+        (
+            &["bench", "specialisation", "--scene", "9 mixed"],
+            "unknown scene `9 mixed`",
+        ),
         // Paths that cannot be read.
         (
             &["eval", "--scene", "/nonexistent/scene.json"],

@@ -654,3 +654,54 @@ fn bench_layouts_times_every_candidate_baseline_at_each_size() {
         "{stdout}"
     );
 }
+
+#[test]
+fn bench_specialisation_times_the_chosen_scenes_only() {
+    let out = crate::common::tools::phongkit(&[
+        "bench",
+        "specialisation",
+        "--sizes",
+        "1024,4096",
+        "--rounds",
+        "1",
+        "--repetitions",
+        "1",
+        "--cpu-fragments",
+        "256",
+        "--scene",
+        "4 point",
+        "--scene",
+        "1 directional, no specular",
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}{stdout}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.starts_with(
+            "Written by `phongkit bench specialisation --sizes 1024,4096 --cpu-fragments 256 --rounds 1 --repetitions 1 --scene \"4 point\" --scene \"1 directional, no specular\"`."
+        ),
+        "{stdout}"
+    );
+    let kernels = phongkit_conform::bench::specialisation::KERNELS;
+    for kernel in kernels {
+        assert_eq!(
+            stdout.matches(&format!(" | {kernel} |")).count(),
+            2,
+            "{kernel}\n{stdout}"
+        );
+    }
+    // In the scenes' order, whatever the flags' order; the others not run.
+    let four = stdout
+        .find("| 4 point (4 lights) | baseline |")
+        .expect(&stdout);
+    let matte = stdout
+        .find("| 1 directional, no specular (1 lights) | baseline |")
+        .expect(&stdout);
+    assert!(matte < four, "{stdout}");
+    for absent in ["| 8 mixed", "| 64 point", "| 1 directional (1 lights)"] {
+        assert!(!stdout.contains(absent), "{absent}\n{stdout}");
+    }
+}
