@@ -115,9 +115,9 @@ fn cpu_times(
     Ok((median(cs), median(cg)))
 }
 
-/// Runs `scenes` (every one of [`super::scenes::scenes`], or some): at each of `sizes` (ascending)
-/// fragments, `rounds` rounds in which the kernels take turns, one dispatch each,
-/// `repetitions` times over; a kernel's time at a size is the median of its round
+/// Runs `scenes` (every one of [`super::scenes::scenes`], or some): at each of `sizes`
+/// (ascending) fragments, `rounds` rounds in which the kernels take turns, one dispatch
+/// each, `repetitions` times over; a kernel's time at a size is the median of its round
 /// medians, on `gpu`. The CPU side shades `cpu_fragments` fragments.
 pub fn run(
     gpu: &Gpu,

@@ -229,8 +229,7 @@ fn report_and_print(report: Option<&std::path::Path>, table: &str) -> Result<(),
     super::stdout(table.as_bytes())
 }
 
-/// `--sizes` as fragment counts: at least two, ascending.
-/// `--scenes`' value parser: the name of a benchmark scene.
+/// `--scene`'s value parser: the name of a benchmark scene.
 fn bench_scene(name: &str) -> Result<String, String> {
     match bench_scenes::named(name) {
         Some(scene) => Ok(scene.name.to_string()),
@@ -248,6 +247,7 @@ fn bench_scene(name: &str) -> Result<String, String> {
     }
 }
 
+/// `--sizes` as fragment counts: at least two, ascending.
 fn ascending(sizes: &[u64]) -> Result<Vec<usize>, CliError> {
     let sizes: Vec<usize> = sizes.iter().map(|&n| n as usize).collect();
     if sizes.len() < 2 || sizes.windows(2).any(|w| w[0] >= w[1]) {
