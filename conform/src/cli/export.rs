@@ -128,7 +128,7 @@ fn write_all(
     for (relative, bytes) in files {
         let path = dir.join(relative);
         if let Some(parent) = path.parent() {
-            std::fs::create_dir_all(parent).map_err(|e| super::output_error(flag, parent, e))?;
+            std::fs::create_dir_all(parent).map_err(|e| super::write_error(flag, parent, e))?;
         }
         super::write_output(flag, &path, &bytes)?;
     }
@@ -178,7 +178,7 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
     if let Some(dir) = &args.out_dir {
         // Created when missing. Each file is replaced atomically on its own; the set is
         // not (a killed run can leave some files new and the others old).
-        std::fs::create_dir_all(dir).map_err(|e| super::output_error("--out-dir", dir, e))?;
+        std::fs::create_dir_all(dir).map_err(|e| super::write_error("--out-dir", dir, e))?;
         for version in GlslVersion::ALL {
             let text = export::to_glsl(args.variant, version).map_err(internal)?;
             let name = match args.variant {

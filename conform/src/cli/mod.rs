@@ -131,13 +131,17 @@ pub(crate) fn write_output(
     path: &std::path::Path,
     bytes: &[u8],
 ) -> Result<(), CliError> {
-    crate::atomic::write(path, bytes).map_err(|e| {
-        let path_at_fault = path_at_fault(&e);
-        match output_error(flag, path, e) {
-            CliError::Input(m) if !path_at_fault => CliError::Internal(m),
-            error => error,
-        }
-    })
+    crate::atomic::write(path, bytes).map_err(|e| write_error(flag, path, e))
+}
+
+/// A failed write or folder creation for `flag`'s `path`: bad input where the path is at
+/// fault, internal where the disk is ([`write_output`]).
+pub(crate) fn write_error(flag: &str, path: &std::path::Path, e: std::io::Error) -> CliError {
+    let path_at_fault = path_at_fault(&e);
+    match output_error(flag, path, e) {
+        CliError::Input(m) if !path_at_fault => CliError::Internal(m),
+        error => error,
+    }
 }
 
 /// Whether a failed write is the named path's fault rather than the disk's.
