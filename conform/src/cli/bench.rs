@@ -22,7 +22,8 @@ pub struct BenchArgs {
 enum BenchWhat {
     /// Specialised and generic scene shaders against a hand-written baseline kernel (GPU,
     /// timestamp queries, at several fragment counts: fixed cost, per-fragment-light cost,
-    /// ratios), and the CPU plan against the generic reference, for six scenes.
+    /// ratios), and the CPU plan against the generic reference, for six scenes or those
+    /// named by `--scene`.
     #[command(allow_negative_numbers = true)]
     Specialisation {
         /// Fragment counts per GPU dispatch, ascending, at least two (1 to 4,194,240

@@ -195,7 +195,7 @@ enum Command {
     Export(export::ExportArgs),
     /// Run the conformance suite: every GPU backend on lavapipe against the f64 oracle.
     Conform(conform::ConformArgs),
-    /// Benchmarks: `phongkit bench specialisation`, `phongkit bench variants`.
+    /// Benchmarks: `bench specialisation`, `bench layouts`, `bench variants`, `bench cpu`.
     Bench(bench::BenchArgs),
     /// Ray-cast a scene's spheres and planes on the GPU (or the CPU reference) into a PNG,
     /// optionally with the CPU-vs-GPU difference map.
