@@ -118,14 +118,10 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
         } => {
             super::check_outputs(&[("--report", report.as_deref())])?;
             let sizes = ascending(sizes)?;
-            let chosen: Vec<BenchScene> = if scenes.is_empty() {
-                bench_scenes::scenes()
-            } else {
-                bench_scenes::scenes()
-                    .into_iter()
-                    .filter(|s| scenes.iter().any(|name| name == s.name))
-                    .collect()
-            };
+            let chosen: Vec<BenchScene> = bench_scenes::scenes()
+                .into_iter()
+                .filter(|s| scenes.is_empty() || scenes.iter().any(|name| name == s.name))
+                .collect();
             let gpu = super::device().map_err(super::internal)?;
             let measured = bench::run(
                 gpu,
@@ -141,11 +137,10 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
             let table = format!(
                 "Written by `phongkit bench specialisation --sizes {} --cpu-fragments {cpu_fragments} --rounds {rounds} --repetitions {repetitions}{}`.\n\n{}",
                 sizes.join(","),
-                if scenes.is_empty() {
-                    String::new()
-                } else {
-                    scenes.iter().map(|s| format!(" --scene \"{s}\"")).collect()
-                },
+                scenes
+                    .iter()
+                    .map(|s| format!(" --scene \"{s}\""))
+                    .collect::<String>(),
                 bench::table(&measured, &adapter)
             );
             report_and_print(report.as_deref(), &table)

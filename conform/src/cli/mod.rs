@@ -103,13 +103,18 @@ pub(crate) fn device() -> Result<&'static Gpu, GpuError> {
 
 /// A bad output path: `FLAG PATH: problem`, on one line.
 pub(crate) fn output_error(flag: &str, path: &std::path::Path, e: impl fmt::Display) -> CliError {
+    CliError::Input(output_message(flag, path, e))
+}
+
+/// `FLAG PATH: problem`, on one line (an empty path shown as `''`).
+fn output_message(flag: &str, path: &std::path::Path, e: impl fmt::Display) -> String {
     let path = one_line(&path.display().to_string());
     let path = if path.is_empty() {
         "''".to_string()
     } else {
         path
     };
-    CliError::Input(format!("{flag} {path}: {}", one_line(&e.to_string())))
+    format!("{flag} {path}: {}", one_line(&e.to_string()))
 }
 
 /// Checks output paths before any work, so a refused command writes nothing.
@@ -137,10 +142,10 @@ pub(crate) fn write_output(
 /// A failed write or folder creation for `flag`'s `path`: bad input where the path is at
 /// fault, internal where the disk is ([`write_output`]).
 pub(crate) fn write_error(flag: &str, path: &std::path::Path, e: std::io::Error) -> CliError {
-    let path_at_fault = path_at_fault(&e);
-    match output_error(flag, path, e) {
-        CliError::Input(m) if !path_at_fault => CliError::Internal(m),
-        error => error,
+    if path_at_fault(&e) {
+        output_error(flag, path, e)
+    } else {
+        CliError::Internal(output_message(flag, path, e))
     }
 }
 
