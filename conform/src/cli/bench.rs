@@ -190,7 +190,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
                 super::write_output("--report", path, table.as_bytes())?;
             }
             if let Some(path) = plot {
-                let svg = super::plot::plot(&measured.rows).map_err(super::internal)?;
+                let svg = super::plot::plot(&measured.rows);
                 super::write_output("--plot", path, svg.as_bytes())?;
             }
             super::stdout(table.as_bytes())

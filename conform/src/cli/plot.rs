@@ -1,82 +1,384 @@
-//! `bench variants --plot`: run time against error as an SVG.
+//! `bench variants --plot`: run time against error as an SVG, both axes log scale, the
+//! Pareto front joined by a line. A handful of points, two axes and a line: written out
+//! as SVG elements here rather than through a plotting crate.
+
+use std::fmt::Write as _;
 
 use crate::bench::variants::{Row, dominated};
 
-/// An SVG plot of GPU time against the 99.9th-percentile error (both log scale), the
-/// Pareto front joined by a line: the file's text, which the caller writes atomically.
-pub(crate) fn plot(rows: &[Row]) -> Result<String, String> {
-    use plotters::prelude::*;
-    let floor = 1e-9;
+/// The picture's size in pixels.
+const WIDTH: f64 = 800.0;
+const HEIGHT: f64 = 500.0;
+/// The plot area's edges in pixels: left, right, top, bottom.
+const AREA: (f64, f64, f64, f64) = (90.0, 780.0, 50.0, 440.0);
+/// Errors below this (an exact variant) are drawn at it: a log axis has no zero.
+const ERROR_FLOOR: f64 = 1e-9;
+const RED: &str = "#d62728";
+const BLUE: &str = "#1f77b4";
+
+/// A log-scale axis: values from `lo` to `hi` onto pixels from `from` to `to`.
+#[derive(Clone, Copy, Debug)]
+struct LogAxis {
+    lo: f64,
+    hi: f64,
+    from: f64,
+    to: f64,
+}
+
+impl LogAxis {
+    /// The axis over `values` (positive), widened by `pad` times at both ends so that no
+    /// point sits on the frame.
+    fn over(values: impl Iterator<Item = f64>, pad: f64, from: f64, to: f64) -> LogAxis {
+        let (lo, hi) = values.fold((f64::MAX, f64::MIN), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        LogAxis {
+            lo: lo / pad,
+            hi: hi * pad,
+            from,
+            to,
+        }
+    }
+
+    /// The pixel of `v`.
+    fn at(&self, v: f64) -> f64 {
+        let t = (v.log10() - self.lo.log10()) / (self.hi.log10() - self.lo.log10());
+        self.from + t * (self.to - self.from)
+    }
+
+    /// The ticks within the axis: 1, 2 and 5 times each power of ten, or only the powers
+    /// of ten where the axis spans more than three decades (the labels would crowd).
+    fn ticks(&self) -> Vec<f64> {
+        let first = self.lo.log10().floor() as i32;
+        let last = self.hi.log10().ceil() as i32;
+        let steps: &[f64] = if last - first > 3 {
+            &[1.0]
+        } else {
+            &[1.0, 2.0, 5.0]
+        };
+        (first..=last)
+            .flat_map(|k| steps.iter().map(move |m| m * 10f64.powi(k)))
+            .filter(|v| (self.lo..=self.hi).contains(v))
+            .collect()
+    }
+}
+
+/// Where a point's label goes: its box, for keeping the next labels off it.
+#[derive(Clone, Copy, Debug)]
+struct Label {
+    left: f64,
+    right: f64,
+    /// The text's baseline; the box reaches [`LABEL_HEIGHT`] above it.
+    baseline: f64,
+    left_of_point: bool,
+}
+
+/// A label's height and (roughly: 13-pixel sans-serif) width per character.
+const LABEL_HEIGHT: f64 = 14.0;
+const LABEL_CHAR_WIDTH: f64 = 7.0;
+
+impl Label {
+    /// A label for the point at (`px`, `py`): above and to its right, or to its left near
+    /// the plot's right edge, moved down a line at a time until it overlaps none of
+    /// `placed`.
+    fn beside(px: f64, py: f64, text: &str, right_edge: f64, placed: &[Label]) -> Label {
+        let width = LABEL_CHAR_WIDTH * text.chars().count() as f64;
+        let left_of_point = px + 7.0 + width > right_edge;
+        let left = if left_of_point {
+            px - 7.0 - width
+        } else {
+            px + 7.0
+        };
+        let mut l = Label {
+            left,
+            right: left + width,
+            baseline: py - 7.0,
+            left_of_point,
+        };
+        while let Some(other) = placed.iter().find(|o| l.overlaps(o)) {
+            l.baseline = other.baseline + LABEL_HEIGHT;
+        }
+        l
+    }
+
+    fn overlaps(&self, o: &Label) -> bool {
+        self.left < o.right
+            && o.left < self.right
+            && (self.baseline - o.baseline).abs() < LABEL_HEIGHT
+    }
+
+    /// The x of the text's anchor: its start, or its end when left of the point.
+    fn anchor_x(&self) -> f64 {
+        if self.left_of_point {
+            self.right
+        } else {
+            self.left
+        }
+    }
+}
+
+/// `text` with XML's five special characters escaped.
+fn escape(text: &str) -> String {
+    text.chars().fold(String::new(), |mut s, c| {
+        match c {
+            '&' => s.push_str("&amp;"),
+            '<' => s.push_str("&lt;"),
+            '>' => s.push_str("&gt;"),
+            '"' => s.push_str("&quot;"),
+            '\'' => s.push_str("&apos;"),
+            c => s.push(c),
+        }
+        s
+    })
+}
+
+/// A tick's label: `1e-6`, `2e-6`, ... on the error axis; plain numbers on the time axis.
+fn tick_label(v: f64, exponent: bool) -> String {
+    if exponent {
+        format!("{v:.0e}")
+    } else {
+        // Ticks are 1, 2 or 5 times a power of ten: enough digits to show it, no more.
+        let digits = (-v.log10().floor()).max(0.0) as usize;
+        format!("{v:.digits$}")
+    }
+}
+
+/// A plot of GPU time against the 99.9th-percentile error (both log scale), the Pareto
+/// front joined by a line: the file's text, which the caller writes atomically.
+pub(crate) fn plot(rows: &[Row]) -> String {
+    // (error, ms per million, label, on the front)
     let points: Vec<(f64, f64, String, bool)> = rows
         .iter()
         .map(|r| {
             (
-                r.p999_error.max(floor),
+                r.p999_error.max(ERROR_FLOOR),
                 r.gpu_per_million.as_secs_f64() * 1e3,
                 r.config.label(),
                 !dominated(rows, r),
             )
         })
         .collect();
-    let (xmin, xmax) = points
-        .iter()
-        .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.0), b.max(p.0)));
-    let (ymin, ymax) = points
-        .iter()
-        .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
+    let (left, right, top, bottom) = AREA;
+    let x = LogAxis::over(points.iter().map(|p| p.0), 3.0, left, right);
+    let y = LogAxis::over(points.iter().map(|p| p.1), 1.5, bottom, top);
+
     let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (800, 500)).into_drawing_area();
-        let e = |e: &dyn std::fmt::Display| e.to_string();
-        root.fill(&WHITE).map_err(|x| e(&x))?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(
-                "phongkit variants: GPU time against error (lavapipe)",
-                ("sans-serif", 20),
-            )
-            .margin(20)
-            .x_label_area_size(45)
-            .y_label_area_size(60)
-            .build_cartesian_2d(
-                (xmin / 3.0..xmax * 3.0).log_scale(),
-                (ymin / 1.5..ymax * 1.5).log_scale(),
-            )
-            .map_err(|x| e(&x))?;
-        chart
-            .configure_mesh()
-            .x_desc("99.9th percentile |GPU - f64 oracle|")
-            .y_desc("GPU ms per million fragment-light evaluations")
-            .x_label_formatter(&|x| format!("{x:.0e}"))
-            .draw()
-            .map_err(|x| e(&x))?;
-        let mut front: Vec<(f64, f64)> =
-            points.iter().filter(|p| p.3).map(|p| (p.0, p.1)).collect();
-        front.sort_by(|a, b| a.0.total_cmp(&b.0));
-        chart
-            .draw_series(LineSeries::new(front, &RED))
-            .map_err(|x| e(&x))?
-            .label("Pareto front (red: no variant is both faster and more accurate)")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
-        for (x, y, label, on_front) in &points {
-            let color = if *on_front { RED } else { BLUE };
-            chart
-                .draw_series(std::iter::once(Circle::new((*x, *y), 5, color.filled())))
-                .map_err(|x| e(&x))?;
-            chart
-                .draw_series(std::iter::once(Text::new(
-                    label.clone(),
-                    (*x, *y),
-                    ("sans-serif", 14),
-                )))
-                .map_err(|x| e(&x))?;
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE)
-            .border_style(BLACK)
-            .draw()
-            .map_err(|x| e(&x))?;
-        root.present().map_err(|x| e(&x))?;
+    let s = &mut svg;
+    // Writing to a String cannot fail.
+    let _ = writeln!(
+        s,
+        r#"<svg width="{WIDTH}" height="{HEIGHT}" viewBox="0 0 {WIDTH} {HEIGHT}" xmlns="http://www.w3.org/2000/svg" font-family="sans-serif">"#
+    );
+    let _ = writeln!(
+        s,
+        r#"<rect width="{WIDTH}" height="{HEIGHT}" fill="white"/>"#
+    );
+    let _ = writeln!(
+        s,
+        r#"<text x="{}" y="30" font-size="18" text-anchor="middle">phongkit variants: GPU time against error (lavapipe)</text>"#,
+        WIDTH / 2.0
+    );
+    for t in x.ticks() {
+        let px = x.at(t);
+        let _ = writeln!(
+            s,
+            r##"<line x1="{px:.1}" y1="{top}" x2="{px:.1}" y2="{bottom}" stroke="#000" stroke-opacity="0.1"/><text x="{px:.1}" y="{}" font-size="12" text-anchor="middle">{}</text>"##,
+            bottom + 16.0,
+            tick_label(t, true)
+        );
     }
-    Ok(svg)
+    for t in y.ticks() {
+        let py = y.at(t);
+        let _ = writeln!(
+            s,
+            r##"<line x1="{left}" y1="{py:.1}" x2="{right}" y2="{py:.1}" stroke="#000" stroke-opacity="0.1"/><text x="{}" y="{:.1}" font-size="12" text-anchor="end">{}</text>"##,
+            left - 6.0,
+            py + 4.0,
+            tick_label(t, false)
+        );
+    }
+    let _ = writeln!(
+        s,
+        r#"<rect x="{left}" y="{top}" width="{}" height="{}" fill="none" stroke="black"/>"#,
+        right - left,
+        bottom - top
+    );
+    let _ = writeln!(
+        s,
+        r#"<text x="{}" y="{}" font-size="14" text-anchor="middle">99.9th percentile |GPU - f64 oracle|</text>"#,
+        (left + right) / 2.0,
+        bottom + 40.0
+    );
+    let _ = writeln!(
+        s,
+        r#"<text transform="translate(30 {}) rotate(-90)" font-size="14" text-anchor="middle">GPU ms per million fragment-light evaluations</text>"#,
+        (top + bottom) / 2.0
+    );
+
+    let mut front: Vec<(f64, f64)> = points.iter().filter(|p| p.3).map(|p| (p.0, p.1)).collect();
+    front.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let line: Vec<String> = front
+        .iter()
+        .map(|&(e, ms)| format!("{:.1},{:.1}", x.at(e), y.at(ms)))
+        .collect();
+    let _ = writeln!(
+        s,
+        r#"<polyline points="{}" fill="none" stroke="{RED}" stroke-width="1.5"/>"#,
+        line.join(" ")
+    );
+    let mut placed: Vec<Label> = Vec::new();
+    for (e, ms, label, on_front) in &points {
+        let (px, py) = (x.at(*e), y.at(*ms));
+        let color = if *on_front { RED } else { BLUE };
+        let l = Label::beside(px, py, label, right, &placed);
+        let anchor = if l.left_of_point { "end" } else { "start" };
+        let _ = writeln!(
+            s,
+            r#"<circle cx="{px:.1}" cy="{py:.1}" r="5" fill="{color}"/><text x="{:.1}" y="{:.1}" font-size="13" text-anchor="{anchor}">{}</text>"#,
+            l.anchor_x(),
+            l.baseline,
+            escape(label)
+        );
+        placed.push(l);
+    }
+    let _ = writeln!(
+        s,
+        r#"<rect x="{}" y="{}" width="440" height="24" fill="white" stroke="black"/><line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{RED}" stroke-width="1.5"/><text x="{}" y="{}" font-size="12">Pareto front (red: no variant is both faster and more accurate)</text>"#,
+        right - 450.0,
+        top + 10.0,
+        right - 440.0,
+        top + 22.0,
+        right - 420.0,
+        top + 22.0,
+        right - 414.0,
+        top + 26.0
+    );
+    s.push_str("</svg>\n");
+    svg
+}
+
+#[cfg(test)]
+mod tests {
+    use std::time::Duration;
+
+    use super::*;
+    use crate::bench::variants::Config;
+    use phongkit::variant::Variant;
+
+    fn row(variant: Variant, ms: f64, error: f64) -> Row {
+        Row {
+            config: Config {
+                variant,
+                integer_shininess: false,
+            },
+            gpu_per_million: Duration::from_secs_f64(ms / 1e3),
+            gpu_ratios: vec![],
+            cpu_per_million: Duration::ZERO,
+            max_error: error,
+            p999_error: error,
+            byte_mismatch: 0.0,
+            max_error_own: error,
+        }
+    }
+
+    #[test]
+    fn a_log_axis_puts_each_decade_the_same_distance_on() {
+        let a = LogAxis {
+            lo: 1e-6,
+            hi: 1e-3,
+            from: 100.0,
+            to: 400.0,
+        };
+        assert!((a.at(1e-6) - 100.0).abs() < 1e-9);
+        assert!((a.at(1e-5) - 200.0).abs() < 1e-9);
+        assert!((a.at(1e-3) - 400.0).abs() < 1e-9);
+        // Upside down, as the time axis is (pixels grow downwards).
+        let b = LogAxis {
+            from: 400.0,
+            to: 100.0,
+            ..a
+        };
+        assert!((b.at(1e-4) - 200.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn ticks_are_one_two_and_five_times_powers_of_ten_inside_the_axis() {
+        let a = LogAxis::over([0.3, 4.0].into_iter(), 1.5, 0.0, 1.0);
+        let ticks: Vec<String> = a.ticks().iter().map(|&t| tick_label(t, false)).collect();
+        assert_eq!(ticks, ["0.2", "0.5", "1", "2", "5"]);
+        let wide = LogAxis::over([1e-6, 1e-1].into_iter(), 3.0, 0.0, 1.0);
+        let ticks: Vec<String> = wide.ticks().iter().map(|&t| tick_label(t, true)).collect();
+        assert_eq!(ticks, ["1e-6", "1e-5", "1e-4", "1e-3", "1e-2", "1e-1"]);
+        assert_eq!(tick_label(2e-6, true), "2e-6");
+    }
+
+    #[test]
+    fn labels_move_down_off_the_ones_already_placed_and_left_near_the_edge() {
+        let first = Label::beside(100.0, 200.0, "precise", 780.0, &[]);
+        assert_eq!(
+            (first.left, first.baseline, first.left_of_point),
+            (107.0, 193.0, false)
+        );
+        let second = Label::beside(104.0, 201.0, "stable", 780.0, &[first]);
+        assert_eq!(second.baseline, 193.0 + LABEL_HEIGHT);
+        let third = Label::beside(102.0, 199.0, "fast", 780.0, &[first, second]);
+        assert_eq!(third.baseline, 193.0 + 2.0 * LABEL_HEIGHT);
+        // Far from the others: where it would be alone.
+        let apart = Label::beside(400.0, 200.0, "f16", 780.0, &[first, second, third]);
+        assert_eq!(apart.baseline, 193.0);
+        let edge = Label::beside(770.0, 100.0, "blinn-phong", 780.0, &[]);
+        assert!(edge.left_of_point && edge.right == 763.0 && edge.anchor_x() == 763.0);
+    }
+
+    #[test]
+    fn labels_are_escaped() {
+        assert_eq!(
+            escape(r#"a<b & "c">'"#),
+            "a&lt;b &amp; &quot;c&quot;&gt;&apos;"
+        );
+    }
+
+    #[test]
+    fn the_plot_has_a_point_per_row_and_joins_the_front_left_to_right() {
+        let rows = [
+            row(Variant::Precise, 2.0, 1e-6),
+            row(Variant::Fast, 1.0, 1e-5),
+            // Dominated by precise: slower and less accurate.
+            row(Variant::Stable, 3.0, 2e-6),
+        ];
+        let svg = plot(&rows);
+        assert!(svg.starts_with("<svg") && svg.ends_with("</svg>\n"));
+        assert_eq!(svg.matches("<circle").count(), 3);
+        assert_eq!(svg.matches(&format!(r#"r="5" fill="{RED}""#)).count(), 2);
+        assert_eq!(svg.matches(&format!(r#"r="5" fill="{BLUE}""#)).count(), 1);
+        for v in [Variant::Precise, Variant::Fast, Variant::Stable] {
+            assert!(svg.contains(&format!(">{}</text>", v.name())), "{svg}");
+        }
+        // The front's line: precise (smaller error, left) then fast.
+        let points = svg
+            .split(r#"<polyline points=""#)
+            .nth(1)
+            .and_then(|rest| rest.split('"').next())
+            .unwrap();
+        let xs: Vec<f64> = points
+            .split(' ')
+            .map(|p| p.split(',').next().unwrap().parse().unwrap())
+            .collect();
+        assert_eq!(xs.len(), 2);
+        assert!(xs[0] < xs[1], "{points}");
+        // Every point inside the plot area.
+        for c in svg.split("<circle").skip(1) {
+            let attr = |name: &str| -> f64 {
+                c.split(&format!(r#"{name}=""#))
+                    .nth(1)
+                    .unwrap()
+                    .split('"')
+                    .next()
+                    .unwrap()
+                    .parse()
+                    .unwrap()
+            };
+            assert!(
+                (AREA.0..=AREA.1).contains(&attr("cx")) && (AREA.2..=AREA.3).contains(&attr("cy"))
+            );
+        }
+    }
 }
