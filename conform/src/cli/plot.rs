@@ -224,8 +224,12 @@ pub(crate) fn plot(rows: &[Row]) -> String {
         r#"<polyline points="{}" fill="none" stroke="{RED}" stroke-width="1.5"/>"#,
         line.join(" ")
     );
+    // Labels placed top to bottom, each moved down off those above it: they keep their
+    // points' order.
+    let mut by_height: Vec<&(f64, f64, String, bool)> = points.iter().collect();
+    by_height.sort_by(|a, b| b.1.total_cmp(&a.1));
     let mut placed: Vec<Label> = Vec::new();
-    for (e, ms, label, on_front) in &points {
+    for (e, ms, label, on_front) in by_height {
         let (px, py) = (x.at(*e), y.at(*ms));
         let color = if *on_front { RED } else { BLUE };
         let l = Label::beside(px, py, label, right, &placed);
