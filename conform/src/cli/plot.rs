@@ -11,8 +11,10 @@ const WIDTH: f64 = 800.0;
 const HEIGHT: f64 = 500.0;
 /// The plot area's edges in pixels: left, right, top, bottom.
 const AREA: (f64, f64, f64, f64) = (90.0, 780.0, 50.0, 440.0);
-/// Errors below this (an exact variant) are drawn at it: a log axis has no zero.
+/// Errors below this (an exact variant) are drawn at it, times (ms) below theirs too: a
+/// log axis has no zero.
 const ERROR_FLOOR: f64 = 1e-9;
+const TIME_FLOOR: f64 = 1e-9;
 const RED: &str = "#d62728";
 const BLUE: &str = "#1f77b4";
 
@@ -47,8 +49,9 @@ impl LogAxis {
     /// The ticks within the axis: 1, 2 and 5 times each power of ten, or only the powers
     /// of ten where the axis spans more than three decades (the labels would crowd).
     fn ticks(&self) -> Vec<f64> {
-        let first = self.lo.log10().floor() as i32;
-        let last = self.hi.log10().ceil() as i32;
+        // f64's range of decades bounds the loop whatever the axis holds.
+        let first = (self.lo.log10().floor() as i32).max(-330);
+        let last = (self.hi.log10().ceil() as i32).min(310);
         let steps: &[f64] = if last - first > 3 {
             &[1.0]
         } else {
@@ -150,7 +153,7 @@ pub(crate) fn plot(rows: &[Row]) -> String {
         .map(|r| {
             (
                 r.p999_error.max(ERROR_FLOOR),
-                r.gpu_per_million.as_secs_f64() * 1e3,
+                (r.gpu_per_million.as_secs_f64() * 1e3).max(TIME_FLOOR),
                 r.config.label(),
                 !dominated(rows, r),
             )
@@ -330,6 +333,17 @@ mod tests {
         assert_eq!(apart.baseline, 193.0);
         let edge = Label::beside(770.0, 100.0, "blinn-phong", 780.0, &[]);
         assert!(edge.left_of_point && edge.right == 763.0 && edge.anchor_x() == 763.0);
+    }
+
+    #[test]
+    fn a_zero_time_or_error_is_drawn_at_the_floor_not_lost() {
+        let rows = [
+            row(Variant::Precise, 0.0, 0.0),
+            row(Variant::Fast, 1.0, 1e-5),
+        ];
+        let svg = plot(&rows);
+        assert_eq!(svg.matches("<circle").count(), 2);
+        assert!(!svg.contains("NaN") && !svg.contains("inf"), "{svg}");
     }
 
     #[test]
