@@ -8,8 +8,9 @@
 #   make fuzz  every fuzz target for FUZZ_SECONDS (default 600) each, on stable via
 #              RUSTC_BOOTSTRAP=1 (needs `cargo install cargo-fuzz`)
 #   make bench the conformance throughput target (10M cases; and 10M on SwiftShader and
-#              Tint), the specialisation and
-#              variant benchmarks, the stress suite, and the CPU micro-benchmarks
+#              Tint), the specialisation benchmark (all six scenes, then the two its
+#              1.05x goal is set on with 9 rounds), the layout, variant and CPU
+#              benchmarks, the stress suite, and the CPU micro-benchmarks
 
 CARGO ?= cargo
 PHONGKIT := target/release/phongkit
@@ -43,6 +44,7 @@ bench: setup
 	$(PHONGKIT) conform --cases 10000000 --backends wgsl,spirv,glsl --report docs/conform-10m.json
 	$(PHONGKIT) conform --cases 10000000 --driver swiftshader --backends wgsl,spirv,glsl,browser --report docs/conform-10m-swiftshader-browser.json
 	$(PHONGKIT) bench specialisation --report docs/bench-specialisation.md
+	$(PHONGKIT) bench specialisation --rounds 9 --repetitions 3 --scene "4 point" --scene "8 mixed" --report docs/bench-specialisation-goal-scenes.md
 	$(PHONGKIT) bench layouts --report docs/bench-layouts.md
 	$(PHONGKIT) bench variants --report docs/bench-variants.md --plot docs/variants.svg
 	$(PHONGKIT) bench cpu --report docs/bench-cpu.md
