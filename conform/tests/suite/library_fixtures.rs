@@ -61,6 +61,59 @@ fn with_libm_pow_the_lanes_equal_the_scalar_reference_bit_for_bit() {
     }
 }
 
+/// A specular power far below 2^-100 (R.V about 0.5, shininess 130: a subnormal) next to
+/// a diffuse term it cannot change is given as 0 without computing it; next to a zero
+/// diffuse term (a light whose colour is black) it is computed, down to the subnormals:
+/// both as the lanes with libm's pow shade them.
+#[test]
+fn a_vanishing_specular_term_is_skipped_only_where_it_cannot_show() {
+    use glam::vec3;
+    use phongkit::scene::{DirectionalLight, Material};
+    // L at 60 degrees from N, V along N: R.V = N.L = 0.5 (to rounding).
+    let light = |color: Vec3| DirectionalLight {
+        direction: -vec3(3f32.sqrt() / 2.0, 0.5, 0.0),
+        color,
+        specular: Vec3::ONE,
+    };
+    let fragment = Fragment {
+        position: Vec3::ZERO,
+        normal: Vec3::Y,
+        material: Material {
+            ambient: Vec3::ZERO,
+            diffuse: Vec3::ONE,
+            specular: Vec3::ONE,
+            shininess: 130.0,
+        },
+    };
+    for (color, shows) in [(Vec3::ONE, false), (Vec3::ZERO, true)] {
+        let lights = Lights {
+            ambient_light: Vec3::ZERO,
+            camera: vec3(0.0, 5.0, 0.0),
+            directional: vec![light(color)],
+            ..Lights::default()
+        };
+        let group = [fragment; LANES];
+        let lanes = both_isas(&lights, &group, Pow::Lanes);
+        let libm = both_isas(&lights, &group, Pow::Libm);
+        let specular = 0.5f32.powf(130.0);
+        assert!(specular > 0.0 && specular < f32::MIN_POSITIVE);
+        for (a, b) in lanes.iter().zip(&libm) {
+            if shows {
+                // Only the specular term: subnormal, not flushed, within pow's accuracy.
+                assert!(
+                    a.x > 0.0 && (a.x - b.x).abs() <= 4.0 * f32::from_bits(1),
+                    "{a} {b}"
+                );
+            } else {
+                assert_eq!(
+                    a.to_array().map(f32::to_bits),
+                    b.to_array().map(f32::to_bits)
+                );
+            }
+        }
+    }
+}
+
 /// A light with a negative specular colour (scene files reject it, but `Lights` is a
 /// plain struct, and "negative lights" darken in some renderers): the lanes add its
 /// specular term as the scalar reference does, rather than skipping it as if it were 0.

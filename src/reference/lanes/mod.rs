@@ -296,6 +296,18 @@ impl<L: Lane> Lit<L> {
         }
     }
 
+    /// Lanes where a specular term of at most 2^-100 (1 + 2^-22) |k_s i_s| cannot change
+    /// the diffuse term it is added to ([`absorbs`]) in any channel: there `pow` may give 0
+    /// for such a power and the colour keeps its bits ([`pow::pow_or_negligible`]).
+    #[inline(always)]
+    fn negligible(&self) -> L::Mask {
+        let (d, c) = (self.diffuse, self.coefficient);
+        L::and(
+            L::and(absorbs(d.x, c.x), absorbs(d.y, c.y)),
+            absorbs(d.z, c.z),
+        )
+    }
+
     /// Bit i set where lane i needs `pow`: none, and the group skips it.
     #[inline(always)]
     fn pow_lanes(&self) -> u32 {
@@ -310,7 +322,13 @@ impl<L: Lane> Lit<L> {
             return V3::zero();
         }
         let p = match m.pow {
-            Pow::Lanes => pow::pow(self.r_dot_v, m.shininess, self.active),
+            Pow::Lanes => pow::pow_or_negligible(
+                self.r_dot_v,
+                m.shininess,
+                self.active,
+                #[inline(always)]
+                || self.negligible(),
+            ),
             Pow::Libm => {
                 let (mut base, mut exponent) = ([0.0; LANES], [0.0; LANES]);
                 self.r_dot_v.store(&mut base);
@@ -347,6 +365,27 @@ fn add_lights<L: Lane, T>(
         color = color.add(lit(light).finish(m));
     }
     color
+}
+
+/// Lanes where `d + c p == d` for every `0 <= p <= 2^-100 (1 + 2^-22)`: `c` is zero
+/// (then `c p` is a zero of `c`'s sign, as `c 0` is), or `|d| >= 2^-100` and `|c| <
+/// 2^73 |d|`, so that `|c p| < 2^-27 (1 + 2^-22) |d|` (plus at most 2^-150 where `c p`
+/// is subnormal) stays below half an ulp of `d` (at least `2^-25 |d|`), and `d + c p`
+/// rounds to `d`. NaNs fail both tests. `docs/variants.md` has what this buys.
+#[inline(always)]
+fn absorbs<L: Lane>(d: L, c: L) -> L::Mask {
+    let zero = L::splat(0.0);
+    let (d, c) = (d.max(zero - d), c.max(zero - c));
+    let large = L::and(
+        d.ge(L::splat(2f32.powi(-100))),
+        (d * L::splat(2f32.powi(73))).gt(c),
+    );
+    L::select(
+        c.eq(zero),
+        L::splat(1.0),
+        L::select(large, L::splat(1.0), zero),
+    )
+    .gt(zero)
 }
 
 /// Mirrors `phong_attenuation`.
@@ -668,5 +707,54 @@ fn shade_groups<L: Lane>(
             }
         };
         shade_unclamped::<L>(lights, group, pow).write(o, clamp);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::lane::{EIGHT, Lane, Portable};
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Lane 0 of `absorbs(d, c)` on the portable lanes.
+    fn absorbs_one(d: f32, c: f32) -> bool {
+        let (d, c) = (Portable::load(&[d; EIGHT]), Portable::load(&[c; EIGHT]));
+        Portable::bits(absorbs(d, c)) & 1 == 1
+    }
+
+    /// Any f32, NaNs, infinities, zeros and subnormals included, half of them near 1.
+    fn any_f32() -> impl Strategy<Value = f32> {
+        prop_oneof![any::<u32>().prop_map(f32::from_bits), -4.0f32..4.0]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(20_000))]
+
+        /// Where `absorbs` holds, adding `c p` for any p the flush may replace by 0 gives
+        /// the bits that adding `c 0` gives: `pow_or_negligible`'s 0 cannot show.
+        #[test]
+        fn where_absorbs_holds_a_negligible_power_leaves_the_sum_as_with_zero(
+            d in any_f32(),
+            c in any_f32(),
+            p_bits in 0u32..=(2f32.powi(-100) * (1.0 + 2f32.powi(-22))).to_bits(),
+        ) {
+            let p = f32::from_bits(p_bits);
+            if absorbs_one(d, c) {
+                prop_assert_eq!((d + c * p).to_bits(), (d + c * 0.0).to_bits(), "d {:e} c {:e} p {:e}", d, c, p);
+            }
+        }
+    }
+
+    #[test]
+    fn absorbs_holds_for_a_large_sum_and_a_zero_coefficient_only() {
+        assert!(absorbs_one(0.5, 1.0));
+        assert!(absorbs_one(-0.5, -3.0e20));
+        assert!(absorbs_one(0.0, 0.0) && absorbs_one(-0.0, -0.0));
+        // The largest p times c could round the sum up, or the sum is too small.
+        assert!(!absorbs_one(1.0, 2f32.powi(73)));
+        assert!(!absorbs_one(2f32.powi(-101), 1e-30));
+        assert!(!absorbs_one(0.0, 1.0));
+        assert!(!absorbs_one(f32::NAN, 1.0) && !absorbs_one(1.0, f32::NAN));
+        assert!(absorbs_one(f32::INFINITY, 1.0));
     }
 }
