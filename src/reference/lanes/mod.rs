@@ -18,7 +18,9 @@
 //! `repr(C)`) and transposed in registers (`Lane::transpose`).
 //!
 //! The one operation that is not the scalar reference's is `pow`. [`Pow::Lanes`] computes
-//! `exp2(y * log2(x))` in the lanes (`pow.rs`), within WGSL's accuracy rule for pow;
+//! `exp2(y * log2(x))` in the lanes (`pow.rs`), within WGSL's accuracy rule for pow, and
+//! 0 where the power is below 2^-100 and cannot change the colour (`absorbs`: exp2's
+//! subnormal results cost a microcode assist each, and the colour keeps its bits);
 //! [`Pow::Libm`] calls libm's `powf` per lane as the scalar reference does, and then the
 //! result equals [`super::f32::shade`] bit for bit (`tests`).
 
