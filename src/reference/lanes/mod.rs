@@ -300,7 +300,7 @@ impl<L: Lane> Lit<L> {
 
     /// Lanes where a specular term of at most 2^-100 (1 + 2^-22) |k_s i_s| cannot change
     /// the diffuse term it is added to ([`absorbs`]) in any channel: there `pow` may give 0
-    /// for such a power and the colour keeps its bits ([`pow::pow_or_negligible`]).
+    /// for such a power and the colour keeps its bits ([`pow::pow`]).
     #[inline(always)]
     fn negligible(&self) -> L::Mask {
         let (d, c) = (self.diffuse, self.coefficient);
@@ -324,7 +324,7 @@ impl<L: Lane> Lit<L> {
             return V3::zero();
         }
         let p = match m.pow {
-            Pow::Lanes => pow::pow_or_negligible(
+            Pow::Lanes => pow::pow(
                 self.r_dot_v,
                 m.shininess,
                 self.active,
@@ -369,7 +369,8 @@ fn add_lights<L: Lane, T>(
     color
 }
 
-/// Lanes where `d + c p == d` for every `0 <= p <= 2^-100 (1 + 2^-22)`: `c` is zero
+/// Lanes where `d + c p` has the bits of `d + c 0` for every `0 <= p <= 2^-100 (1 +
+/// 2^-22)`, so that [`pow::pow`] may give 0 for such a p: `c` is zero
 /// (then `c p` is a zero of `c`'s sign, as `c 0` is), or `|d| >= 2^-100` and `|c| <
 /// 2^73 |d|`, so that `|c p| < 2^-27 (1 + 2^-22) |d|` (plus at most 2^-150 where `c p`
 /// is subnormal) stays below half an ulp of `d` (at least `2^-25 |d|`), and `d + c p`
@@ -733,7 +734,7 @@ mod tests {
         #![proptest_config(ProptestConfig::with_cases(20_000))]
 
         /// Where `absorbs` holds, adding `c p` for any p the flush may replace by 0 gives
-        /// the bits that adding `c 0` gives: `pow_or_negligible`'s 0 cannot show.
+        /// the bits that adding `c 0` gives: `pow`'s 0 cannot show.
         #[test]
         fn where_absorbs_holds_a_negligible_power_leaves_the_sum_as_with_zero(
             d in any_f32(),

@@ -6,31 +6,20 @@
 
 use super::lane::Lane;
 
+/// Below this power of two, [`pow`] may give 0 for a result.
+const NEGLIGIBLE_BELOW: f32 = -100.0;
+
 /// `x^y` in the lanes where `active` holds, for x > 0 and finite y there; the other lanes
 /// get unspecified values (callers mask them) and do not change the active lanes' bits.
-#[cfg_attr(not(test), allow(dead_code))]
+/// Except in the active lanes whose `y log2(x)` is at most [`NEGLIGIBLE_BELOW`] (so x^y
+/// <= 2^-100 (1 + 2^-22)), where `negligible` (called only where there are such lanes)
+/// says the result cannot change what the caller does with it: those get 0, unless some
+/// such lane is not negligible, and then every lane gets its power. The point is speed
+/// with the same bits: a multiplication whose result is subnormal takes a microcode
+/// assist on x86 cores (measured: `docs/variants.md`), and exp2's 2^k scaling is one
+/// where the result is this small.
 #[inline(always)]
-pub(super) fn pow<L: Lane>(x: L, y: L, active: L::Mask) -> L {
-    exp2(y * log2(x, active))
-}
-
-/// Below this power of two, [`pow_or_negligible`] may give 0 for a result.
-pub(super) const NEGLIGIBLE_BELOW: f32 = -100.0;
-
-/// [`pow`], except in the active lanes whose `y log2(x)` is at most [`NEGLIGIBLE_BELOW`]
-/// (so x^y <= 2^-100 (1 + 2^-22)), where `negligible` (called only where there are such
-/// lanes) says the result cannot change what the caller does with it: those get 0,
-/// unless some such lane is not negligible, and then every lane gets [`pow`]'s value.
-/// The point is speed with the same bits: a multiplication whose result is subnormal
-/// takes a microcode assist on x86 cores (measured: `docs/variants.md`), and exp2's 2^k
-/// scaling is one where the result is this small.
-#[inline(always)]
-pub(super) fn pow_or_negligible<L: Lane>(
-    x: L,
-    y: L,
-    active: L::Mask,
-    negligible: impl FnOnce() -> L::Mask,
-) -> L {
+pub(super) fn pow<L: Lane>(x: L, y: L, active: L::Mask, negligible: impl FnOnce() -> L::Mask) -> L {
     let t = y * log2(x, active);
     let tiny = L::and(L::splat(NEGLIGIBLE_BELOW).ge(t), active);
     if L::bits(tiny) == 0 {
@@ -114,7 +103,9 @@ mod tests {
     fn on<L: Lane>(x: [f32; LANES], y: [f32; LANES], active: [bool; LANES]) -> [f32; LANES] {
         let mut p = [0.0; LANES];
         let active = L::load(&active.map(|a| if a { 1.0 } else { 0.0 })).gt(L::splat(0.0));
-        pow(L::load(&x), L::load(&y), active).store(&mut p);
+        // No lane negligible: every power computed, down to the subnormals.
+        let none = || L::splat(0.0).gt(L::splat(0.0));
+        pow(L::load(&x), L::load(&y), active, none).store(&mut p);
         p
     }
 
