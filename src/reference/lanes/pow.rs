@@ -22,15 +22,12 @@ const NEGLIGIBLE_BELOW: f32 = -100.0;
 pub(super) fn pow<L: Lane>(x: L, y: L, active: L::Mask, negligible: impl FnOnce() -> L::Mask) -> L {
     let t = y * log2(x, active);
     let tiny = L::and(L::splat(NEGLIGIBLE_BELOW).ge(t), active);
-    if L::bits(tiny) == 0 {
-        return exp2(t);
+    // Every tiny lane negligible: 0 there, and exp2 scales them by 2^0 instead.
+    if L::bits(tiny) != 0 && L::bits(L::and_not(tiny, negligible())) == 0 {
+        let zero = L::splat(0.0);
+        return L::select(tiny, zero, exp2(L::select(tiny, zero, t)));
     }
-    let flush = L::and(tiny, negligible());
-    if L::bits(L::and_not(tiny, flush)) != 0 {
-        return exp2(t);
-    }
-    let zero = L::splat(0.0);
-    L::select(flush, zero, exp2(L::select(flush, zero, t)))
+    exp2(t)
 }
 
 /// log2 of a positive finite f32 in the `active` lanes, subnormals included: x = 2^e m with m in
