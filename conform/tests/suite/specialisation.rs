@@ -622,7 +622,7 @@ fn a_pipeline_with_fixed_counts_takes_only_those_counts() {
 
 #[test]
 fn bench_layouts_times_every_candidate_baseline_at_each_size() {
-    let out = crate::common::tools::phongkit(&[
+    let stdout = crate::common::tools::phongkit_ok(&[
         "bench",
         "layouts",
         "--sizes",
@@ -630,12 +630,6 @@ fn bench_layouts_times_every_candidate_baseline_at_each_size() {
         "--repetitions",
         "2",
     ]);
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{}{stdout}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     for kernel in phongkit_conform::bench::layouts::KERNELS {
         // Two scenes at two sizes.
         assert_eq!(
@@ -657,7 +651,7 @@ fn bench_layouts_times_every_candidate_baseline_at_each_size() {
 
 #[test]
 fn bench_specialisation_times_the_chosen_scenes_only() {
-    let out = crate::common::tools::phongkit(&[
+    let stdout = crate::common::tools::phongkit_ok(&[
         "bench",
         "specialisation",
         "--sizes",
@@ -673,12 +667,6 @@ fn bench_specialisation_times_the_chosen_scenes_only() {
         "--scene",
         "1 directional, no specular",
     ]);
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{}{stdout}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     assert!(
         stdout.starts_with(
             "Written by `phongkit bench specialisation --sizes 1024,4096 --cpu-fragments 256 --rounds 1 --repetitions 1 --scene \"4 point\" --scene \"1 directional, no specular\"`."

@@ -71,6 +71,19 @@ pub fn phongkit(args: &[&str]) -> Output {
         .unwrap()
 }
 
+/// Runs the `phongkit` binary with `args`, asserts it succeeded (showing its standard error
+/// and output otherwise) and returns its standard output.
+pub fn phongkit_ok(args: &[&str]) -> String {
+    let out = phongkit(args);
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(
+        out.status.success(),
+        "phongkit {args:?}: {}{stdout}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    stdout
+}
+
 /// `wgsl` parsed and validated by naga (every validation flag, no capabilities); panics
 /// with naga's message, naming `what`, when it is not.
 pub fn valid_wgsl(wgsl: &str, what: &str) -> naga::Module {
