@@ -18,6 +18,15 @@ const TIME_FLOOR: f64 = 1e-9;
 const RED: &str = "#d62728";
 const BLUE: &str = "#1f77b4";
 
+/// A variant's point: its error and GPU time (at their floors), label, and whether it is
+/// on the Pareto front.
+struct Point {
+    error: f64,
+    ms: f64,
+    label: String,
+    on_front: bool,
+}
+
 /// A log-scale axis: values from `lo` to `hi` onto pixels from `from` to `to`.
 #[derive(Clone, Copy, Debug)]
 struct LogAxis {
@@ -147,21 +156,18 @@ fn tick_label(v: f64, exponent: bool) -> String {
 /// A plot of GPU time against the 99.9th-percentile error (both log scale), the Pareto
 /// front joined by a line: the file's text, which the caller writes atomically.
 pub(crate) fn plot(rows: &[Row]) -> String {
-    // (error, ms per million, label, on the front)
-    let points: Vec<(f64, f64, String, bool)> = rows
+    let points: Vec<Point> = rows
         .iter()
-        .map(|r| {
-            (
-                r.p999_error.max(ERROR_FLOOR),
-                (r.gpu_per_million.as_secs_f64() * 1e3).max(TIME_FLOOR),
-                r.config.label(),
-                !dominated(rows, r),
-            )
+        .map(|r| Point {
+            error: r.p999_error.max(ERROR_FLOOR),
+            ms: (r.gpu_per_million.as_secs_f64() * 1e3).max(TIME_FLOOR),
+            label: r.config.label(),
+            on_front: !dominated(rows, r),
         })
         .collect();
     let (left, right, top, bottom) = AREA;
-    let x = LogAxis::over(points.iter().map(|p| p.0), 3.0, left, right);
-    let y = LogAxis::over(points.iter().map(|p| p.1), 1.5, bottom, top);
+    let x = LogAxis::over(points.iter().map(|p| p.error), 3.0, left, right);
+    let y = LogAxis::over(points.iter().map(|p| p.ms), 1.5, bottom, top);
 
     let mut svg = String::new();
     let s = &mut svg;
@@ -216,7 +222,11 @@ pub(crate) fn plot(rows: &[Row]) -> String {
         (top + bottom) / 2.0
     );
 
-    let mut front: Vec<(f64, f64)> = points.iter().filter(|p| p.3).map(|p| (p.0, p.1)).collect();
+    let mut front: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|p| p.on_front)
+        .map(|p| (p.error, p.ms))
+        .collect();
     front.sort_by(|a, b| a.0.total_cmp(&b.0));
     let line: Vec<String> = front
         .iter()
@@ -229,20 +239,20 @@ pub(crate) fn plot(rows: &[Row]) -> String {
     );
     // Labels placed top to bottom, each moved down off those above it: they keep their
     // points' order.
-    let mut by_height: Vec<&(f64, f64, String, bool)> = points.iter().collect();
-    by_height.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let mut by_height: Vec<&Point> = points.iter().collect();
+    by_height.sort_by(|a, b| b.ms.total_cmp(&a.ms));
     let mut placed: Vec<Label> = Vec::new();
-    for (e, ms, label, on_front) in by_height {
-        let (px, py) = (x.at(*e), y.at(*ms));
-        let color = if *on_front { RED } else { BLUE };
-        let l = Label::beside(px, py, label, right, &placed);
+    for p in by_height {
+        let (px, py) = (x.at(p.error), y.at(p.ms));
+        let color = if p.on_front { RED } else { BLUE };
+        let l = Label::beside(px, py, &p.label, right, &placed);
         let anchor = if l.left_of_point { "end" } else { "start" };
         let _ = writeln!(
             s,
             r#"<circle cx="{px:.1}" cy="{py:.1}" r="5" fill="{color}"/><text x="{:.1}" y="{:.1}" font-size="13" text-anchor="{anchor}">{}</text>"#,
             l.anchor_x(),
             l.baseline,
-            escape(label)
+            escape(&p.label)
         );
         placed.push(l);
     }
