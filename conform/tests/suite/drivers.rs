@@ -2,7 +2,7 @@
 //! verdict as lavapipe does, is chosen by name (lavapipe stays the default even when the
 //! loader lists SwiftShader first), and a missing driver is one line naming its package.
 
-use crate::common::tools::{phongkit, scratch};
+use crate::common::tools::{phongkit_ok, scratch};
 
 fn report(path: &std::path::Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
@@ -12,7 +12,7 @@ fn report(path: &std::path::Path) -> serde_json::Value {
 fn swiftshader_passes_the_interval_verdict_and_the_report_names_it() {
     let dir = scratch("driver-swiftshader");
     let path = dir.join("swiftshader.json");
-    let out = phongkit(&[
+    phongkit_ok(&[
         "conform",
         "--cases",
         "20000",
@@ -23,12 +23,6 @@ fn swiftshader_passes_the_interval_verdict_and_the_report_names_it() {
         "--report",
         path.to_str().unwrap(),
     ]);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        out.status.success(),
-        "{stderr}{}",
-        String::from_utf8_lossy(&out.stdout)
-    );
     let r = report(&path);
     assert!(
         r["adapter"]

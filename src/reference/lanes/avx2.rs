@@ -150,6 +150,10 @@ impl<const FMA: bool> Lane for Avx2<FMA> {
         avx!(_mm256_andnot_ps(b, a))
     }
     #[inline(always)]
+    fn or(a: Self::Mask, b: Self::Mask) -> Self::Mask {
+        avx!(_mm256_or_ps(a, b))
+    }
+    #[inline(always)]
     fn bits(m: Self::Mask) -> u32 {
         avx!(_mm256_movemask_ps(m)) as u32
     }

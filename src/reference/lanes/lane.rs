@@ -45,6 +45,8 @@ pub(super) trait Lane:
     fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask;
     /// `a && !b` per lane.
     fn and_not(a: Self::Mask, b: Self::Mask) -> Self::Mask;
+    /// `a || b` per lane.
+    fn or(a: Self::Mask, b: Self::Mask) -> Self::Mask;
     /// Bit i set where lane i's condition holds.
     fn bits(m: Self::Mask) -> u32;
     /// `a` where the condition holds, `b` elsewhere.
@@ -178,6 +180,10 @@ impl Lane for Portable {
         std::array::from_fn(|i| a[i] & !b[i])
     }
     #[inline(always)]
+    fn or(a: Self::Mask, b: Self::Mask) -> Self::Mask {
+        std::array::from_fn(|i| a[i] | b[i])
+    }
+    #[inline(always)]
     fn bits(m: Self::Mask) -> u32 {
         m.iter().rev().fold(0, |b, &m| (b << 1) | u32::from(m))
     }
@@ -284,6 +290,10 @@ impl<L: Lane> Lane for Pair<L> {
     #[inline(always)]
     fn and_not(a: Self::Mask, b: Self::Mask) -> Self::Mask {
         (L::and_not(a.0, b.0), L::and_not(a.1, b.1))
+    }
+    #[inline(always)]
+    fn or(a: Self::Mask, b: Self::Mask) -> Self::Mask {
+        (L::or(a.0, b.0), L::or(a.1, b.1))
     }
     #[inline(always)]
     fn bits(m: Self::Mask) -> u32 {

@@ -383,12 +383,7 @@ fn absorbs<L: Lane>(d: L, c: L) -> L::Mask {
         d.ge(L::splat(2f32.powi(-100))),
         (d * L::splat(2f32.powi(73))).gt(c),
     );
-    L::select(
-        c.eq(zero),
-        L::splat(1.0),
-        L::select(large, L::splat(1.0), zero),
-    )
-    .gt(zero)
+    L::or(c.eq(zero), large)
 }
 
 /// Mirrors `phong_attenuation`.
