@@ -19,15 +19,20 @@ counters a VM hides, and what a machine one does not have would do with the same
    resource that binds, and from callgrind's instructions per evaluation the cycles per
    evaluation; and the same for a multiply + add peak kernel (independent chains of
    256-bit multiplies and adds, as `conform/src/bench/peak.rs` runs), so that the
-   fraction of the peak is the model's against the model's.
+   fraction of the peak is the model's against the model's;
+5. runs it once more under callgrind's cache simulation (Zen's L1D and L2 sizes, no
+   prefetcher) on CACHE_FRAGMENTS fragments, more than the L2 holds: data reads, writes
+   and misses per evaluation, beside the lines the fragments' rows and colours take, the
+   misses no loop can avoid (the cache misses of a `perf stat`).
 
 The model is LLVM's scheduling model of each core (ports, latencies, queue sizes), not
-the core: it does not model caches (the loop is L1-resident: docs/variants.md), branch
+the core: it does not model caches (step 5 counts the misses apart), branch
 mispredictions, or the front end. Check it where one can measure (docs/variants.md:
 "A modelled profile") before trusting it where one cannot.
 
 Usage: scripts/model-lanes.py [--tree DIR] [--scene "4 point"] [--fragments 4096]
-       [--reps 10] [--window 40000] [--cpus znver1,znver3] [--flop 71.9]
+       [--reps 10] [--cache-fragments 65536] [--window 40000] [--cpus znver1,znver3]
+       [--flop 71.9] [--keep FILE]
 """
 
 import argparse
@@ -38,6 +43,11 @@ import shutil
 import subprocess
 import sys
 import tempfile
+
+# The simulated caches: L1D and L2 of Zen 1 and Zen 3 alike (32 KB and 512 KB, 8-way,
+# 64-byte lines); callgrind models no prefetcher.
+CACHES = ["--D1=32768,8,64", "--LL=524288,8,64"]
+CACHE_NAMES = "D1 32 KB and LL 512 KB, 8-way, 64-byte lines, as Zen's L1D and L2, no prefetch"
 
 DRIVER = r"""
 use phongkit::reference::lanes::{shade_all_with, Isa, Pow};
@@ -135,6 +145,23 @@ def callgrind(binary, scene, fragments, reps, out):
     ])
 
 
+def cache(binary, scene, fragments, out):
+    """Callgrind's cache simulation of one shading of `fragments`, inside FUNCTION: its totals by event."""
+    run([
+        "valgrind", "--tool=callgrind", "--cache-sim=yes", *CACHES,
+        f"--toggle-collect=*{FUNCTION}", f"--callgrind-out-file={out}",
+        binary, scene, str(fragments), "1",
+    ])
+    fields = {}
+    for line in open(out):
+        key, _, value = line.partition(":")
+        if key in ("events", "totals"):
+            fields[key] = value.split()
+    if len(fields) != 2:
+        fail(f"no events and totals in {out}")
+    return dict(zip(fields["events"], map(int, fields["totals"])))
+
+
 def parse_callgrind(path):
     """Per-instruction counts and conditional branches' (taken, executed) by address."""
     names, counts, branches = {}, collections.Counter(), {}
@@ -180,6 +207,12 @@ def parse_callgrind(path):
             branches[addr] = (taken + pending[1], total + pending[2])
         pending = None
     return counts, branches
+
+
+def streamed_lines(lights):
+    """The 64-byte lines an evaluation reads and writes at least: a fragment's row of 16
+    floats and its colour of 3 (lane.rs's ROW, the output's Vec3), shared by its lights."""
+    return (16 + 3) * 4 / 64 / lights
 
 
 def disassemble(binary):
@@ -267,13 +300,21 @@ def mca(cpu, source, work, iterations):
     }
 
 
+class OneLineErrors(argparse.ArgumentParser):
+    """Bad arguments as one line naming the argument, exit status 2 (not the usage text)."""
+
+    def error(self, message):
+        print(f"model-lanes: {message}", file=sys.stderr)
+        sys.exit(2)
+
+
 def at_least(low):
-    def parse(text):
+    def integer(text):
         value = int(text)
         if value < low:
             raise argparse.ArgumentTypeError(f"at least {low}, not {value}")
         return value
-    return parse
+    return integer
 
 
 def cpu_name():
@@ -287,11 +328,13 @@ def cpu_name():
 def main():
     global MCA
     here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser = OneLineErrors(description=__doc__.split("\n\n")[0])
     parser.add_argument("--tree", default=here, help="a phongkit checkout (default: this one)")
     parser.add_argument("--scene", default="4 point", help="a bench scene's name")
     parser.add_argument("--fragments", type=at_least(16), default=4096)
     parser.add_argument("--reps", type=at_least(1), default=10)
+    parser.add_argument("--cache-fragments", type=at_least(16), default=65536,
+                        help="fragments of the cache simulation (more than its LL holds)")
     parser.add_argument("--skip", type=at_least(0), default=20000, help="instructions of the walk left out first (setup)")
     parser.add_argument("--window", type=at_least(1000), default=40000, help="instructions of the walk modelled")
     parser.add_argument("--cpus", default="znver1,znver3")
@@ -315,6 +358,7 @@ def main():
         out = os.path.join(work, "callgrind.out")
         callgrind(binary, args.scene, args.fragments, args.reps, out)
         counts, branches = parse_callgrind(out)
+        caches = cache(binary, args.scene, args.cache_fragments, os.path.join(work, "cache.out"))
         code = disassemble(binary)
         evaluations = args.fragments * lights * args.reps
         executed = sum(counts.values())
@@ -342,6 +386,11 @@ def main():
         print(f"measured on this machine ({cpu_name()}), one thread, {args.fragments} fragments, best of 400 runs: "
               f"{ns:.3f} ns per evaluation at {ghz:.2f} GHz (a chain of dependent adds) = "
               f"{ns * ghz:.1f} cycles per evaluation")
+        per = lambda *events: sum(caches[e] for e in events) / (args.cache_fragments * lights)
+        print(f"cache (callgrind's simulation, {CACHE_NAMES}; {args.cache_fragments} fragments once), per evaluation: "
+              f"{per('Dr'):.2f} data reads and {per('Dw'):.2f} writes; {per('D1mr', 'D1mw'):.3f} D1 misses "
+              f"({per('D1mr'):.3f} reads, {per('D1mw'):.3f} writes), {per('DLmr', 'DLmw'):.3f} LL misses; "
+              f"the fragments' rows and colours alone are {streamed_lines(lights):.3f} lines")
         print()
         print("| CPU model (llvm-mca -mcpu) | IPC | cycles per evaluation | the busiest resource's cycles alone | busiest resource (share of the stalled cycles) | data dependencies | multiply + add peak, flop per cycle | fraction of it |")
         print("|---|---|---|---|---|---|---|---|")
