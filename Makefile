@@ -33,6 +33,7 @@ run: setup
 
 test: setup
 	npm ci --prefix web/test --no-audit --no-fund --silent
+	PYTHONDONTWRITEBYTECODE=1 python3 -m unittest discover --start-directory scripts --pattern 'test_*.py' --quiet
 	$(CARGO) fmt --all --check
 	$(CARGO) clippy --workspace --all-targets --all-features --quiet -- -D warnings
 	$(CARGO) clippy -p phongkit --all-targets --no-default-features --quiet -- -D warnings

@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """Modelled profile of the CPU batch evaluator's AVX2 loop on CPUs this machine is not.
 
-A developer's tool (not run by `make test`; needs valgrind and llvm-mca, from the
-`valgrind` and `llvm` packages). It answers what `perf stat` would on a machine whose
-counters a VM hides, and what a machine one does not have would do with the same code:
+A developer's tool (not run by `make test`, which runs its tests, test_model_lanes.py;
+it needs valgrind and llvm-mca, from the `valgrind` and `llvm` packages). It answers
+what `perf stat` would on a machine whose counters a VM hides, and what a machine one
+does not have would do with the same code:
 
 1. builds a small driver against the tree TREE (default: this checkout; the build is kept
    in this checkout's target/model-lanes) that shades one bench scene's patch with
@@ -152,13 +153,20 @@ def cache(binary, scene, fragments, out):
         f"--toggle-collect=*{FUNCTION}", f"--callgrind-out-file={out}",
         binary, scene, str(fragments), "1",
     ])
+    return parse_totals(out)
+
+
+def parse_totals(path):
+    """A callgrind output's totals, by event name."""
     fields = {}
-    for line in open(out):
+    with open(path) as f:
+        lines = f.read().splitlines()
+    for line in lines:
         key, _, value = line.partition(":")
         if key in ("events", "totals"):
             fields[key] = value.split()
     if len(fields) != 2:
-        fail(f"no events and totals in {out}")
+        fail(f"no events and totals in {path}")
     return dict(zip(fields["events"], map(int, fields["totals"])))
 
 
@@ -175,8 +183,9 @@ def parse_callgrind(path):
             return base + int(field)
         return base
 
-    for line in open(path):
-        line = line.rstrip("\n")
+    with open(path) as f:
+        lines = f.read().splitlines()
+    for line in lines:
         m = re.match(r"^(c?fn)=\((\d+)\)(?: (.*))?$", line)
         if m:
             if m.group(3):
@@ -286,7 +295,13 @@ def mca(cpu, source, work, iterations):
         sys.exit(2)
     if result.returncode != 0:
         fail(f"llvm-mca failed ({result.returncode}): {result.stderr.strip()[-2000:]}")
-    text = result.stdout
+    return parse_mca(result.stdout, iterations)
+
+
+def parse_mca(text, iterations):
+    """From llvm-mca's report (with -bottleneck-analysis) of `iterations` iterations: cycles
+    per instruction, the block-throughput bound per instruction, the busiest resource and
+    the share of the stalled cycles spent on data dependencies."""
     field = lambda name: float(re.search(rf"{name}:\s+([0-9.]+)", text).group(1))
     instructions, cycles = field("Instructions"), field("Total Cycles")
     resources = re.findall(r"-\s+(\S+)\s+\[\s*([0-9.]+)%\s*\]", text.split("Resource Pressure")[1].split("Data Dependencies")[0]) if "Resource Pressure" in text else []
@@ -319,7 +334,9 @@ def at_least(low):
 
 def cpu_name():
     fields = {}
-    for line in open("/proc/cpuinfo"):
+    with open("/proc/cpuinfo") as f:
+        lines = f.read().splitlines()
+    for line in lines:
         key, _, value = line.partition(":")
         fields.setdefault(key.strip(), value.strip())
     return f"{fields.get('model name', 'unknown CPU')}, family {fields.get('cpu family', '?')}"
