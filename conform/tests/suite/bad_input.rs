@@ -1,7 +1,7 @@
 //! The table of bad input in docs/reliability.md, row by row: every command line below exits 2 with one
 //! line on stderr that names the argument or field, and writes nothing.
 
-use crate::common::tools::{phongkit, scratch};
+use crate::common::tools::{phongkit, phongkit_ok, scratch};
 
 #[test]
 fn every_class_of_bad_command_line_input_exits_2_naming_it() {
@@ -336,12 +336,7 @@ fn merge_refuses_bad_shards_and_names_the_file_never_panicking() {
     );
     assert!(!stderr.contains("report 2"), "{stderr}");
     // The two shards merge.
-    let out = phongkit(&["conform", "merge", &one, &two]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    phongkit_ok(&["conform", "merge", &one, &two]);
 }
 
 #[test]

@@ -10,7 +10,7 @@ use phongkit_conform::bench::scenes;
 use phongkit_conform::gpu::{Gpu, SceneKernel};
 use phongkit_conform::runner::Runner;
 
-use crate::common::tools::phongkit;
+use crate::common::tools::phongkit_ok;
 
 /// A renderer's device: its own instance and Vulkan adapter (lavapipe on these machines),
 /// with passthrough shaders for the SPIR-V backends when `passthrough`.
@@ -45,13 +45,8 @@ fn a_callers_device_gives_the_commands_bits() {
     let mut runner = Runner::new(&gpu, &[Backend::Wgsl, Backend::Spirv]).unwrap();
     for results in runner.run(&batch).unwrap() {
         let name = results.backend.name();
-        let out = phongkit(&["eval", "--scene", path, "--backend", name]);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let cli: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let stdout = phongkit_ok(&["eval", "--scene", path, "--backend", name]);
+        let cli: serde_json::Value = serde_json::from_str(&stdout).unwrap();
         let cli = cli["colors"].as_array().unwrap();
         assert_eq!(cli.len(), results.results.len());
         for (r, c) in results.results.iter().zip(cli) {

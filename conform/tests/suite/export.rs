@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::common::tools::{phongkit, run_ok, scratch, spirv_val};
+use crate::common::tools::{phongkit, phongkit_ok, run_ok, scratch, spirv_val};
 use phongkit::export::{self, GlslVersion, Target};
 use phongkit::variant::Variant;
 
@@ -189,12 +189,7 @@ fn header_names_the_naga_in_use() {
 #[test]
 fn cli_writes_files_and_stdout() {
     let dir = scratch("export-cli");
-    let out = phongkit(&["export", "--all", "--out-dir", dir.to_str().unwrap()]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    phongkit_ok(&["export", "--all", "--out-dir", dir.to_str().unwrap()]);
     for v in GlslVersion::ALL {
         let written = std::fs::read_to_string(dir.join(v.file_name())).unwrap();
         assert_eq!(written, export::to_glsl(Variant::Precise, v).unwrap());
@@ -264,12 +259,7 @@ fn cli_bad_targets_and_paths_exit_2_with_one_line() {
 fn export_all_creates_a_missing_out_dir() {
     let base = scratch("export-new-dir");
     let dir = base.join("a/b");
-    let out = phongkit(&["export", "--all", "--out-dir", dir.to_str().unwrap()]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    phongkit_ok(&["export", "--all", "--out-dir", dir.to_str().unwrap()]);
     assert!(dir.join("phong-450.glsl").is_file());
 }
 

@@ -2,7 +2,7 @@
 //! case and 100,000 random cases on every backend. A missing driver fails these
 //! tests; nothing skips.
 
-use crate::common::tools::phongkit;
+use crate::common::tools::{phongkit, phongkit_ok};
 use glam::Vec3;
 use phongkit::reference;
 use phongkit_conform::backend::Backend;
@@ -462,10 +462,5 @@ fn explain_names_the_rows_that_fail_so_conform_case_can_exit_1() {
         wrong.text
     );
     // And the command: a passing case exits 0.
-    let out = phongkit(&["conform", "--case", "point-attenuated"]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    phongkit_ok(&["conform", "--case", "point-attenuated"]);
 }

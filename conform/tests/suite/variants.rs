@@ -1,7 +1,7 @@
 //! Library variants: composed from the one library, exported to every target, equal to
 //! their Rust mirrors on lavapipe, and (stress) `stable` accurate at every scale.
 
-use crate::common::tools::{phongkit, run_ok, scratch, spirv_val};
+use crate::common::tools::{phongkit, phongkit_ok, run_ok, scratch, spirv_val};
 use glam::Vec3;
 use phongkit::export::{self, Exported, GlslVersion, Target};
 use phongkit::reference::variants::pow_int;
@@ -248,9 +248,7 @@ fn variant_cli() {
         err.contains("unknown variant") && err.contains("blinn-phong"),
         "{err}"
     );
-    let out = phongkit(&["export", "--variant", "stable", "--target", "glsl-450"]);
-    assert!(out.status.success());
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = phongkit_ok(&["export", "--variant", "stable", "--target", "glsl-450"]);
     assert!(text.starts_with(
         "// Generated from wgsl/phong.wgsl with wgsl/variants/stable.wgsl by `phongkit export --variant stable --target glsl-450`"
     ), "{}", &text[..200]);
@@ -299,18 +297,13 @@ fn variant_cli() {
         .collect();
     names.sort();
     assert_eq!(names, ["plot-target.svg", "variants.md", "variants.svg"]);
-    let out = phongkit(&[
+    phongkit_ok(&[
         "stress",
         "--cases",
         "10",
         "--report",
         stress_report.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let text = std::fs::read_to_string(&stress_report).unwrap();
     assert!(
         text.contains(

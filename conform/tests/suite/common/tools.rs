@@ -72,16 +72,16 @@ pub fn phongkit(args: &[&str]) -> Output {
 }
 
 /// Runs the `phongkit` binary with `args`, asserts it succeeded (showing its standard error
-/// and output otherwise) and returns its standard output.
+/// and output otherwise) and returns its standard output, which must be UTF-8.
 pub fn phongkit_ok(args: &[&str]) -> String {
     let out = phongkit(args);
-    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
     assert!(
         out.status.success(),
-        "phongkit {args:?}: {}{stdout}",
-        String::from_utf8_lossy(&out.stderr)
+        "phongkit {args:?}: {}{}",
+        String::from_utf8_lossy(&out.stderr),
+        String::from_utf8_lossy(&out.stdout)
     );
-    stdout
+    String::from_utf8(out.stdout).expect("phongkit's standard output is UTF-8")
 }
 
 /// `wgsl` parsed and validated by naga (every validation flag, no capabilities); panics
