@@ -138,22 +138,13 @@ def build_driver(tree, work, target):
     return binary
 
 
-def callgrind(binary, scene, fragments, reps, out):
+def callgrind(binary, scene, fragments, reps, out, options):
+    """The driver under callgrind with `options`, collecting only inside FUNCTION, into `out`."""
     run([
-        "valgrind", "--tool=callgrind", "--dump-instr=yes", "--collect-jumps=yes",
+        "valgrind", "--tool=callgrind", *options,
         f"--toggle-collect=*{FUNCTION}", f"--callgrind-out-file={out}",
         binary, scene, str(fragments), str(reps),
     ])
-
-
-def cache(binary, scene, fragments, out):
-    """Callgrind's cache simulation of one shading of `fragments`, inside FUNCTION: its totals by event."""
-    run([
-        "valgrind", "--tool=callgrind", "--cache-sim=yes", *CACHES,
-        f"--toggle-collect=*{FUNCTION}", f"--callgrind-out-file={out}",
-        binary, scene, str(fragments), "1",
-    ])
-    return parse_totals(out)
 
 
 def parse_totals(path):
@@ -373,9 +364,12 @@ def main():
         lights, ns, ghz = run([binary, args.scene, str(args.fragments), "400", "clock"]).split()
         lights, ns, ghz = int(lights), float(ns), float(ghz)
         out = os.path.join(work, "callgrind.out")
-        callgrind(binary, args.scene, args.fragments, args.reps, out)
+        callgrind(binary, args.scene, args.fragments, args.reps, out, ["--dump-instr=yes", "--collect-jumps=yes"])
         counts, branches = parse_callgrind(out)
-        caches = cache(binary, args.scene, args.cache_fragments, os.path.join(work, "cache.out"))
+        # One shading of more fragments than the LL holds, under the cache simulation.
+        cache_out = os.path.join(work, "cache.out")
+        callgrind(binary, args.scene, args.cache_fragments, 1, cache_out, ["--cache-sim=yes", *CACHES])
+        caches = parse_totals(cache_out)
         code = disassemble(binary)
         evaluations = args.fragments * lights * args.reps
         executed = sum(counts.values())
