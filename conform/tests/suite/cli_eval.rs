@@ -1,6 +1,7 @@
 //! `phongkit eval`: output format, backends, and the bad-input contract (exit 2, one line
 //! naming the field).
 
+use crate::common::tools::eval_colors;
 use std::io::Write;
 use std::process::{Command, Output, Stdio};
 
@@ -31,8 +32,7 @@ fn colors(out: &Output) -> Vec<[f64; 3]> {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    serde_json::from_value(v["colors"].clone()).unwrap()
+    eval_colors(std::str::from_utf8(&out.stdout).unwrap())
 }
 
 #[test]

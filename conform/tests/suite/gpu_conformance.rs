@@ -2,7 +2,7 @@
 //! case and 100,000 random cases on every backend. A missing driver fails these
 //! tests; nothing skips.
 
-use crate::common::tools::{phongkit, phongkit_ok};
+use crate::common::tools::{eval_colors, phongkit, phongkit_ok};
 use glam::Vec3;
 use phongkit::reference;
 use phongkit_conform::backend::Backend;
@@ -115,18 +115,18 @@ fn eval_on_each_gpu_backend_matches_the_reference() {
         concat!(env!("CARGO_MANIFEST_DIR"), "/.."),
         "/docs/scenes/lecture.json"
     );
-    let parse = |out: std::process::Output| -> Vec<[f64; 3]> {
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-        serde_json::from_value(v["colors"].clone()).unwrap()
+    let colors = |backend| {
+        eval_colors(&phongkit_ok(&[
+            "eval",
+            "--scene",
+            scene,
+            "--backend",
+            backend,
+        ]))
     };
-    let want = parse(phongkit(&["eval", "--scene", scene, "--backend", "oracle"]));
+    let want = colors("oracle");
     for backend in ["wgsl", "spirv", "glsl", "gl"] {
-        let got = parse(phongkit(&["eval", "--scene", scene, "--backend", backend]));
+        let got = colors(backend);
         assert_eq!(got.len(), want.len());
         for (g, w) in got.iter().zip(&want) {
             for ch in 0..3 {

@@ -415,6 +415,16 @@ fn directional<L: Lane>(light: &DirectionalLight, m: &Materials<L>, n: V3<L>, v:
     lit(n, l, v, m, light.color, light.specular, None)
 }
 
+/// The distance from `position` to a light at `light` and the unit vector towards it:
+/// `phong_point`'s and `phong_spot`'s `phong_length(to_light)` and
+/// `phong_safe_normalize(to_light)`, sharing the square root.
+#[inline(always)]
+fn towards<L: Lane>(light: Vec3, position: V3<L>) -> (L, V3<L>) {
+    let to_light = V3::splat(light).sub(position);
+    let distance = to_light.dot(to_light).sqrt();
+    (distance, normalize_by(to_light, distance))
+}
+
 #[inline(always)]
 fn point<L: Lane>(
     light: &PointLight,
@@ -423,9 +433,7 @@ fn point<L: Lane>(
     n: V3<L>,
     v: V3<L>,
 ) -> Lit<L> {
-    let to_light = V3::splat(light.position).sub(position);
-    let distance = to_light.dot(to_light).sqrt();
-    let l = normalize_by(to_light, distance);
+    let (distance, l) = towards(light.position, position);
     let a = attenuation(distance, light.attenuation);
     lit(n, l, v, m, light.color, light.specular, Some(a))
 }
@@ -438,9 +446,7 @@ fn spot<L: Lane>(
     n: V3<L>,
     v: V3<L>,
 ) -> Lit<L> {
-    let to_light = V3::splat(light.position).sub(position);
-    let distance = to_light.dot(to_light).sqrt();
-    let l = normalize_by(to_light, distance);
+    let (distance, l) = towards(light.position, position);
     let factor = spot_factor(light, l) * attenuation(distance, light.attenuation);
     lit(n, l, v, m, light.color, light.specular, Some(factor))
 }

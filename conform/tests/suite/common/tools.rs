@@ -84,6 +84,12 @@ pub fn phongkit_ok(args: &[&str]) -> String {
     String::from_utf8(out.stdout).expect("phongkit's standard output is UTF-8")
 }
 
+/// The `colors` of `phongkit eval`'s JSON output, `[r, g, b]` per fragment.
+pub fn eval_colors(stdout: &str) -> Vec<[f64; 3]> {
+    let v: serde_json::Value = serde_json::from_str(stdout).unwrap();
+    serde_json::from_value(v["colors"].clone()).unwrap()
+}
+
 /// `wgsl` parsed and validated by naga (every validation flag, no capabilities); panics
 /// with naga's message, naming `what`, when it is not.
 pub fn valid_wgsl(wgsl: &str, what: &str) -> naga::Module {
