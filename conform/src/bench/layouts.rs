@@ -143,7 +143,7 @@ fn pack(lights: &Lights, m: &Material) -> Vec<[f32; 4]> {
 }
 
 /// Which of the library's safeties a packed kernel adds (the specialised shader has all).
-#[derive(Clone, Copy, Default)]
+#[derive(Clone, Copy)]
 struct Safety {
     /// `phong_safe_normalize` for N, V and L, N and V again in every light.
     safe: bool,
@@ -250,20 +250,78 @@ impl Packed {
     }
 }
 
-/// The kernels in table order: the candidates (1 to 3 are the plain ones the ratios are
-/// to), then the fastest layout with the library's safeties one at a time and together.
-pub const KERNELS: [&str; 10] = [
-    "baseline.wgsl (scene bindings)",
-    "packed uniform, workgroup 64",
-    "packed storage, workgroup 64",
-    "packed uniform, workgroup 256",
-    "packed uniform 256 + safe normalisation per light",
-    "packed uniform 256 + attenuation floor",
-    "packed uniform 256 + hard-edge select",
-    "packed uniform 256 + all three",
-    "packed uniform 256 + all three + spot lights in storage",
-    "specialised scene shader",
-];
+/// The packed kernels, in table order: name, lights in a storage buffer (else a uniform),
+/// workgroup size, the safeties added. The first three are the plain candidates the
+/// ratios are to; then the fastest layout with the library's safeties one at a time and
+/// together.
+const PACKED_KERNELS: [(&str, bool, u32, Safety); 8] = {
+    const PLAIN: Safety = Safety {
+        safe: false,
+        floor: false,
+        hard_edge: false,
+        spot_storage: false,
+    };
+    const ALL: Safety = Safety {
+        safe: true,
+        floor: true,
+        hard_edge: true,
+        spot_storage: false,
+    };
+    [
+        ("packed uniform, workgroup 64", false, 64, PLAIN),
+        ("packed storage, workgroup 64", true, 64, PLAIN),
+        ("packed uniform, workgroup 256", false, 256, PLAIN),
+        (
+            "packed uniform 256 + safe normalisation per light",
+            false,
+            256,
+            Safety {
+                safe: true,
+                ..PLAIN
+            },
+        ),
+        (
+            "packed uniform 256 + attenuation floor",
+            false,
+            256,
+            Safety {
+                floor: true,
+                ..PLAIN
+            },
+        ),
+        (
+            "packed uniform 256 + hard-edge select",
+            false,
+            256,
+            Safety {
+                hard_edge: true,
+                ..PLAIN
+            },
+        ),
+        ("packed uniform 256 + all three", false, 256, ALL),
+        (
+            "packed uniform 256 + all three + spot lights in storage",
+            false,
+            256,
+            Safety {
+                spot_storage: true,
+                ..ALL
+            },
+        ),
+    ]
+};
+
+/// The kernels in table order: the baseline, [`PACKED_KERNELS`], the specialised shader.
+pub const KERNELS: [&str; PACKED_KERNELS.len() + 2] = {
+    let mut names = ["baseline.wgsl (scene bindings)"; PACKED_KERNELS.len() + 2];
+    let mut k = 0;
+    while k < PACKED_KERNELS.len() {
+        names[k + 1] = PACKED_KERNELS[k].0;
+        k += 1;
+    }
+    names[PACKED_KERNELS.len() + 1] = "specialised scene shader";
+    names
+};
 
 /// Per scene and size, per kernel, the dispatch times of every round (the kernels take
 /// turns dispatch by dispatch).
@@ -291,59 +349,12 @@ pub fn run(gpu: &Gpu, sizes: &[usize], repetitions: usize) -> Result<Measured, G
             SceneFeatures::of_lights(&scene.lights, scene.material.specular != Vec3::ZERO);
         let special = SceneKernel::new(gpu, &features)?;
         let baseline = super::specialisation::baseline(gpu, &scene)?;
-        let plain = Safety::default();
-        let all = Safety {
-            safe: true,
-            floor: true,
-            hard_edge: true,
-            spot_storage: false,
-        };
-        let packed = [
-            Packed::new(gpu, &scene, false, 64, plain),
-            Packed::new(gpu, &scene, true, 64, plain),
-            Packed::new(gpu, &scene, false, 256, plain),
-            Packed::new(
-                gpu,
-                &scene,
-                false,
-                256,
-                Safety {
-                    safe: true,
-                    ..plain
-                },
-            ),
-            Packed::new(
-                gpu,
-                &scene,
-                false,
-                256,
-                Safety {
-                    floor: true,
-                    ..plain
-                },
-            ),
-            Packed::new(
-                gpu,
-                &scene,
-                false,
-                256,
-                Safety {
-                    hard_edge: true,
-                    ..plain
-                },
-            ),
-            Packed::new(gpu, &scene, false, 256, all),
-            Packed::new(
-                gpu,
-                &scene,
-                false,
-                256,
-                Safety {
-                    spot_storage: true,
-                    ..all
-                },
-            ),
-        ];
+        let packed: Vec<Packed> = PACKED_KERNELS
+            .iter()
+            .map(|&(_, storage, workgroup, safety)| {
+                Packed::new(gpu, &scene, storage, workgroup, safety)
+            })
+            .collect();
         for &n in sizes {
             let frags: Vec<Fragment> = fragments(n, patch_size(&scene), scene.material);
             let gpu_frags: Vec<phongkit::layout::GpuFragment> =
