@@ -83,15 +83,29 @@ struct Label {
     left_of_point: bool,
 }
 
-/// A label's height and (roughly: 13-pixel sans-serif) width per character.
+/// A label's height and (roughly: 13-pixel sans-serif) width per character, and how far its
+/// letters reach above and below the baseline.
 const LABEL_HEIGHT: f64 = 14.0;
 const LABEL_CHAR_WIDTH: f64 = 7.0;
+const LABEL_ASCENT: f64 = 11.0;
+const LABEL_DESCENT: f64 = 3.0;
+/// A point's dot, and the margin a label keeps from another point's dot.
+const DOT_RADIUS: f64 = 5.0;
+const DOT_MARGIN: f64 = 4.0;
 
 impl Label {
     /// A label for the point at (`px`, `py`): above and to its right, or to its left near
-    /// the plot's right edge, moved down a line at a time until it overlaps none of
-    /// `placed`.
-    fn beside(px: f64, py: f64, text: &str, right_edge: f64, placed: &[Label]) -> Label {
+    /// the plot's right edge, moved down until it overlaps none of `placed` and covers
+    /// none of the other `dots` (so that every label sits nearest its own point or, moved,
+    /// is joined to it by a line: [`Label::moved_from`]).
+    fn beside(
+        px: f64,
+        py: f64,
+        text: &str,
+        right_edge: f64,
+        placed: &[Label],
+        dots: &[(f64, f64)],
+    ) -> Label {
         let width = LABEL_CHAR_WIDTH * text.chars().count() as f64;
         let left_of_point = px + 7.0 + width > right_edge;
         let left = if left_of_point {
@@ -105,10 +119,33 @@ impl Label {
             baseline: py - 7.0,
             left_of_point,
         };
-        while let Some(other) = placed.iter().find(|o| l.overlaps(o)) {
-            l.baseline = other.baseline + LABEL_HEIGHT;
+        // Every move is downwards, below what it cleared: this ends.
+        loop {
+            if let Some(other) = placed.iter().find(|o| l.overlaps(o)) {
+                l.baseline = other.baseline + LABEL_HEIGHT;
+            } else if let Some(&(_, cy)) =
+                dots.iter().find(|&&dot| dot != (px, py) && l.covers(dot))
+            {
+                l.baseline = cy + DOT_RADIUS + DOT_MARGIN + LABEL_ASCENT;
+            } else {
+                return l;
+            }
         }
-        l
+    }
+
+    /// Whether the label has left its resting place beside the point at `py`, and needs a
+    /// line to it.
+    fn moved_from(&self, py: f64) -> bool {
+        self.baseline != py - 7.0
+    }
+
+    /// Whether the text's box comes within [`DOT_MARGIN`] of the dot centred at `dot`.
+    fn covers(&self, (cx, cy): (f64, f64)) -> bool {
+        let reach = DOT_RADIUS + DOT_MARGIN;
+        self.left < cx + reach
+            && cx - reach < self.right
+            && self.baseline - LABEL_ASCENT < cy + reach
+            && cy - reach < self.baseline + LABEL_DESCENT
     }
 
     fn overlaps(&self, o: &Label) -> bool {
@@ -125,6 +162,18 @@ impl Label {
             self.left
         }
     }
+}
+
+/// Labels for the `dots` (x, y, text), in their order ([`Label::beside`]: each clear of
+/// those before it and of every other dot).
+fn place_labels(dots: &[(f64, f64, &str)], right_edge: f64) -> Vec<Label> {
+    let centres: Vec<(f64, f64)> = dots.iter().map(|&(x, y, _)| (x, y)).collect();
+    let mut placed = Vec::with_capacity(dots.len());
+    for &(x, y, text) in dots {
+        let l = Label::beside(x, y, text, right_edge, &placed, &centres);
+        placed.push(l);
+    }
+    placed
 }
 
 /// `text` with XML's five special characters escaped.
@@ -239,14 +288,27 @@ pub(crate) fn plot(rows: &[Row]) -> String {
     );
     // Labels placed top to bottom, each moved down off those above it: they keep their
     // points' order.
-    let mut by_height: Vec<&Point> = points.iter().collect();
-    by_height.sort_by(|a, b| b.ms.total_cmp(&a.ms));
-    let mut placed: Vec<Label> = Vec::new();
-    for p in by_height {
-        let (px, py) = (x.at(p.error), y.at(p.ms));
+    let mut by_height: Vec<(f64, f64, &Point)> = points
+        .iter()
+        .map(|p| (x.at(p.error), y.at(p.ms), p))
+        .collect();
+    by_height.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let dots: Vec<(f64, f64, &str)> = by_height
+        .iter()
+        .map(|&(px, py, p)| (px, py, p.label.as_str()))
+        .collect();
+    for (&(px, py, p), l) in by_height.iter().zip(place_labels(&dots, right)) {
         let color = if p.on_front { RED } else { BLUE };
-        let l = Label::beside(px, py, &p.label, right, &placed);
         let anchor = if l.left_of_point { "end" } else { "start" };
+        if l.moved_from(py) {
+            // From the dot's centre (the dot, drawn next, hides the start) to the text.
+            let _ = writeln!(
+                s,
+                r##"<line x1="{px:.1}" y1="{py:.1}" x2="{:.1}" y2="{:.1}" stroke="#666" stroke-width="0.75"/>"##,
+                l.anchor_x(),
+                l.baseline - LABEL_ASCENT / 2.0
+            );
+        }
         let _ = writeln!(
             s,
             r#"<circle cx="{px:.1}" cy="{py:.1}" r="5" fill="{color}"/><text x="{:.1}" y="{:.1}" font-size="13" text-anchor="{anchor}">{}</text>"#,
@@ -254,7 +316,6 @@ pub(crate) fn plot(rows: &[Row]) -> String {
             l.baseline,
             escape(&p.label)
         );
-        placed.push(l);
     }
     let _ = writeln!(
         s,
@@ -329,20 +390,52 @@ mod tests {
 
     #[test]
     fn labels_move_down_off_the_ones_already_placed_and_left_near_the_edge() {
-        let first = Label::beside(100.0, 200.0, "precise", 780.0, &[]);
+        let first = Label::beside(100.0, 200.0, "precise", 780.0, &[], &[]);
         assert_eq!(
             (first.left, first.baseline, first.left_of_point),
             (107.0, 193.0, false)
         );
-        let second = Label::beside(104.0, 201.0, "stable", 780.0, &[first]);
+        let second = Label::beside(104.0, 201.0, "stable", 780.0, &[first], &[]);
         assert_eq!(second.baseline, 193.0 + LABEL_HEIGHT);
-        let third = Label::beside(102.0, 199.0, "fast", 780.0, &[first, second]);
+        let third = Label::beside(102.0, 199.0, "fast", 780.0, &[first, second], &[]);
         assert_eq!(third.baseline, 193.0 + 2.0 * LABEL_HEIGHT);
         // Far from the others: where it would be alone.
-        let apart = Label::beside(400.0, 200.0, "f16", 780.0, &[first, second, third]);
+        let apart = Label::beside(400.0, 200.0, "f16", 780.0, &[first, second, third], &[]);
         assert_eq!(apart.baseline, 193.0);
-        let edge = Label::beside(770.0, 100.0, "blinn-phong", 780.0, &[]);
+        let edge = Label::beside(770.0, 100.0, "blinn-phong", 780.0, &[], &[]);
         assert!(edge.left_of_point && edge.right == 763.0 && edge.anchor_x() == 763.0);
+    }
+
+    #[test]
+    fn a_cluster_s_labels_cover_no_other_dot_nor_each_other() {
+        // The dots of docs/variants-zen3.svg, top to bottom: four variants within a few
+        // pixels on the left, two on the right whose labels (left of their dots, near the
+        // edge) fell above each other's dot.
+        let dots = [
+            (502.3, 128.3, "f16"),
+            (142.7, 342.8, "stable"),
+            (139.5, 347.6, "pow-int (integer shininess)"),
+            (730.5, 348.4, "blinn-phong"),
+            (704.1, 350.4, "pow-int (Schlick)"),
+            (140.9, 360.8, "precise"),
+            (147.1, 361.7, "fast"),
+        ];
+        let labels = place_labels(&dots, 780.0);
+        for (i, l) in labels.iter().enumerate() {
+            for (j, other) in labels.iter().enumerate().filter(|&(j, _)| j != i) {
+                assert!(!l.overlaps(other), "{} and {}", dots[i].2, dots[j].2);
+                assert!(
+                    !l.covers((dots[j].0, dots[j].1)),
+                    "{}'s label on {}'s dot",
+                    dots[i].2,
+                    dots[j].2
+                );
+            }
+        }
+        // Alone, f16's label rests beside its dot; blinn-phong's, moved off the Schlick
+        // dot, gets a line.
+        assert!(!labels[0].moved_from(dots[0].1));
+        assert!(labels[3].moved_from(dots[3].1));
     }
 
     #[test]
