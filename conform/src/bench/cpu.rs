@@ -189,6 +189,10 @@ pub struct Measured {
     /// The measured peaks on the same threads ([`peak`]): kernel, instruction set,
     /// GFLOP/s (`None` where the CPU lacks the instructions).
     pub peaks: Vec<(Peak, Isa, Option<f64>)>,
+    /// The multiply + add peak of the batch evaluator's instruction set on one thread
+    /// alone (GFLOP/s): against it the threads' peak says whether each thread had a core
+    /// to itself ([`threads_line`]).
+    pub one_thread_peak: Option<f64>,
     /// Round by round at 4 point lights and the largest size: the batch evaluator's
     /// kernel's M evaluations/s and the multiply + add peak of its instruction set
     /// measured right after it (GFLOP/s), so that a fraction compares the two under the
@@ -309,6 +313,7 @@ pub fn run(sizes: &[usize], rounds: usize, repetitions: usize) -> Measured {
         kernels,
         scenes: rows,
         peaks: peaks(batch::threads()),
+        one_thread_peak: peak::gflops(Peak::MulAdd, Isa::detected(), 1, PEAK_ITERATIONS),
         rounds_of_four,
         pow_runs_of_four,
         divider: divider(batch::threads()),
@@ -339,6 +344,29 @@ fn rounds_line(rounds: &[(f64, f64)], size: usize, runs: lanes::PowRuns) -> Opti
         spread(&rates, 1),
         spread(&peaks, 1)
     ))
+}
+
+/// The band, as shares of `threads` times one thread's peak, in which the threads' peak
+/// says that each thread had a core to itself and the load held still.
+const WHOLE_CORES: (f64, f64) = (0.9, 1.05);
+
+/// What the threads' peak `all` against one thread's `one` (both GFLOP/s) says about the
+/// host: `threads` threads with a core each run `threads` times one thread's peak; fewer,
+/// they shared cores with other work; more, one thread alone was slowed by a load that
+/// came and went.
+fn threads_line(threads: usize, one: f64, all: f64) -> String {
+    let times = all / one;
+    let n = threads as f64;
+    let verdict = if times < WHOLE_CORES.0 * n {
+        "**the threads shared cores with other work: this run's fractions are not comparable with another run's**"
+    } else if times > WHOLE_CORES.1 * n {
+        "**one thread alone ran slower than each of them: the host's load changed during the run, and its fractions are not comparable with another run's**"
+    } else {
+        "each thread had a core to itself"
+    };
+    format!(
+        "On one thread alone the same multiply + add peak reads {one:.1} GFLOP/s; the {threads} threads' {all:.1} are {times:.2}x that, where {threads} threads with a core each give {threads}x: {verdict}."
+    )
 }
 
 /// The Markdown table of `m`, and the batch evaluator's fraction of peak.
@@ -449,6 +477,14 @@ pub fn table(m: &Measured) -> String {
         ]
         .map(String::from);
         t.push_str(&markdown_table(&header, &rows));
+        let threads_peak = m
+            .peaks
+            .iter()
+            .find(|&&(p, i, _)| p == Peak::MulAdd && i == Isa::detected())
+            .and_then(|&(_, _, g)| g);
+        if let (Some(one), Some(all)) = (m.one_thread_peak, threads_peak) {
+            let _ = writeln!(t, "\n{}", threads_line(m.threads, one, all));
+        }
         let runs = m.pow_runs_of_four;
         let _ = writeln!(
             t,
@@ -531,6 +567,25 @@ mod tests {
         assert!((divider_busy(100.0, work, (3.0, 1.0)) - 35.0).abs() < 1e-9);
         // One light carries all of the fragment's own work.
         assert_eq!(divider_work(half, 1), (10.5, 3.0));
+    }
+
+    #[test]
+    fn the_threads_peak_against_one_thread_s_tells_a_shared_host() {
+        let whole = threads_line(2, 100.0, 195.0);
+        assert!(
+            whole.contains("are 1.95x that") && whole.contains("a core to itself"),
+            "{whole}"
+        );
+        let shared = threads_line(2, 100.0, 170.0);
+        assert!(
+            shared.contains("1.70x") && shared.contains("not comparable"),
+            "{shared}"
+        );
+        // The band is 90% to 105% of the threads.
+        assert!(threads_line(4, 10.0, 36.0).contains("a core to itself"));
+        assert!(threads_line(4, 10.0, 35.9).contains("shared cores"));
+        assert!(threads_line(4, 10.0, 42.0).contains("a core to itself"));
+        assert!(threads_line(2, 66.5, 187.6).contains("load changed"));
     }
 
     #[test]
