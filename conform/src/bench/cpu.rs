@@ -191,7 +191,7 @@ pub struct Measured {
     pub peaks: Vec<(Peak, Isa, Option<f64>)>,
     /// The multiply + add peak of the batch evaluator's instruction set on one thread
     /// alone (GFLOP/s): against it the threads' peak says whether each thread had a core
-    /// to itself ([`threads_line`]).
+    /// to itself (the report says which).
     pub one_thread_peak: Option<f64>,
     /// Round by round at 4 point lights and the largest size: the batch evaluator's
     /// kernel's M evaluations/s and the multiply + add peak of its instruction set

@@ -311,7 +311,7 @@ const PACKED_KERNELS: [(&str, bool, u32, Safety); 8] = {
     ]
 };
 
-/// The kernels in table order: the baseline, [`PACKED_KERNELS`], the specialised shader.
+/// The kernels in table order: the baseline, the packed kernels, the specialised shader.
 pub const KERNELS: [&str; PACKED_KERNELS.len() + 2] = {
     let mut names = ["baseline.wgsl (scene bindings)"; PACKED_KERNELS.len() + 2];
     let mut k = 0;
