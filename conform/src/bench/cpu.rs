@@ -190,8 +190,8 @@ pub struct Measured {
     /// GFLOP/s (`None` where the CPU lacks the instructions).
     pub peaks: Vec<(Peak, Isa, Option<f64>)>,
     /// The multiply + add peak of the batch evaluator's instruction set on one thread
-    /// alone (GFLOP/s): against it the threads' peak says whether each thread had a core
-    /// to itself (the report says which).
+    /// alone (GFLOP/s): against it the threads' peak says whether the threads slowed each
+    /// other (the report says which).
     pub one_thread_peak: Option<f64>,
     /// Round by round at 4 point lights and the largest size: the batch evaluator's
     /// kernel's M evaluations/s and the multiply + add peak of its instruction set
@@ -347,25 +347,26 @@ fn rounds_line(rounds: &[(f64, f64)], size: usize, runs: lanes::PowRuns) -> Opti
 }
 
 /// The band, as shares of `threads` times one thread's peak, in which the threads' peak
-/// says that each thread had a core to itself and the load held still.
+/// says that the threads did not slow each other and the load held still.
 const WHOLE_CORES: (f64, f64) = (0.9, 1.05);
 
 /// What the threads' peak `all` against one thread's `one` (both GFLOP/s) says about the
-/// host: `threads` threads with a core each run `threads` times one thread's peak; fewer,
-/// they shared cores with other work; more, one thread alone was slowed by a load that
-/// came and went.
+/// host: `threads` threads on cores of their own run `threads` times one thread's peak;
+/// fewer, they slowed each other (one core, or cores shared with other work); more, one
+/// thread alone was slowed by a load that came and went. Within the band it says nothing
+/// of a load that slows every thread alike: the peaks' flop per cycle show that.
 fn threads_line(threads: usize, one: f64, all: f64) -> String {
     let times = all / one;
     let n = threads as f64;
     let verdict = if times < WHOLE_CORES.0 * n {
-        "**the threads shared cores with other work: this run's fractions are not comparable with another run's**"
+        "**the threads slowed each other (sharing cores, or cores shared with other work): this run's fractions are not comparable with another run's**"
     } else if times > WHOLE_CORES.1 * n {
         "**one thread alone ran slower than each of them: the host's load changed during the run, and its fractions are not comparable with another run's**"
     } else {
-        "each thread had a core to itself"
+        "the threads did not slow each other (a load slowing them all alike shows instead in the peaks' flop per cycle, below what the pipes give)"
     };
     format!(
-        "On one thread alone the same multiply + add peak reads {one:.1} GFLOP/s; the {threads} threads' {all:.1} are {times:.2}x that, where {threads} threads with a core each give {threads}x: {verdict}."
+        "On one thread alone the same multiply + add peak reads {one:.1} GFLOP/s; the {threads} threads' {all:.1} are {times:.2}x that, where {threads} threads on cores of their own give {threads}x: {verdict}."
     )
 }
 
@@ -573,7 +574,7 @@ mod tests {
     fn the_threads_peak_against_one_thread_s_tells_a_shared_host() {
         let whole = threads_line(2, 100.0, 195.0);
         assert!(
-            whole.contains("are 1.95x that") && whole.contains("a core to itself"),
+            whole.contains("are 1.95x that") && whole.contains("did not slow"),
             "{whole}"
         );
         let shared = threads_line(2, 100.0, 170.0);
@@ -582,9 +583,9 @@ mod tests {
             "{shared}"
         );
         // The band is 90% to 105% of the threads.
-        assert!(threads_line(4, 10.0, 36.0).contains("a core to itself"));
-        assert!(threads_line(4, 10.0, 35.9).contains("shared cores"));
-        assert!(threads_line(4, 10.0, 42.0).contains("a core to itself"));
+        assert!(threads_line(4, 10.0, 36.0).contains("did not slow"));
+        assert!(threads_line(4, 10.0, 35.9).contains("slowed each other"));
+        assert!(threads_line(4, 10.0, 42.0).contains("did not slow"));
         assert!(threads_line(2, 66.5, 187.6).contains("load changed"));
     }
 
