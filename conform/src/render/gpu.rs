@@ -43,6 +43,24 @@ fn storage_bytes<T: bytemuck::Pod + Default>(items: Vec<T>) -> Vec<u8> {
 /// Renders `scene` as seen by `camera` with the scene shader of `variant`'s library on
 /// `gpu`. A scene with more lights than a uniform array holds fails with the
 /// export's message, which names the limit.
+///
+/// ```
+/// use phongkit::scene::file;
+/// use phongkit::variant::Variant;
+/// use phongkit_conform::gpu::Gpu;
+/// use phongkit_conform::render::{Camera, gpu, raycast};
+///
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/scenes/four-lights.json");
+/// let scene = file::read(path).unwrap();
+/// let camera = Camera::new(&scene, 64, 48).unwrap();
+/// let gpu_device = Gpu::lavapipe().unwrap(); // or Gpu::from_device(&device, &queue)
+/// let image = gpu::render(&gpu_device, &scene, &camera, Variant::Precise).unwrap();
+/// // Against the reference's ray caster on the CPU: the same rays, the same colours but
+/// // for rounding (a silhouette pixel may flip between hit and miss).
+/// let d = image.diff(&raycast::render(&scene, &camera, Variant::Precise));
+/// assert_eq!(image.pixels.len(), 64 * 48);
+/// assert!(d.differing_pixels * 100 <= image.pixels.len(), "{} pixels differ", d.differing_pixels);
+/// ```
 pub fn render(
     gpu: &Gpu,
     scene: &Scene,
