@@ -223,6 +223,31 @@ pub(super) fn to_output(r: &phongkit::layout::GpuResult) -> Output {
 /// Runs the catalogue and `options.cases` random cases (or the shard's share of them) on
 /// every backend on `gpu`, calling `progress` with the number of cases done after each
 /// batch.
+///
+/// ```
+/// use phongkit_conform::backend::Backend;
+/// use phongkit_conform::conformance::verdict::{Kind, Rule};
+/// use phongkit_conform::conformance::{Options, run};
+/// use phongkit_conform::gpu::Gpu;
+///
+/// let gpu = Gpu::lavapipe().unwrap(); // or Gpu::from_device(&device, &queue)
+/// let options = Options {
+///     cases: 2_000,
+///     seed: 1,
+///     backends: vec![Backend::Wgsl, Backend::Spirv],
+///     verdict: Kind::Intervals,
+///     rule: Rule::DEFAULT,
+///     batch_size: Options::DEFAULT_BATCH,
+///     shard: None,
+///     reference: Options::REFERENCE,
+/// };
+/// let report = run::run(&gpu, &options, |_done| {}).unwrap();
+/// assert!(report.passed, "{}", report.table());
+/// // A row per backend, beside the f32 reference's and the CPU batch evaluator's.
+/// let rows: Vec<&str> = report.backends.keys().map(String::as_str).collect();
+/// assert_eq!(rows, ["cpu-batch", "reference", "spirv", "wgsl"]);
+/// assert!(report.backends.values().all(|b| b.failures == 0 && b.cases > 2_000));
+/// ```
 pub fn run(
     gpu: &Gpu,
     options: &Options,
