@@ -28,7 +28,7 @@ does not have would do with the same code:
 
 The model is LLVM's scheduling model of each core (ports, latencies, queue sizes), not
 the core: it does not model caches (step 5 counts the misses apart), branch
-mispredictions, or the front end. Check it where one can measure (docs/variants.md:
+mispredictions, or the front end. Check it where one can measure (docs/cpu.md:
 "A modelled profile") before trusting it where one cannot.
 
 Usage: scripts/model-lanes.py [--tree DIR] [--scene "4 point"] [--fragments 4096]

@@ -350,7 +350,7 @@ impl<L: Lane> Lit<L> {
 }
 
 /// `color` plus each light's terms, in order (as the scalar reference sums them), two
-/// lights' [`lit`] at a time: measured faster than one (`docs/variants.md`).
+/// lights' [`lit`] at a time: measured faster than one (`docs/cpu.md`).
 #[inline(always)]
 fn add_lights<L: Lane, T>(
     mut color: V3<L>,
@@ -374,7 +374,7 @@ fn add_lights<L: Lane, T>(
 /// (then `c p` is a zero of `c`'s sign, as `c 0` is), or `|d| >= 2^-100` and `|c| <
 /// 2^73 |d|`, so that `|c p| < 2^-27 (1 + 2^-22) |d|` (plus at most 2^-150 where `c p`
 /// is subnormal) stays below half an ulp of `d` (at least `2^-25 |d|`), and `d + c p`
-/// rounds to `d`. NaNs fail both tests. `docs/variants.md` has what this buys.
+/// rounds to `d`. NaNs fail both tests. `docs/cpu.md` has what this buys.
 #[inline(always)]
 fn absorbs<L: Lane>(d: L, c: L) -> L::Mask {
     let zero = L::splat(0.0);

@@ -16,7 +16,7 @@ const NEGLIGIBLE_BELOW: f32 = -100.0;
 /// says the result cannot change what the caller does with it: those get 0, unless some
 /// such lane is not negligible, and then every lane gets its power. The point is speed
 /// with the same bits: a multiplication whose result is subnormal takes a microcode
-/// assist on x86 cores (measured: `docs/variants.md`), and exp2's 2^k scaling is one
+/// assist on x86 cores (measured: `docs/cpu.md`), and exp2's 2^k scaling is one
 /// where the result is this small.
 #[inline(always)]
 pub(super) fn pow<L: Lane>(x: L, y: L, active: L::Mask, negligible: impl FnOnce() -> L::Mask) -> L {
@@ -41,7 +41,7 @@ fn log2<L: Lane>(x: L, active: L::Mask) -> L {
     // Subnormals times 2^23 are normal; the branch (rarely taken: R.V below 2^-126)
     // keeps the scaling out of the common case's instructions. Only active lanes count:
     // an inactive lane's R.V is often <= 0, and took the branch in 28% of the 4-point
-    // scene's pows before they were left out (`docs/variants.md`).
+    // scene's pows before they were left out (`docs/cpu.md`).
     let small = L::and(L::splat(f32::MIN_POSITIVE).gt(x), active);
     let (e, m) = if L::bits(small) == 0 {
         x.exponent_mantissa()
