@@ -10,7 +10,7 @@ use phongkit_conform::bench::scenes;
 use phongkit_conform::gpu::{Gpu, SceneKernel};
 use phongkit_conform::runner::Runner;
 
-use crate::common::tools::phongkit_ok;
+use crate::common::tools::{eval_colors, phongkit_ok};
 
 /// A renderer's device: its own instance and Vulkan adapter (lavapipe on these machines),
 /// with passthrough shaders for the SPIR-V backends when `passthrough`.
@@ -45,12 +45,10 @@ fn a_callers_device_gives_the_commands_bits() {
     let mut runner = Runner::new(&gpu, &[Backend::Wgsl, Backend::Spirv]).unwrap();
     for results in runner.run(&batch).unwrap() {
         let name = results.backend.name();
-        let stdout = phongkit_ok(&["eval", "--scene", path, "--backend", name]);
-        let cli: serde_json::Value = serde_json::from_str(&stdout).unwrap();
-        let cli = cli["colors"].as_array().unwrap();
+        let cli = eval_colors(&phongkit_ok(&["eval", "--scene", path, "--backend", name]));
         assert_eq!(cli.len(), results.results.len());
         for (r, c) in results.results.iter().zip(cli) {
-            let c: Vec<f32> = (0..3).map(|i| c[i].as_f64().unwrap() as f32).collect();
+            let c = c.map(|x| x as f32);
             assert_eq!(
                 r.clamped[..3]
                     .iter()
