@@ -108,7 +108,7 @@ fn cos_deg(deg: f64) -> f32 {
 
 /// A point to shade: where it is, its (not necessarily unit) normal, and its material.
 ///
-/// Sixteen f32 in this order (`repr(C)`, no padding): the CPU lanes read sixteen fragments
+/// Sixteen f32 in this order (`repr(C)`, no padding): the CPU lanes read 24 fragments
 /// at a time as rows of sixteen floats.
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]

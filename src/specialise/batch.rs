@@ -1,4 +1,4 @@
-//! The CPU batch evaluator: the f32 reference sixteen fragments at a time (structure of
+//! The CPU batch evaluator: the f32 reference 24 fragments at a time (structure of
 //! arrays in SIMD lanes, [`crate::reference::lanes`]) on every core.
 //!
 //! Fragments are split into chunks (each a multiple of [`crate::reference::lanes::LANES`]

@@ -33,7 +33,7 @@ fn both_isas(lights: &Lights, group: &[Fragment; LANES], pow: Pow) -> Vec<Vec3> 
 }
 
 /// Random cases share lights only within a group, so each group takes one case's
-/// lights and `LANES` cases' fragments (48,000 in all); then the catalogue's degenerate
+/// lights and `LANES` cases' fragments (72,000 in all); then the catalogue's degenerate
 /// cases (zero vectors, grazing, edges, overflow), each in every lane.
 fn groups() -> impl Iterator<Item = (Lights, [Fragment; LANES], String)> {
     let random = (0..3000u64).map(|g| {

@@ -1,7 +1,7 @@
 //! f32 lanes: what the Phong mirror and `pow` need of them ([`Lane`]); the portable
 //! implementation ([`Portable`]), an array of eight that LLVM vectorises for the build's
-//! target (SSE2 on x86-64: two 128-bit halves per operation); and [`Pair`], two of any
-//! lanes side by side.
+//! target (SSE2 on x86-64: two 128-bit halves per operation); and [`Triple`], three of
+//! any lanes side by side.
 //!
 //! Every implementation gives the same bits (but the fused `mul_add` of
 //! [`super::Isa::Avx2Fma`]): IEEE add, sub, mul, div and sqrt per lane;
@@ -207,113 +207,144 @@ impl Lane for Portable {
     }
 }
 
-/// Two lanes side by side: every operation twice, on independent registers, so that a
-/// core overlaps two dependency chains where one alone would wait on latency.
+/// Three lanes side by side: every operation three times, on independent registers, so
+/// that a core overlaps three dependency chains where one alone would wait on latency
+/// (measured faster than two or four: `docs/cpu.md`).
 #[derive(Clone, Copy)]
-pub(super) struct Pair<L>(L, L);
+pub(super) struct Triple<L>(L, L, L);
 
-macro_rules! pair_op {
+macro_rules! triple_op {
     ($trait:ident, $f:ident) => {
-        impl<L: Lane> $trait for Pair<L> {
-            type Output = Pair<L>;
+        impl<L: Lane> $trait for Triple<L> {
+            type Output = Triple<L>;
             #[inline(always)]
-            fn $f(self, o: Pair<L>) -> Pair<L> {
-                Pair(self.0.$f(o.0), self.1.$f(o.1))
+            fn $f(self, o: Triple<L>) -> Triple<L> {
+                Triple(self.0.$f(o.0), self.1.$f(o.1), self.2.$f(o.2))
             }
         }
     };
 }
-pair_op!(Add, add);
-pair_op!(Sub, sub);
-pair_op!(Mul, mul);
-pair_op!(Div, div);
+triple_op!(Add, add);
+triple_op!(Sub, sub);
+triple_op!(Mul, mul);
+triple_op!(Div, div);
 
-impl<L: Lane> Lane for Pair<L> {
-    const WIDTH: usize = 2 * L::WIDTH;
-    type Mask = (L::Mask, L::Mask);
+impl<L: Lane> Lane for Triple<L> {
+    const WIDTH: usize = 3 * L::WIDTH;
+    type Mask = (L::Mask, L::Mask, L::Mask);
 
     #[inline(always)]
     fn splat(x: f32) -> Self {
-        Pair(L::splat(x), L::splat(x))
+        Triple(L::splat(x), L::splat(x), L::splat(x))
     }
     #[inline(always)]
     fn load(a: &[f32]) -> Self {
-        Pair(L::load(a), L::load(&a[L::WIDTH..]))
+        Triple(
+            L::load(a),
+            L::load(&a[L::WIDTH..]),
+            L::load(&a[2 * L::WIDTH..]),
+        )
     }
     #[inline(always)]
     fn store(self, out: &mut [f32]) {
         self.0.store(out);
         self.1.store(&mut out[L::WIDTH..]);
+        self.2.store(&mut out[2 * L::WIDTH..]);
     }
     #[inline(always)]
     fn sqrt(self) -> Self {
-        Pair(self.0.sqrt(), self.1.sqrt())
+        Triple(self.0.sqrt(), self.1.sqrt(), self.2.sqrt())
     }
     #[inline(always)]
     fn round(self) -> Self {
-        Pair(self.0.round(), self.1.round())
+        Triple(self.0.round(), self.1.round(), self.2.round())
     }
     #[inline(always)]
     fn store_interleaved(x: Self, y: Self, z: Self, out: &mut [f32]) {
         L::store_interleaved(x.0, y.0, z.0, out);
         L::store_interleaved(x.1, y.1, z.1, &mut out[3 * L::WIDTH..]);
+        L::store_interleaved(x.2, y.2, z.2, &mut out[6 * L::WIDTH..]);
     }
     #[inline(always)]
     fn transpose(rows: &[[f32; ROW]]) -> [Self; ROW] {
-        let (a, b) = (L::transpose(rows), L::transpose(&rows[L::WIDTH..]));
-        std::array::from_fn(|k| Pair(a[k], b[k]))
+        let (a, b, c) = (
+            L::transpose(rows),
+            L::transpose(&rows[L::WIDTH..]),
+            L::transpose(&rows[2 * L::WIDTH..]),
+        );
+        std::array::from_fn(|k| Triple(a[k], b[k], c[k]))
     }
     #[inline(always)]
     fn max(self, o: Self) -> Self {
-        Pair(self.0.max(o.0), self.1.max(o.1))
+        Triple(self.0.max(o.0), self.1.max(o.1), self.2.max(o.2))
     }
     #[inline(always)]
     fn min(self, o: Self) -> Self {
-        Pair(self.0.min(o.0), self.1.min(o.1))
+        Triple(self.0.min(o.0), self.1.min(o.1), self.2.min(o.2))
     }
     #[inline(always)]
     fn gt(self, o: Self) -> Self::Mask {
-        (self.0.gt(o.0), self.1.gt(o.1))
+        (self.0.gt(o.0), self.1.gt(o.1), self.2.gt(o.2))
     }
     #[inline(always)]
     fn ge(self, o: Self) -> Self::Mask {
-        (self.0.ge(o.0), self.1.ge(o.1))
+        (self.0.ge(o.0), self.1.ge(o.1), self.2.ge(o.2))
     }
     #[inline(always)]
     fn eq(self, o: Self) -> Self::Mask {
-        (self.0.eq(o.0), self.1.eq(o.1))
+        (self.0.eq(o.0), self.1.eq(o.1), self.2.eq(o.2))
     }
     #[inline(always)]
     fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask {
-        (L::and(a.0, b.0), L::and(a.1, b.1))
+        (L::and(a.0, b.0), L::and(a.1, b.1), L::and(a.2, b.2))
     }
     #[inline(always)]
     fn and_not(a: Self::Mask, b: Self::Mask) -> Self::Mask {
-        (L::and_not(a.0, b.0), L::and_not(a.1, b.1))
+        (
+            L::and_not(a.0, b.0),
+            L::and_not(a.1, b.1),
+            L::and_not(a.2, b.2),
+        )
     }
     #[inline(always)]
     fn or(a: Self::Mask, b: Self::Mask) -> Self::Mask {
-        (L::or(a.0, b.0), L::or(a.1, b.1))
+        (L::or(a.0, b.0), L::or(a.1, b.1), L::or(a.2, b.2))
     }
     #[inline(always)]
     fn bits(m: Self::Mask) -> u32 {
-        L::bits(m.0) | L::bits(m.1) << L::WIDTH
+        L::bits(m.0) | L::bits(m.1) << L::WIDTH | L::bits(m.2) << (2 * L::WIDTH)
     }
     #[inline(always)]
     fn select(m: Self::Mask, a: Self, b: Self) -> Self {
-        Pair(L::select(m.0, a.0, b.0), L::select(m.1, a.1, b.1))
+        Triple(
+            L::select(m.0, a.0, b.0),
+            L::select(m.1, a.1, b.1),
+            L::select(m.2, a.2, b.2),
+        )
     }
     #[inline(always)]
     fn exponent_mantissa(self) -> (Self, Self) {
-        let ((e0, m0), (e1, m1)) = (self.0.exponent_mantissa(), self.1.exponent_mantissa());
-        (Pair(e0, e1), Pair(m0, m1))
+        let ((e0, m0), (e1, m1), (e2, m2)) = (
+            self.0.exponent_mantissa(),
+            self.1.exponent_mantissa(),
+            self.2.exponent_mantissa(),
+        );
+        (Triple(e0, e1, e2), Triple(m0, m1, m2))
     }
     #[inline(always)]
     fn times_pow2(self, k: Self) -> Self {
-        Pair(self.0.times_pow2(k.0), self.1.times_pow2(k.1))
+        Triple(
+            self.0.times_pow2(k.0),
+            self.1.times_pow2(k.1),
+            self.2.times_pow2(k.2),
+        )
     }
     #[inline(always)]
     fn mul_add(self, b: Self, c: Self) -> Self {
-        Pair(self.0.mul_add(b.0, c.0), self.1.mul_add(b.1, c.1))
+        Triple(
+            self.0.mul_add(b.0, c.0),
+            self.1.mul_add(b.1, c.1),
+            self.2.mul_add(b.2, c.2),
+        )
     }
 }

@@ -1,5 +1,5 @@
-//! The f32 reference sixteen fragments at a time, for the CPU batch evaluator
-//! ([`crate::specialise::shade_batch`]): structure of arrays in sixteen lanes, mirroring
+//! The f32 reference 24 fragments at a time, for the CPU batch evaluator
+//! ([`crate::specialise::shade_batch`]): structure of arrays in 24 lanes, mirroring
 //! `wgsl/phong.wgsl` through [`super::f32`] operation by operation.
 //!
 //! Every lane runs the scalar reference's operations in its order: IEEE add, sub, mul,
@@ -7,14 +7,15 @@
 //! lanes come in two implementations of one trait (`lane.rs`): an array of eight that
 //! LLVM vectorises for the build's target ([`Isa::Baseline`], SSE2 on x86-64), and one
 //! AVX2 register (`avx2.rs`, [`Isa::Avx2`], chosen at run time where the CPU has it). Both
-//! run as a `Pair`, two groups of eight side by side: every operation twice on independent
-//! registers, so that a core overlaps two dependency chains (one light's chain, from the
-//! vector to the light through its square root and divisions to `pow`, is long enough
-//! that a core runs out of independent work on one group alone). Nothing is fused (FMA
+//! run as a `Triple`, three groups of eight side by side: every operation three times on
+//! independent registers, so that a core overlaps three dependency chains (one light's
+//! chain, from the vector to the light through its square root and divisions to `pow`,
+//! is long enough that a core runs out of independent work on one group alone; three
+//! measured faster than two or four, `docs/cpu.md`). Nothing is fused (FMA
 //! would change the bits between them), so both give the same bits; a third,
 //! [`Isa::Avx2Fma`], fuses the multiply-adds, for measuring what FMA buys.
 //!
-//! The sixteen fragments are read as rows of sixteen floats (a [`Fragment`] is
+//! The 24 fragments are read as rows of sixteen floats (a [`Fragment`] is
 //! `repr(C)`) and transposed in registers (`Lane::transpose`).
 //!
 //! The one operation that is not the scalar reference's is `pow`. [`Pow::Lanes`] computes
@@ -32,10 +33,10 @@ mod pow;
 use glam::Vec3;
 
 use crate::scene::{DirectionalLight, Fragment, Lights, PointLight, SpotLight};
-use lane::{Lane, Pair, Portable};
+use lane::{Lane, Portable, Triple};
 
 /// How many fragments are shaded at once (a group; a last, partial group is padded).
-pub const LANES: usize = 16;
+pub const LANES: usize = 24;
 
 /// How the lanes compute `pow`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -239,8 +240,8 @@ fn diffuse<L: Lane>(n: V3<L>, l: V3<L>, kd: V3<L>, light_color: V3<L>) -> V3<L> 
 }
 
 /// One light's diffuse and specular terms up to `pow` ([`lit`]); [`Lit::finish`] adds
-/// them. The split puts no branch in [`lit`], so that two lights' [`lit`]s form one
-/// block of independent work the compiler can interleave ([`add_lights`]).
+/// them. The split lets [`PowCount`] count where `pow` runs by the lanes' own masks
+/// without shading.
 struct Lit<L: Lane> {
     diffuse: V3<L>,
     /// k_s i_s.
@@ -349,8 +350,9 @@ impl<L: Lane> Lit<L> {
     }
 }
 
-/// `color` plus each light's terms, in order (as the scalar reference sums them), two
-/// lights' [`lit`] at a time: measured faster than one (`docs/cpu.md`).
+/// `color` plus each light's terms, one light at a time, in order (as the scalar
+/// reference sums them): with three groups side by side, measured faster than two
+/// lights' [`lit`]s in one block (`docs/cpu.md`).
 #[inline(always)]
 fn add_lights<L: Lane, T>(
     mut color: V3<L>,
@@ -358,12 +360,7 @@ fn add_lights<L: Lane, T>(
     lights: &[T],
     lit: impl Fn(&T) -> Lit<L>,
 ) -> V3<L> {
-    let mut two = lights.chunks_exact(2);
-    for pair in &mut two {
-        let (a, b) = (lit(&pair[0]), lit(&pair[1]));
-        color = color.add(a.finish(m)).add(b.finish(m));
-    }
-    for light in two.remainder() {
+    for light in lights {
         color = color.add(lit(light).finish(m));
     }
     color
@@ -594,7 +591,7 @@ pub fn pow_runs(lights: &Lights, fragments: &[Fragment]) -> PowRuns {
     let ran = fragments
         .chunks(LANES)
         .map(|f| {
-            Group::<Pair<Portable>>::new(lights, &padded(f), Pow::Lanes)
+            Group::<Triple<Portable>>::new(lights, &padded(f), Pow::Lanes)
                 .fold(lights, PowCount(0))
                 .0
         })
@@ -659,7 +656,7 @@ fn dispatch(
         return;
     }
     let _ = isa;
-    shade_groups::<Pair<Portable>>(lights, fragments, out, pow, clamp);
+    shade_groups::<Triple<Portable>>(lights, fragments, out, pow, clamp);
 }
 
 /// [`shade_groups`] on AVX2 registers, compiled for AVX2: call it only where the CPU
@@ -673,7 +670,7 @@ fn shade_all_avx2(
     pow: Pow,
     clamp: bool,
 ) {
-    shade_groups::<Pair<avx2::Avx2<false>>>(lights, fragments, out, pow, clamp);
+    shade_groups::<Triple<avx2::Avx2<false>>>(lights, fragments, out, pow, clamp);
 }
 
 /// [`shade_groups`] on AVX2 registers with fused multiply-adds, compiled for AVX2 and
@@ -687,7 +684,7 @@ fn shade_all_avx2_fma(
     pow: Pow,
     clamp: bool,
 ) {
-    shade_groups::<Pair<avx2::Avx2<true>>>(lights, fragments, out, pow, clamp);
+    shade_groups::<Triple<avx2::Avx2<true>>>(lights, fragments, out, pow, clamp);
 }
 
 /// The loop over groups, inlined into each instruction set's function.
