@@ -31,7 +31,7 @@ the core: it does not model caches (step 5 counts the misses apart), branch
 mispredictions, or the front end. Check it where one can measure (docs/cpu.md:
 "A modelled profile") before trusting it where one cannot.
 
-Usage: scripts/model-lanes.py [--tree DIR] [--scene "4 point"] [--fragments 4096]
+Usage: scripts/model-lanes.py [--tree DIR] [--scene "4 point"] [--fragments 4608]
        [--reps 10] [--cache-fragments 65536] [--window 40000] [--cpus znver1,znver3]
        [--flop 71.9] [--keep FILE]
 """
@@ -339,7 +339,9 @@ def main():
     parser = OneLineErrors(description=__doc__.split("\n\n")[0])
     parser.add_argument("--tree", default=here, help="a phongkit checkout (default: this one)")
     parser.add_argument("--scene", default="4 point", help="a bench scene's name")
-    parser.add_argument("--fragments", type=at_least(16), default=4096)
+    # 4,608 is a multiple of every group size the lanes have had (16, 24): a partial last
+    # group is padded out of line, a call the walk cannot follow.
+    parser.add_argument("--fragments", type=at_least(16), default=4608)
     parser.add_argument("--reps", type=at_least(1), default=10)
     parser.add_argument("--cache-fragments", type=at_least(16), default=65536,
                         help="fragments of the cache simulation (more than its LL holds)")
@@ -375,7 +377,8 @@ def main():
         executed = sum(counts.values())
         calls = sum(1 for a in counts if a in code and code[a][0].startswith("call"))
         if calls:
-            fail(f"{FUNCTION} calls out of line in what ran ({calls} call sites): the walk does not follow calls")
+            fail(f"{FUNCTION} calls out of line in what ran ({calls} call sites): the walk does not follow calls "
+                 "(a --fragments that is not a multiple of the lanes' group pads its last group out of line)")
         if not executed:
             fail(f"callgrind counted nothing in {FUNCTION}")
         entry = min(a for a in counts if a in code)
