@@ -478,11 +478,7 @@ pub fn table(m: &Measured) -> String {
         ]
         .map(String::from);
         t.push_str(&markdown_table(&header, &rows));
-        let threads_peak = m
-            .peaks
-            .iter()
-            .find(|&&(p, i, _)| p == Peak::MulAdd && i == Isa::detected())
-            .and_then(|&(_, _, g)| g);
+        let threads_peak = peak_of(Peak::MulAdd, Isa::detected());
         if let (Some(one), Some(all)) = (m.one_thread_peak, threads_peak) {
             let _ = writeln!(t, "\n{}", threads_line(m.threads, one, all));
         }

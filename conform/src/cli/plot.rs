@@ -92,6 +92,8 @@ const LABEL_DESCENT: f64 = 3.0;
 /// A point's dot, and the margin a label keeps from another point's dot.
 const DOT_RADIUS: f64 = 5.0;
 const DOT_MARGIN: f64 = 4.0;
+/// How far a label at rest sits from its point: to the side, and its baseline above.
+const LABEL_OFFSET: f64 = 7.0;
 
 impl Label {
     /// A label for the point at (`px`, `py`): above and to its right, or to its left near
@@ -107,16 +109,16 @@ impl Label {
         dots: &[(f64, f64)],
     ) -> Label {
         let width = LABEL_CHAR_WIDTH * text.chars().count() as f64;
-        let left_of_point = px + 7.0 + width > right_edge;
+        let left_of_point = px + LABEL_OFFSET + width > right_edge;
         let left = if left_of_point {
-            px - 7.0 - width
+            px - LABEL_OFFSET - width
         } else {
-            px + 7.0
+            px + LABEL_OFFSET
         };
         let mut l = Label {
             left,
             right: left + width,
-            baseline: py - 7.0,
+            baseline: py - LABEL_OFFSET,
             left_of_point,
         };
         // Every move is downwards, below what it cleared: this ends.
@@ -136,7 +138,7 @@ impl Label {
     /// Whether the label has left its resting place beside the point at `py`, and needs a
     /// line to it.
     fn moved_from(&self, py: f64) -> bool {
-        self.baseline != py - 7.0
+        self.baseline != py - LABEL_OFFSET
     }
 
     /// Whether the text's box comes within [`DOT_MARGIN`] of the dot centred at `dot`.
