@@ -592,6 +592,130 @@ mod tests {
         assert!((cycles_per_evaluation(300.0, 1, 3.0) - 10.0).abs() < 1e-12);
     }
 
+    /// A made-up run: every kernel of [`kernels`] at 1,000 and 2,000 fragments, the
+    /// batch evaluator's lanes 10 ns a fragment-light plus 10 us, the libm-pow lanes
+    /// (the speed-ups' reference) twice as slow, `pow` in half the group-lights.
+    fn made_up(clock: Option<f64>) -> Measured {
+        let kernels = kernels();
+        let us = |u: u64| Duration::from_nanos(u * 1000);
+        let times = |lights: u64| -> Vec<Vec<Duration>> {
+            kernels
+                .iter()
+                .map(|&k| {
+                    let slow = if k == Kernel::Lanes(Pow::Libm, Isa::Baseline) {
+                        2
+                    } else {
+                        1
+                    };
+                    [1000, 2000]
+                        .map(|n| us(slow * (10 + n * lights / 100)))
+                        .to_vec()
+                })
+                .collect()
+        };
+        let mut peaks = Vec::new();
+        if Isa::detected() != Isa::Baseline {
+            peaks.push((Peak::MulAdd, Isa::Baseline, Some(50.0)));
+        }
+        peaks.push((Peak::MulAdd, Isa::detected(), Some(100.0)));
+        peaks.push((Peak::Fma, Isa::Avx2, None));
+        Measured {
+            sizes: vec![1000, 2000],
+            rounds: 3,
+            repetitions: 5,
+            threads: 2,
+            kernels: kernels.clone(),
+            scenes: vec![
+                SceneRow {
+                    name: "4 point",
+                    lights: 4,
+                    times: times(4),
+                },
+                SceneRow {
+                    name: "8 mixed",
+                    lights: 8,
+                    times: times(8),
+                },
+            ],
+            peaks,
+            one_thread_peak: Some(50.0),
+            rounds_of_four: vec![(90.0, 100.0), (100.0, 100.0), (110.0, 100.0)],
+            pow_runs_of_four: lanes::PowRuns { of: 8, ran: 4 },
+            divider: Some((3.0, 1.0)),
+            clock,
+        }
+    }
+
+    #[test]
+    fn the_table_reports_each_kernel_and_the_fraction_of_the_measured_peak() {
+        let t = table(&made_up(Some(2.5)));
+        // 2,000 fragments of 4 lights in 90 us: 88.9M evaluations/s, 10 ns a
+        // fragment-light between the sizes, 2 threads at 2.5 GHz: 56.2 cycles each.
+        let lanes = Kernel::Lanes(Pow::Lanes, Isa::detected()).name();
+        let row = format!(
+            "| 4 point (4 lights) | {lanes} | 0.050 | 0.090 | 88.9 | 10.00 | 56.2 | 2.00 / 2.00 |"
+        );
+        assert!(t.contains(&row), "{row}\n{t}");
+        assert!(t.contains("| 8 mixed (8 lights) | scalar reference (baseline) | 0.090 | 0.170 | 94.1 | 10.00 | 53.1 | 2.00 / 2.00 |"), "{t}");
+        assert!(
+            t.contains(
+                "| lanes, libm pow, baseline | 0.100 | 0.180 | 44.4 | 20.00 | 112.5 | 1.00 / 1.00 |"
+            ),
+            "{t}"
+        );
+        // pow in half the group-lights: 72.5 flop run, 6.44 GFLOP/s, 6.4% of the
+        // 100 GFLOP/s peak (8.2% counting every pow's 92); the FMA peak not on this CPU.
+        let peak = format!(
+            "| multiply + add, {} | 100.0 | 20.0 | 6.4% | 8.2% |",
+            Isa::detected().name()
+        );
+        assert!(t.contains(&peak), "{peak}\n{t}");
+        assert!(
+            t.contains("| FMA, avx2 | not on this CPU | n/a | n/a | n/a |"),
+            "{t}"
+        );
+        assert!(t.contains("ran pow in 4 of 8 group-lights (50.0%"), "{t}");
+        assert!(
+            t.contains("so they ran 72.5 flop per evaluation: 6.4 GFLOP/s (8.2 counting"),
+            "{t}"
+        );
+        assert!(t.contains("the 2 threads' 100.0 are 2.00x that"), "{t}");
+        assert!(
+            t.contains(&format!(
+                "56.25 cycles of a thread per evaluation ({:.0} per group of {} fragments",
+                56.25 * lanes::LANES as f64,
+                lanes::LANES
+            )),
+            "{t}"
+        );
+        assert!(t.contains("run 1.29 flop a cycle a thread"), "{t}");
+        assert!(
+            t.contains("**7.2 (6.5..8.0)** counting the flop run, 9.2 (8.3..10.1)"),
+            "{t}"
+        );
+        // 6 divisions of 3 G/s and 1.5 square roots of 1 G/s at 88.9M evaluations/s:
+        // 17.8% + 13.3%.
+        assert!(t.contains("busy **31%**"), "{t}");
+        // The fused lanes, where this CPU runs them: as fast as the unfused ones here.
+        assert_eq!(t.contains("With FMA"), Isa::Avx2Fma.runs_here(), "{t}");
+        if Isa::Avx2Fma.runs_here() {
+            assert!(t.contains("88.9 M evaluations/s = 6.4 GFLOP/s of the flop run, 1.00x the bit-identical lanes, n/a of the FMA peak and 6.4% of the multiply + add peak"), "{t}");
+        }
+    }
+
+    #[test]
+    fn without_a_measured_clock_the_table_gives_no_cycles() {
+        let t = table(&made_up(None));
+        assert!(t.contains("| 88.9 | 10.00 | n/a | 2.00 / 2.00 |"), "{t}");
+        assert!(
+            t.contains("at the clock measured on the same threads after them, not measured"),
+            "{t}"
+        );
+        assert!(!t.contains("In cycles"), "{t}");
+        assert!(t.contains("| multiply + add, "), "{t}");
+        assert!(!t.contains("| 20.0 |"), "{t}");
+    }
+
     #[test]
     fn the_flop_run_leaves_out_pow_where_it_did_not_run() {
         let flop = |ran| flop_run(lanes::PowRuns { of: 10, ran });
