@@ -130,6 +130,19 @@ impl<const FMA: bool> Lane for Avx2<FMA> {
         Avx2(avx!(_mm256_min_ps(self.0, o.0)))
     }
     #[inline(always)]
+    fn abs(self) -> Self {
+        Avx2(avx!(_mm256_andnot_ps(_mm256_set1_ps(-0.0), self.0)))
+    }
+    /// One comparison of the three or-ed together: their magnitude bits are all zero
+    /// exactly where the or's are, and then it is a zero, never a NaN.
+    #[inline(always)]
+    fn all_zero(a: Self, b: Self, c: Self) -> Self::Mask {
+        avx!(_mm256_cmp_ps::<_CMP_EQ_OQ>(
+            _mm256_or_ps(_mm256_or_ps(a.0, b.0), c.0),
+            _mm256_setzero_ps()
+        ))
+    }
+    #[inline(always)]
     fn gt(self, o: Self) -> Self::Mask {
         avx!(_mm256_cmp_ps::<_CMP_GT_OQ>(self.0, o.0))
     }

@@ -38,6 +38,8 @@ pub(super) trait Lane:
     fn max(self, o: Self) -> Self;
     /// `self < o ? self : o` per lane.
     fn min(self, o: Self) -> Self;
+    /// `|self|` per lane: the sign bit cleared (a NaN stays a NaN).
+    fn abs(self) -> Self;
     fn gt(self, o: Self) -> Self::Mask;
     fn ge(self, o: Self) -> Self::Mask;
     fn eq(self, o: Self) -> Self::Mask;
@@ -49,6 +51,17 @@ pub(super) trait Lane:
     fn or(a: Self::Mask, b: Self::Mask) -> Self::Mask;
     /// Bit i set where lane i's condition holds.
     fn bits(m: Self::Mask) -> u32;
+    /// Lanes where `a`, `b` and `c` are all zero, of either sign.
+    #[inline(always)]
+    fn all_zero(a: Self, b: Self, c: Self) -> Self::Mask {
+        let zero = Self::splat(0.0);
+        Self::and(Self::and(a.eq(zero), b.eq(zero)), c.eq(zero))
+    }
+    /// Whether the condition holds in some lane (`bits(m) != 0`, without the bits).
+    #[inline(always)]
+    fn any(m: Self::Mask) -> bool {
+        Self::bits(m) != 0
+    }
     /// `a` where the condition holds, `b` elsewhere.
     fn select(m: Self::Mask, a: Self, b: Self) -> Self;
     /// For normal positive lanes, `(e, m)` with `self = 2^e m`, e an integer as f32 and
@@ -154,6 +167,10 @@ impl Lane for Portable {
     #[inline(always)]
     fn max(self, o: Self) -> Self {
         self.zip(o, |a, b| if a > b { a } else { b })
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        Portable(self.0.map(f32::abs))
     }
     #[inline(always)]
     fn min(self, o: Self) -> Self {
@@ -279,6 +296,18 @@ impl<L: Lane> Lane for Triple<L> {
         Triple(self.0.max(o.0), self.1.max(o.1), self.2.max(o.2))
     }
     #[inline(always)]
+    fn abs(self) -> Self {
+        Triple(self.0.abs(), self.1.abs(), self.2.abs())
+    }
+    #[inline(always)]
+    fn all_zero(a: Self, b: Self, c: Self) -> Self::Mask {
+        (
+            L::all_zero(a.0, b.0, c.0),
+            L::all_zero(a.1, b.1, c.1),
+            L::all_zero(a.2, b.2, c.2),
+        )
+    }
+    #[inline(always)]
     fn min(self, o: Self) -> Self {
         Triple(self.0.min(o.0), self.1.min(o.1), self.2.min(o.2))
     }
@@ -313,6 +342,12 @@ impl<L: Lane> Lane for Triple<L> {
     #[inline(always)]
     fn bits(m: Self::Mask) -> u32 {
         L::bits(m.0) | L::bits(m.1) << L::WIDTH | L::bits(m.2) << (2 * L::WIDTH)
+    }
+    /// One test of the three masks or-ed together (a whole group's bits take packing
+    /// instructions that a branch on "some lane" does not need).
+    #[inline(always)]
+    fn any(m: Self::Mask) -> bool {
+        L::any(L::or(L::or(m.0, m.1), m.2))
     }
     #[inline(always)]
     fn select(m: Self::Mask, a: Self, b: Self) -> Self {

@@ -274,10 +274,7 @@ fn lit<L: Lane>(
     let r = n.scale(L::splat(2.0) * n_dot_l).sub(l);
     let r_dot_v = r.dot(v);
     let coefficient = m.specular.mul(V3::splat(specular_color));
-    let no_coefficient = L::and(
-        L::and(coefficient.x.eq(zero), coefficient.y.eq(zero)),
-        coefficient.z.eq(zero),
-    );
+    let no_coefficient = L::all_zero(coefficient.x, coefficient.y, coefficient.z);
     let active = L::and_not(L::and(n_dot_l.gt(zero), r_dot_v.gt(zero)), no_coefficient);
     Lit {
         diffuse,
@@ -311,17 +308,16 @@ impl<L: Lane> Lit<L> {
         )
     }
 
-    /// Bit i set where lane i needs `pow`: none, and the group skips it.
+    /// Whether some lane needs `pow`: none, and the group skips it.
     #[inline(always)]
-    fn pow_lanes(&self) -> u32 {
-        L::bits(self.active)
+    fn needs_pow(&self) -> bool {
+        L::any(self.active)
     }
 
     /// The rest of `phong_specular`: `pow` where some lane is active.
     #[inline(always)]
     fn specular(&self, m: &Materials<L>) -> V3<L> {
-        let lanes = self.pow_lanes();
-        if lanes == 0 {
+        if !self.needs_pow() {
             return V3::zero();
         }
         let p = match m.pow {
@@ -333,6 +329,7 @@ impl<L: Lane> Lit<L> {
                 || self.negligible(),
             ),
             Pow::Libm => {
+                let lanes = L::bits(self.active);
                 let (mut base, mut exponent) = ([0.0; LANES], [0.0; LANES]);
                 self.r_dot_v.store(&mut base);
                 m.shininess.store(&mut exponent);
@@ -375,7 +372,7 @@ fn add_lights<L: Lane, T>(
 #[inline(always)]
 fn absorbs<L: Lane>(d: L, c: L) -> L::Mask {
     let zero = L::splat(0.0);
-    let (d, c) = (d.max(zero - d), c.max(zero - c));
+    let (d, c) = (d.abs(), c.abs());
     let large = L::and(
         d.ge(L::splat(2f32.powi(-100))),
         (d * L::splat(2f32.powi(73))).gt(c),
@@ -541,7 +538,7 @@ struct PowCount(usize);
 impl<L: Lane> Fold<L> for PowCount {
     #[inline(always)]
     fn fold<T>(self, _: &Materials<L>, lights: &[T], lit: impl Fn(&T) -> Lit<L>) -> Self {
-        PowCount(self.0 + lights.iter().filter(|l| lit(l).pow_lanes() != 0).count())
+        PowCount(self.0 + lights.iter().filter(|l| lit(l).needs_pow()).count())
     }
 }
 
@@ -742,6 +739,79 @@ mod tests {
             let p = f32::from_bits(p_bits);
             if absorbs_one(d, c) {
                 prop_assert_eq!((d + c * p).to_bits(), (d + c * 0.0).to_bits(), "d {:e} c {:e} p {:e}", d, c, p);
+            }
+        }
+    }
+
+    /// `all_zero(a, b, c)`'s bits and `abs(a)` on lanes `L`.
+    fn all_zero_and_abs<L: Lane>(
+        a: [f32; EIGHT],
+        b: [f32; EIGHT],
+        c: [f32; EIGHT],
+    ) -> (u32, [f32; EIGHT]) {
+        let (a, b, c) = (L::load(&a), L::load(&b), L::load(&c));
+        let mut abs = [0.0; EIGHT];
+        a.abs().store(&mut abs);
+        (L::bits(L::all_zero(a, b, c)), abs)
+    }
+
+    #[test]
+    fn all_zero_and_abs_are_the_scalar_tests_on_every_isa() {
+        // Zeros, subnormals, normals, infinities and NaNs (quiet, signalling, negative).
+        let values = [
+            0x0000_0000,
+            0x8000_0000,
+            0x0000_0001,
+            0x8000_0001,
+            0x0080_0000,
+            0x3f80_0000,
+            0xbf80_0000,
+            0x7f80_0000,
+            0xff80_0000,
+            0x7fc0_0000,
+            0xffc0_0000,
+            0x7f80_0001,
+        ]
+        .map(f32::from_bits);
+        let mut triples = Vec::new();
+        for a in values {
+            for b in values {
+                triples.extend(values.map(|c| [a, b, c]));
+            }
+        }
+        for chunk in triples.chunks(EIGHT) {
+            let column = |k: usize| -> [f32; EIGHT] {
+                std::array::from_fn(|i| chunk[i.min(chunk.len() - 1)][k])
+            };
+            let (a, b, c) = (column(0), column(1), column(2));
+            let zero: u32 = (0..EIGHT)
+                .filter(|&i| a[i] == 0.0 && b[i] == 0.0 && c[i] == 0.0)
+                .map(|i| 1 << i)
+                .sum();
+            let abs = a.map(|a| a.abs().to_bits());
+            let (bits, got) = all_zero_and_abs::<Portable>(a, b, c);
+            assert_eq!(
+                (bits, got.map(f32::to_bits)),
+                (zero, abs),
+                "{a:?} {b:?} {c:?}"
+            );
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx2") {
+                #[target_feature(enable = "avx2")]
+                fn on_avx2(
+                    a: [f32; EIGHT],
+                    b: [f32; EIGHT],
+                    c: [f32; EIGHT],
+                ) -> (u32, [f32; EIGHT]) {
+                    all_zero_and_abs::<super::avx2::Avx2<false>>(a, b, c)
+                }
+                // SAFETY: the CPU has AVX2.
+                let (bits, got) = unsafe { on_avx2(a, b, c) };
+                assert_eq!(
+                    (bits, got.map(f32::to_bits)),
+                    (zero, abs),
+                    "avx2: {a:?} {b:?} {c:?}"
+                );
             }
         }
     }

@@ -23,7 +23,7 @@ pub(super) fn pow<L: Lane>(x: L, y: L, active: L::Mask, negligible: impl FnOnce(
     let t = y * log2(x, active);
     let tiny = L::and(L::splat(NEGLIGIBLE_BELOW).ge(t), active);
     // Every tiny lane negligible: 0 there, and exp2 scales them by 2^0 instead.
-    if L::bits(tiny) != 0 && L::bits(L::and_not(tiny, negligible())) == 0 {
+    if L::any(tiny) && !L::any(L::and_not(tiny, negligible())) {
         let zero = L::splat(0.0);
         return L::select(tiny, zero, exp2(L::select(tiny, zero, t)));
     }
@@ -43,7 +43,7 @@ fn log2<L: Lane>(x: L, active: L::Mask) -> L {
     // an inactive lane's R.V is often <= 0, and took the branch in 28% of the 4-point
     // scene's pows before they were left out (`docs/cpu.md`).
     let small = L::and(L::splat(f32::MIN_POSITIVE).gt(x), active);
-    let (e, m) = if L::bits(small) == 0 {
+    let (e, m) = if !L::any(small) {
         x.exponent_mantissa()
     } else {
         let (e, m) = L::select(small, x * L::splat(8_388_608.0), x).exponent_mantissa();
