@@ -646,73 +646,74 @@ mod tests {
         }
     }
 
+    /// Asserts that `table` holds each of `lines`.
+    fn assert_holds(table: &str, lines: &[&str]) {
+        for line in lines {
+            assert!(table.contains(line), "no {line:?} in\n{table}");
+        }
+    }
+
     #[test]
     fn the_table_reports_each_kernel_and_the_fraction_of_the_measured_peak() {
         let t = table(&made_up(Some(2.5)));
-        // 2,000 fragments of 4 lights in 90 us: 88.9M evaluations/s, 10 ns a
-        // fragment-light between the sizes, 2 threads at 2.5 GHz: 56.2 cycles each.
         let lanes = Kernel::Lanes(Pow::Lanes, Isa::detected()).name();
-        let row = format!(
-            "| 4 point (4 lights) | {lanes} | 0.050 | 0.090 | 88.9 | 10.00 | 56.2 | 2.00 / 2.00 |"
+        let isa = Isa::detected().name();
+        let per_group = format!(
+            "56.25 cycles of a thread per evaluation ({:.0} per group of {} fragments",
+            56.25 * lanes::LANES as f64,
+            lanes::LANES
         );
-        assert!(t.contains(&row), "{row}\n{t}");
-        assert!(t.contains("| 8 mixed (8 lights) | scalar reference (baseline) | 0.090 | 0.170 | 94.1 | 10.00 | 53.1 | 2.00 / 2.00 |"), "{t}");
-        assert!(
-            t.contains(
-                "| lanes, libm pow, baseline | 0.100 | 0.180 | 44.4 | 20.00 | 112.5 | 1.00 / 1.00 |"
-            ),
-            "{t}"
+        assert_holds(
+            &t,
+            &[
+                // 2,000 fragments of 4 lights in 90 us: 88.9M evaluations/s, 10 ns a
+                // fragment-light between the sizes, 2 threads at 2.5 GHz: 56.2 cycles
+                // each; twice as fast as the libm-pow lanes.
+                &format!(
+                    "| 4 point (4 lights) | {lanes} | 0.050 | 0.090 | 88.9 | 10.00 | 56.2 | 2.00 / 2.00 |"
+                ),
+                "| 8 mixed (8 lights) | scalar reference (baseline) | 0.090 | 0.170 | 94.1 | 10.00 | 53.1 | 2.00 / 2.00 |",
+                "| lanes, libm pow, baseline | 0.100 | 0.180 | 44.4 | 20.00 | 112.5 | 1.00 / 1.00 |",
+                // pow in half the group-lights: 72.5 flop run, 6.44 GFLOP/s, 6.4% of the
+                // 100 GFLOP/s peak (8.2% counting every pow's 92); the FMA peak not on
+                // this CPU.
+                &format!("| multiply + add, {isa} | 100.0 | 20.0 | 6.4% | 8.2% |"),
+                "| FMA, avx2 | not on this CPU | n/a | n/a | n/a |",
+                "ran pow in 4 of 8 group-lights (50.0%",
+                "so they ran 72.5 flop per evaluation: 6.4 GFLOP/s (8.2 counting",
+                "the 2 threads' 100.0 are 2.00x that",
+                &per_group,
+                "run 1.29 flop a cycle a thread",
+                "**7.2 (6.5..8.0)** counting the flop run, 9.2 (8.3..10.1)",
+                // 6 divisions of 3 G/s and 1.5 square roots of 1 G/s at 88.9M
+                // evaluations/s: 17.8% + 13.3%.
+                "busy **31%**",
+            ],
         );
-        // pow in half the group-lights: 72.5 flop run, 6.44 GFLOP/s, 6.4% of the
-        // 100 GFLOP/s peak (8.2% counting every pow's 92); the FMA peak not on this CPU.
-        let peak = format!(
-            "| multiply + add, {} | 100.0 | 20.0 | 6.4% | 8.2% |",
-            Isa::detected().name()
-        );
-        assert!(t.contains(&peak), "{peak}\n{t}");
-        assert!(
-            t.contains("| FMA, avx2 | not on this CPU | n/a | n/a | n/a |"),
-            "{t}"
-        );
-        assert!(t.contains("ran pow in 4 of 8 group-lights (50.0%"), "{t}");
-        assert!(
-            t.contains("so they ran 72.5 flop per evaluation: 6.4 GFLOP/s (8.2 counting"),
-            "{t}"
-        );
-        assert!(t.contains("the 2 threads' 100.0 are 2.00x that"), "{t}");
-        assert!(
-            t.contains(&format!(
-                "56.25 cycles of a thread per evaluation ({:.0} per group of {} fragments",
-                56.25 * lanes::LANES as f64,
-                lanes::LANES
-            )),
-            "{t}"
-        );
-        assert!(t.contains("run 1.29 flop a cycle a thread"), "{t}");
-        assert!(
-            t.contains("**7.2 (6.5..8.0)** counting the flop run, 9.2 (8.3..10.1)"),
-            "{t}"
-        );
-        // 6 divisions of 3 G/s and 1.5 square roots of 1 G/s at 88.9M evaluations/s:
-        // 17.8% + 13.3%.
-        assert!(t.contains("busy **31%**"), "{t}");
         // The fused lanes, where this CPU runs them: as fast as the unfused ones here.
         assert_eq!(t.contains("With FMA"), Isa::Avx2Fma.runs_here(), "{t}");
         if Isa::Avx2Fma.runs_here() {
-            assert!(t.contains("88.9 M evaluations/s = 6.4 GFLOP/s of the flop run, 1.00x the bit-identical lanes, n/a of the FMA peak and 6.4% of the multiply + add peak"), "{t}");
+            assert_holds(
+                &t,
+                &[
+                    "88.9 M evaluations/s = 6.4 GFLOP/s of the flop run, 1.00x the bit-identical lanes, n/a of the FMA peak and 6.4% of the multiply + add peak",
+                ],
+            );
         }
     }
 
     #[test]
     fn without_a_measured_clock_the_table_gives_no_cycles() {
         let t = table(&made_up(None));
-        assert!(t.contains("| 88.9 | 10.00 | n/a | 2.00 / 2.00 |"), "{t}");
-        assert!(
-            t.contains("at the clock measured on the same threads after them, not measured"),
-            "{t}"
+        assert_holds(
+            &t,
+            &[
+                "| 88.9 | 10.00 | n/a | 2.00 / 2.00 |",
+                "at the clock measured on the same threads after them, not measured",
+                "| multiply + add, ",
+            ],
         );
         assert!(!t.contains("In cycles"), "{t}");
-        assert!(t.contains("| multiply + add, "), "{t}");
         assert!(!t.contains("| 20.0 |"), "{t}");
     }
 
