@@ -1,6 +1,7 @@
 //! Headless Chromium as a child process: a throw-away profile directory, no network
-//! beyond loopback, its own process group, and a `Drop` that kills that group and waits
-//! for it, so no process is left behind and no temporary directory stays.
+//! beyond loopback, its own process group, its own temporary directory (`TMPDIR`), and a
+//! `Drop` that kills that group and waits for it, so no process is left behind and no
+//! temporary directory stays.
 
 use std::fs::File;
 use std::path::PathBuf;
@@ -67,6 +68,10 @@ impl Chromium {
         let child = Command::new(&program)
             .args(flags(&profile))
             .arg(url)
+            // Chromium makes a directory for its singleton socket in the temporary
+            // directory and leaves it there when it is killed; inside ours, it goes
+            // with the profile.
+            .env("TMPDIR", dir.path())
             .stdin(Stdio::null())
             .stdout(
                 log.try_clone()

@@ -319,8 +319,19 @@ fn group_members(group: u32) -> Vec<u32> {
         .collect()
 }
 
+/// The entries of `dir` whose names Chromium gives its singleton socket's directory.
+fn chromium_singletons(dir: &std::path::Path) -> Vec<std::ffi::OsString> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| Some(e.ok()?.file_name()))
+        .filter(|name| name.to_string_lossy().starts_with("org.chromium."))
+        .collect()
+}
+
 #[test]
-fn a_dropped_browser_leaves_no_process_and_no_profile_directory() {
+fn a_dropped_browser_leaves_no_process_and_no_temporary_directory() {
+    let system = std::env::temp_dir();
+    let before = chromium_singletons(&system);
     let b = browser();
     let (pid, dir) = (b.pid(), b.profile_dir().unwrap());
     assert!(
@@ -328,9 +339,30 @@ fn a_dropped_browser_leaves_no_process_and_no_profile_directory() {
         "Chromium runs helpers in its group"
     );
     assert!(dir.is_dir());
+    // Chromium's singleton socket is in the browser's own temporary directory, not the
+    // system's, where a killed Chromium leaves it behind.
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(10);
+    while chromium_singletons(&dir).is_empty() {
+        assert!(
+            std::time::Instant::now() < deadline,
+            "no singleton directory in {}",
+            dir.display()
+        );
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
     drop(b);
     assert_eq!(group_members(pid), Vec::<u32>::new());
     assert!(!dir.exists(), "{}", dir.display());
+    let left: Vec<_> = chromium_singletons(&system)
+        .into_iter()
+        .filter(|name| !before.contains(name))
+        .collect();
+    assert_eq!(
+        left,
+        Vec::<std::ffi::OsString>::new(),
+        "in {}",
+        system.display()
+    );
 }
 
 #[test]
