@@ -14,7 +14,10 @@ whole time in the divider. This asks the core instead:
 2. from the three times gives each kind its cycles alone and the multiply-pipe and
    add-pipe cycles it takes from the multiplies and the adds, and sorts it into a class:
    the multiply pipes, the add pipes, one of each (a shuffle), any of the four, or a unit
-   of its own (loads, stores, the divider);
+   of its own (loads, stores, the divider); and, from chains of dependent instructions,
+   the latencies a loop's chains are made of (an add, a multiply, a division, a square
+   root, a logic instruction on either side, a crossing between the FP and the integer
+   side, a spill and its reload), and how many instructions a cycle the core issues;
 3. with `--walk FILE` (the assembly `scripts/model-lanes.py --keep FILE` writes, the run's
    mix of instructions), adds up what the walk needs of each resource, a lower bound on
    its cycles that no schedule beats: the four FP pipes shared out as well as the classes
@@ -53,6 +56,7 @@ KINDS = {
     ("vandps", "reg"): "vandps %ymm15, %ymm14, %ymm{d}",
     ("vandps", "mem"): f"vandps {LOAD}, %ymm14, %ymm{{d}}",
     ("vandnps", "reg"): "vandnps %ymm15, %ymm14, %ymm{d}",
+    ("vandnps", "mem"): f"vandnps {LOAD}, %ymm14, %ymm{{d}}",
     ("vorps", "reg"): "vorps %ymm15, %ymm14, %ymm{d}",
     ("vxorps", "reg"): "vxorps %ymm15, %ymm14, %ymm{d}",
     ("vpand", "reg"): "vpand %ymm15, %ymm14, %ymm{d}",
@@ -92,6 +96,25 @@ DIVIDER = {"vdivps", "vsqrtps"}
 # macro-op): 25 a loop, 4 cycles' work for either side alone.
 ISSUE = [f"vpand %ymm15, %ymm14, %ymm{i % 8}" for i in range(16)] + [f"add $1, %r{8 + i}" for i in range(8)]
 ISSUE_OPS = 25
+# Chains of dependent instructions on %ymm0 (%ymm1 is 1.0, as every register starts):
+# name -> (the loop, the latencies it adds up, by name, besides its own).
+LATENCIES = {
+    "vaddps": (["vaddps %ymm1, %ymm0, %ymm0"] * 4, []),
+    "vmulps": (["vmulps %ymm1, %ymm0, %ymm0"] * 4, []),
+    "vdivps": (["vdivps %ymm1, %ymm0, %ymm0"], []),
+    "vsqrtps": (["vsqrtps %ymm0, %ymm0"], []),
+    "vandps": (["vandps %ymm1, %ymm0, %ymm0"] * 4, []),
+    "vpand": (["vpand %ymm1, %ymm0, %ymm0"] * 4, []),
+    # Two adds and two integer ands alternating: what is left over their latencies is
+    # four crossings between the FP and the integer side.
+    "FP <-> integer crossing": (["vaddps %ymm1, %ymm0, %ymm0", "vpand %ymm1, %ymm0, %ymm0"] * 2,
+                                ["vaddps", "vaddps", "vpand", "vpand"]),
+    # A spill and its reload on the chain, and an add.
+    "256-bit store, then load": ([f"vmovups %ymm0, {STORE}", f"vmovups {STORE}, %ymm0",
+                                  "vaddps %ymm1, %ymm0, %ymm0"], ["vaddps"]),
+}
+# How many of the measured thing each chain holds.
+LATENCY_COUNT = {"vaddps": 4, "vmulps": 4, "vandps": 4, "vpand": 4, "FP <-> integer crossing": 4}
 # The FP pipes each class may use: two multiply pipes (0, 1), two add pipes (2, 3).
 PIPES = {"multiply": (0, 1), "add": (2, 3), "shuffle": (1, 2), "any": (0, 1, 2, 3)}
 
@@ -152,18 +175,21 @@ def c_source(loops, iterations, rounds=7):
     out = [HEADER]
     clock = ["add %rbx, %rax"] * 8
     bodies = [clock, *loops]
-    zero = "".join(f'"vxorps %%ymm{r}, %%ymm{r}, %%ymm{r}\\n"' for r in range(16))
+    # Every register 1.0 (the slots' value), so that no lane is a zero, NaN or subnormal
+    # the divider or a multiply might treat apart.
+    zero = "".join(f'"vmovups 64(%1), %%ymm{r}\\n"' for r in range(16))
     for index, body in enumerate(bodies):
         # Registers are %%name in extended asm; %0 and %1 are the operands.
         asm = "".join('"' + re.sub(r"%(?!\d)", "%%", line) + '\\n"' for line in body)
         out.append(f"static void loop{index}(long k) {{")
-        out.append(f"    __asm__ volatile({zero} \"mov $1, %%rbx\\n\" \"xor %%eax, %%eax\\n\" \"1:\\n\" {asm} "
+        out.append(f"    __asm__ volatile({zero} \"mov $1, %%rbx\\n\" \"xor %%eax, %%eax\\n\" \".p2align 6\\n1:\\n\" {asm} "
                    f"\"dec %0\\n\" \"jnz 1b\\n\" : \"+r\"(k) : \"r\"(slots) : CLOBBERS, \"rax\", \"rbx\");")
         out.append("}")
     out.append(f"static void (*const loops[])(long) = {{{', '.join(f'loop{i}' for i in range(len(bodies)))}}};")
     out.append("int main(void) {")
     out.append(f"    enum {{ LOOPS = {len(bodies)} }};")
     out.append("    double best[LOOPS];")
+    out.append("    for (int i = 0; i < 64; i++) slots[i] = 1.0f;")
     out.append("    for (int i = 0; i < LOOPS; i++) best[i] = 1e30;")
     out.append(f"    for (int r = 0; r < {rounds}; r++)")
     out.append("        for (int i = 0; i < LOOPS; i++) {")
@@ -201,6 +227,9 @@ def measure(iterations, cc):
             keys.append((kind, others))
     loops.append(ISSUE)
     keys.append(("issue", None))
+    for name, (body, _) in LATENCIES.items():
+        loops.append(body)
+        keys.append(("latency", name))
     # The multiplies and adds alone, eight and twelve of them.
     for others in base:
         for count in (8, 12):
@@ -222,7 +251,8 @@ def measure(iterations, cc):
         shutil.rmtree(work, ignore_errors=True)
     ghz = 8 * iterations / times[0] / 1e9
     cycles = {key: t * ghz * 1e9 / iterations for key, t in zip(keys, times[1:])}
-    return derive(cycles), ISSUE_OPS / cycles[("issue", None)], ghz
+    chains = {name: cycles[("latency", name)] for name in LATENCIES}
+    return derive(cycles), ISSUE_OPS / cycles[("issue", None)], latencies(chains), ghz
 
 
 def derive(cycles):
@@ -241,6 +271,17 @@ def derive(cycles):
         per = alone / count
         table[kind] = (per, took[0], took[1], classify(per, took[0], took[1], divider))
     return table
+
+
+def latencies(chains):
+    """Each chain's latency, in cycles, from its cycles a loop iteration: the loop's
+    time less the latencies of the other instructions it holds, over how many of the
+    thing measured it holds."""
+    out = {}
+    for name, (_, others) in LATENCIES.items():
+        rest = sum(out[o] for o in others)
+        out[name] = (chains[name] - rest) / LATENCY_COUNT.get(name, 1)
+    return out
 
 
 def fp_bound(load):
@@ -346,7 +387,7 @@ def main():
         print(f"probe-pipes: --cpu: {e.strerror}: {args.cpu}", file=sys.stderr)
         sys.exit(2)
     cc = shutil.which("cc") or fail("no cc on PATH")
-    table, issue, ghz = measure(args.iterations, cc)
+    table, issue, chains, ghz = measure(args.iterations, cc)
     print(f"clock {ghz:.2f} GHz (a chain of dependent adds), CPU {args.cpu}; "
           f"{issue:.2f} instructions a cycle issued at most (FP logic and integer adds, 1:1 their pipes)")
     print()
@@ -354,6 +395,8 @@ def main():
     print("|---|---|---|---|---|---|")
     for (op, form), (per, mul, add, cls) in table.items():
         print(f"| {op} | {form} | {per:.2f} | {mul:.2f} | {add:.2f} | {cls} |")
+    print()
+    print("latencies (cycles): " + ", ".join(f"{name} {cycles:.1f}" for name, cycles in chains.items()))
     if lines is None:
         return
     needs, missing, instructions = budget(lines, table)

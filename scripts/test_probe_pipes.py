@@ -110,6 +110,20 @@ class Classes(unittest.TestCase):
         self.assertEqual(bound({**zero, "multiply": 10, "add": 10, "shuffle": 4}), 6.0)
 
 
+class Latencies(unittest.TestCase):
+    def test_each_chain_less_the_latencies_it_adds_up(self):
+        chains = {name: 0.0 for name in probe_pipes.LATENCIES}
+        chains.update({"vaddps": 12.0, "vpand": 4.0, "vdivps": 11.0,
+                       "FP <-> integer crossing": 12.0, "256-bit store, then load": 13.0})
+        got = probe_pipes.latencies(chains)
+        self.assertEqual(got["vaddps"], 3.0)
+        self.assertEqual(got["vdivps"], 11.0)
+        # 12 cycles for two adds (3 each), two ands (1 each) and four crossings.
+        self.assertEqual(got["FP <-> integer crossing"], 1.0)
+        # 13 cycles for the round trip and an add.
+        self.assertEqual(got["256-bit store, then load"], 10.0)
+
+
 class Budget(unittest.TestCase):
     def test_a_walk_adds_up_to_each_resource(self):
         table = probe_pipes.derive(synthetic_cycles())

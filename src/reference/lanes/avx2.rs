@@ -174,6 +174,18 @@ impl<const FMA: bool> Lane for Avx2<FMA> {
     fn select(m: Self::Mask, a: Self, b: Self) -> Self {
         Avx2(avx!(_mm256_blendv_ps(b.0, a.0, m)))
     }
+    // A mask is a comparison's (every bit of a lane set or clear) or an and, and-not or
+    // or of such: and-ing with it is the select, and LLVM, which cannot always tell (a
+    // mask kept across a branch), would otherwise select by the sign bit alone, with an
+    // integer compare and an integer and, each a cycle between the domains (docs/cpu.md).
+    #[inline(always)]
+    fn keep(m: Self::Mask, a: Self) -> Self {
+        Avx2(avx!(_mm256_and_ps(m, a.0)))
+    }
+    #[inline(always)]
+    fn clear(m: Self::Mask, a: Self) -> Self {
+        Avx2(avx!(_mm256_andnot_ps(m, a.0)))
+    }
     #[inline(always)]
     fn exponent_mantissa(self) -> (Self, Self) {
         avx!({

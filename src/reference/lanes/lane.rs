@@ -64,6 +64,16 @@ pub(super) trait Lane:
     }
     /// `a` where the condition holds, `b` elsewhere.
     fn select(m: Self::Mask, a: Self, b: Self) -> Self;
+    /// `a` where the condition holds, +0 elsewhere: `select(m, a, 0)`.
+    #[inline(always)]
+    fn keep(m: Self::Mask, a: Self) -> Self {
+        Self::select(m, a, Self::splat(0.0))
+    }
+    /// +0 where the condition holds, `a` elsewhere: `select(m, 0, a)`.
+    #[inline(always)]
+    fn clear(m: Self::Mask, a: Self) -> Self {
+        Self::select(m, Self::splat(0.0), a)
+    }
     /// For normal positive lanes, `(e, m)` with `self = 2^e m`, e an integer as f32 and
     /// m in [SQRT_2 / 2, SQRT_2] (the f32 constants; above SQRT_2 it halves), as `pow`'s
     /// log2 wants it. Other lanes (zero, negative: `pow`'s inactive lanes) get unspecified
@@ -356,6 +366,14 @@ impl<L: Lane> Lane for Triple<L> {
             L::select(m.1, a.1, b.1),
             L::select(m.2, a.2, b.2),
         )
+    }
+    #[inline(always)]
+    fn keep(m: Self::Mask, a: Self) -> Self {
+        Triple(L::keep(m.0, a.0), L::keep(m.1, a.1), L::keep(m.2, a.2))
+    }
+    #[inline(always)]
+    fn clear(m: Self::Mask, a: Self) -> Self {
+        Triple(L::clear(m.0, a.0), L::clear(m.1, a.1), L::clear(m.2, a.2))
     }
     #[inline(always)]
     fn exponent_mantissa(self) -> (Self, Self) {

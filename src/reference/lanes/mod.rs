@@ -169,11 +169,10 @@ impl<L: Lane> V3<L> {
     /// The lanes of `self` where `mask` holds, zero elsewhere.
     #[inline(always)]
     fn keep(self, mask: L::Mask) -> V3<L> {
-        let zero = L::splat(0.0);
         V3 {
-            x: L::select(mask, self.x, zero),
-            y: L::select(mask, self.y, zero),
-            z: L::select(mask, self.z, zero),
+            x: L::keep(mask, self.x),
+            y: L::keep(mask, self.y),
+            z: L::keep(mask, self.z),
         }
     }
 
@@ -396,7 +395,7 @@ fn spot_factor<L: Lane>(light: &SpotLight, l: V3<L>) -> L {
     let theta = V3::zero().sub(l).dot(aim);
     let cos_outer = L::splat(light.cos_outer);
     if light.cos_inner <= light.cos_outer {
-        return L::select(theta.ge(cos_outer), L::splat(1.0), L::splat(0.0));
+        return L::keep(theta.ge(cos_outer), L::splat(1.0));
     }
     ((theta - cos_outer) / (L::splat(light.cos_inner) - cos_outer))
         .max(L::splat(0.0))
@@ -755,10 +754,9 @@ mod tests {
         (L::bits(L::all_zero(a, b, c)), abs)
     }
 
-    #[test]
-    fn all_zero_and_abs_are_the_scalar_tests_on_every_isa() {
-        // Zeros, subnormals, normals, infinities and NaNs (quiet, signalling, negative).
-        let values = [
+    /// Zeros, subnormals, normals, infinities and NaNs (quiet, signalling, negative).
+    fn special_values() -> [f32; 12] {
+        [
             0x0000_0000,
             0x8000_0000,
             0x0000_0001,
@@ -772,7 +770,67 @@ mod tests {
             0xffc0_0000,
             0x7f80_0001,
         ]
-        .map(f32::from_bits);
+        .map(f32::from_bits)
+    }
+
+    /// `keep(m, a)` and `clear(m, a)` on lanes `L`, for the masks `a > b`, `a >= b and
+    /// not b == 0` and `a == b or b > a`: the bits of each.
+    fn keep_and_clear<L: Lane>(a: [f32; EIGHT], b: [f32; EIGHT]) -> [[u32; EIGHT]; 6] {
+        let (a, b) = (L::load(&a), L::load(&b));
+        let masks = [
+            a.gt(b),
+            L::and_not(a.ge(b), b.eq(L::splat(0.0))),
+            L::or(a.eq(b), b.gt(a)),
+        ];
+        let mut out = [[0; EIGHT]; 6];
+        for (k, m) in masks.into_iter().enumerate() {
+            for (j, x) in [L::keep(m, a), L::clear(m, a)].into_iter().enumerate() {
+                let mut lanes = [0.0; EIGHT];
+                x.store(&mut lanes);
+                out[2 * k + j] = lanes.map(f32::to_bits);
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn keep_and_clear_are_a_select_with_zero_on_every_isa() {
+        let values = special_values();
+        let pairs: Vec<(f32, f32)> = values
+            .iter()
+            .flat_map(|&a| values.map(|b| (a, b)))
+            .collect();
+        for chunk in pairs.chunks(EIGHT) {
+            let a: [f32; EIGHT] = std::array::from_fn(|i| chunk[i].0);
+            let b: [f32; EIGHT] = std::array::from_fn(|i| chunk[i].1);
+            let conditions: [fn(f32, f32) -> bool; 3] = [
+                |a, b| a > b,
+                |a, b| a >= b && b != 0.0,
+                |a, b| a == b || b > a,
+            ];
+            let mut wanted = [[0; EIGHT]; 6];
+            for (k, holds) in conditions.iter().enumerate() {
+                wanted[2 * k] =
+                    std::array::from_fn(|i| if holds(a[i], b[i]) { a[i] } else { 0.0 }.to_bits());
+                wanted[2 * k + 1] =
+                    std::array::from_fn(|i| if holds(a[i], b[i]) { 0.0 } else { a[i] }.to_bits());
+            }
+            assert_eq!(keep_and_clear::<Portable>(a, b), wanted, "{a:?} {b:?}");
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx2") {
+                #[target_feature(enable = "avx2")]
+                fn on_avx2(a: [f32; EIGHT], b: [f32; EIGHT]) -> [[u32; EIGHT]; 6] {
+                    keep_and_clear::<super::avx2::Avx2<false>>(a, b)
+                }
+                // SAFETY: the CPU has AVX2.
+                assert_eq!(unsafe { on_avx2(a, b) }, wanted, "avx2: {a:?} {b:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn all_zero_and_abs_are_the_scalar_tests_on_every_isa() {
+        let values = special_values();
         let mut triples = Vec::new();
         for a in values {
             for b in values {

@@ -24,8 +24,7 @@ pub(super) fn pow<L: Lane>(x: L, y: L, active: L::Mask, negligible: impl FnOnce(
     let tiny = L::and(L::splat(NEGLIGIBLE_BELOW).ge(t), active);
     // Every tiny lane negligible: 0 there, and exp2 scales them by 2^0 instead.
     if L::any(tiny) && !L::any(L::and_not(tiny, negligible())) {
-        let zero = L::splat(0.0);
-        return L::select(tiny, zero, exp2(L::select(tiny, zero, t)));
+        return L::clear(tiny, exp2(L::clear(tiny, t)));
     }
     exp2(t)
 }
@@ -37,7 +36,7 @@ pub(super) fn pow<L: Lane>(x: L, y: L, active: L::Mask, negligible: impl FnOnce(
 /// m - 1 is exact, so the result is accurate relative to log2(m) near m = 1.
 #[inline(always)]
 fn log2<L: Lane>(x: L, active: L::Mask) -> L {
-    let (zero, one) = (L::splat(0.0), L::splat(1.0));
+    let one = L::splat(1.0);
     // Subnormals times 2^23 are normal; the branch (rarely taken: R.V below 2^-126)
     // keeps the scaling out of the common case's instructions. Only active lanes count:
     // an inactive lane's R.V is often <= 0, and took the branch in 28% of the 4-point
@@ -47,7 +46,7 @@ fn log2<L: Lane>(x: L, active: L::Mask) -> L {
         x.exponent_mantissa()
     } else {
         let (e, m) = L::select(small, x * L::splat(8_388_608.0), x).exponent_mantissa();
-        (e - L::select(small, L::splat(23.0), zero), m)
+        (e - L::keep(small, L::splat(23.0)), m)
     };
     let f = m - one;
     let s = f / (L::splat(2.0) + f);
