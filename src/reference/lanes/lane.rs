@@ -64,7 +64,9 @@ pub(super) trait Lane:
     }
     /// `a` where the condition holds, `b` elsewhere.
     fn select(m: Self::Mask, a: Self, b: Self) -> Self;
-    /// `a` where the condition holds, +0 elsewhere: `select(m, a, 0)`.
+    /// `a` where the condition holds, +0 elsewhere: `select(m, a, 0)`. (Masks come only
+    /// from comparisons and their ands, ors and and-nots, so an implementation may take a
+    /// lane's mask as all set or all clear, as AVX2's and does.)
     #[inline(always)]
     fn keep(m: Self::Mask, a: Self) -> Self {
         Self::select(m, a, Self::splat(0.0))
