@@ -319,17 +319,21 @@ def costs(kind, table):
     return [(cls, {"multiply": mul, "add": add}.get(cls, 1.0))] + load
 
 
+def instructions_of(walk_lines):
+    """A walk's instructions: its lines but blank ones, labels and other directives, and
+    comments."""
+    lines = (line.strip() for line in walk_lines)
+    return [line for line in lines if line and not line.startswith((".", "#"))]
+
+
 def budget(walk_lines, table):
     """What the walk needs of each resource, in cycles: 'FP pipes' (the four shared out),
     'multiply pipes' and 'add pipes' alone, and each unit of its own; the vector
     instructions no kind was probed for, by mnemonic; and how many instructions there are."""
     load = {c: 0.0 for c in PIPES}
-    units, missing, instructions = {}, {}, 0
-    for line in walk_lines:
-        line = line.strip()
-        if not line or line.startswith((".", "#")):
-            continue
-        instructions += 1
+    units, missing = {}, {}
+    lines = instructions_of(walk_lines)
+    for line in lines:
         op, _, operands = line.partition(" ")
         if not op.startswith("v"):
             continue  # scalar: the integer pipes
@@ -346,7 +350,7 @@ def budget(walk_lines, table):
                 units[resource] = units.get(resource, 0.0) + cycles
     needs = {"FP pipes": fp_bound(load), "multiply pipes": load["multiply"] / 2, "add pipes": load["add"] / 2}
     needs.update(units)
-    return needs, missing, instructions
+    return needs, missing, len(lines)
 
 
 def positive(kind):
@@ -378,9 +382,15 @@ def main():
         try:
             with open(args.walk) as f:
                 lines = f.read().splitlines()
-        except OSError as e:
-            print(f"probe-pipes: --walk: {e.strerror}: {args.walk}", file=sys.stderr)
+        except (OSError, UnicodeDecodeError) as e:
+            print(f"probe-pipes: --walk: {getattr(e, 'strerror', None) or 'not text'}: {args.walk}", file=sys.stderr)
             sys.exit(2)
+        if not instructions_of(lines):
+            print(f"probe-pipes: --walk: no instructions in {args.walk}", file=sys.stderr)
+            sys.exit(2)
+    elif args.per_evaluation:
+        print("probe-pipes: --per-evaluation: needs --walk", file=sys.stderr)
+        sys.exit(2)
     try:
         os.sched_setaffinity(0, {args.cpu})
     except OSError as e:

@@ -176,6 +176,8 @@ class Arguments(unittest.TestCase):
             (["--per-evaluation", "0"], "--per-evaluation"),
             (["--iterations", "x"], "--iterations"),
             (["--walk", "/nonexistent/walk.s"], "--walk"),
+            (["--walk", os.devnull], "--walk: no instructions"),
+            (["--per-evaluation", "24.5"], "--per-evaluation: needs --walk"),
         ):
             code, err = self.run_main(*argv)
             self.assertEqual(code, 2, err)
