@@ -201,19 +201,21 @@ def c_source(loops, iterations, rounds=7):
     return "\n".join(out)
 
 
-def classify(alone, with_mul, with_add, divider=False):
+def classify(alone, with_mul, with_add, divider=False, step=0.5):
     """A kind's class from its cycles an instruction alone and the multiply-pipe and
-    add-pipe cycles it takes beside multiplies and adds. Divisions and square roots are
-    the divider's, whatever else they take."""
+    add-pipe cycles it takes beside multiplies and adds, against `step`, a multiply's
+    cycles alone (0.5 where a pipe does a 256-bit operation a cycle, as Zen 3's do; 1.0
+    where it takes two halves, as Zen 1's): a multiply takes a pipe 2 steps. Divisions and
+    square roots are the divider's, whatever else they take."""
     if divider:
         return "divider"
-    if with_mul >= 0.75:
+    if with_mul >= 1.5 * step:
         return "multiply"
-    if with_add >= 0.75:
+    if with_add >= 1.5 * step:
         return "add"
-    if with_mul >= 0.1 and with_add >= 0.1:
+    if with_mul >= 0.2 * step and with_add >= 0.2 * step:
         return "shuffle"
-    return "any" if alone <= 0.3 else "unit"
+    return "any" if alone <= 0.6 * step else "unit"
 
 
 def measure(iterations, cc):
@@ -260,6 +262,7 @@ def derive(cycles):
     the pipe-cycles it takes from the multiplies and from the adds (beyond what the
     slower of the kind and the others alone would take), and its class."""
     table = {}
+    step = cycles[(("vmulps", "reg"), None)] / 8
     for kind in KINDS:
         divider = kind[0] in DIVIDER
         count, others = (1, 12) if divider else (8, 8)
@@ -269,7 +272,7 @@ def derive(cycles):
             floor = max(alone, cycles[(("base", others), pipe)])
             took.append(max(0.0, 2 * (cycles[(kind, pipe)] - floor) / count))
         per = alone / count
-        table[kind] = (per, took[0], took[1], classify(per, took[0], took[1], divider))
+        table[kind] = (per, took[0], took[1], classify(per, took[0], took[1], divider, step))
     return table
 
 
@@ -316,7 +319,10 @@ def costs(kind, table):
         if form == "mem" and op.startswith(("vmov", "vbroadcast", "vpbroadcast")):
             return [("loads", per)]
         return [(op, per)] + load
-    return [(cls, {"multiply": mul, "add": add}.get(cls, 1.0))] + load
+    # Pipe-cycles: as measured against the multiplies or the adds, or the time alone
+    # times the pipes the class may use.
+    taken = {"multiply": mul, "add": add}.get(cls, per * len(PIPES[cls]))
+    return [(cls, taken)] + load
 
 
 def instructions_of(walk_lines):

@@ -17,12 +17,14 @@ probe_pipes = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(probe_pipes)
 
 
-def synthetic_cycles():
+def synthetic_cycles(halves=1):
     """Cycles a loop iteration as a Zen 3 gives them (docs/cpu.md): every kind a multiply
-    but the ones named, the bases 4 and 6 cycles (eight and twelve on two pipes)."""
+    but the ones named, the bases 4 and 6 cycles (eight and twelve on two pipes); with
+    `halves` 2, every time doubled, as on a Zen 1, whose pipes take a 256-bit operation
+    in two halves."""
     cycles = {}
     for others, count in (("vmulps", 8), ("vmulps", 12), ("vaddps", 8), ("vaddps", 12)):
-        cycles[(("base", count), (others, "reg"))] = count / 2
+        cycles[(("base", count), (others, "reg"))] = halves * count / 2
     shape = {
         ("vaddps", "reg"): (4.0, 4.0, 8.0),  # the add pipes
         ("vpand", "reg"): (2.0, 4.0, 4.0),  # any pipe
@@ -34,9 +36,9 @@ def synthetic_cycles():
     }
     for kind in probe_pipes.KINDS:
         alone, mul, add = shape.get(kind, (4.0, 8.0, 4.0))
-        cycles[(kind, None)] = alone
-        cycles[(kind, ("vmulps", "reg"))] = mul
-        cycles[(kind, ("vaddps", "reg"))] = add
+        cycles[(kind, None)] = halves * alone
+        cycles[(kind, ("vmulps", "reg"))] = halves * mul
+        cycles[(kind, ("vaddps", "reg"))] = halves * add
     return cycles
 
 
@@ -96,6 +98,14 @@ class Classes(unittest.TestCase):
         # A division: 3.5 cycles of the divider, and 7 against twelve multiplies' 6 is
         # two cycles of a multiply pipe; none of an add pipe.
         self.assertEqual(table[("vdivps", "reg")], (3.5, 2.0, 0.0, "divider"))
+
+    def test_a_core_of_half_width_pipes_gets_the_same_classes_and_twice_the_cycles(self):
+        zen3 = probe_pipes.derive(synthetic_cycles())
+        zen1 = probe_pipes.derive(synthetic_cycles(halves=2))
+        self.assertEqual({k: v[3] for k, v in zen1.items()}, {k: v[3] for k, v in zen3.items()})
+        for kind in (("vpand", "reg"), ("vunpcklps", "reg"), ("vmulps", "mem"), ("vmovups", "store")):
+            double = [(r, 2 * c) for r, c in probe_pipes.costs(kind, zen3)]
+            self.assertEqual(probe_pipes.costs(kind, zen1), double, kind)
 
     def test_the_fp_bound_shares_the_pipes_out_as_the_classes_allow(self):
         bound = probe_pipes.fp_bound
