@@ -91,10 +91,11 @@ KINDS = {
 ALIASES = {"vmovdqu": "vmovups", "vmovaps": "vmovups", "vmovdqa": "vmovups"}
 # One a loop beside twelve multiplies or adds: their time alone is the unit's.
 DIVIDER = {"vdivps", "vsqrtps"}
-# How many instructions a cycle the core issues: sixteen FP logic instructions (4 pipes)
-# and eight integer adds (4 ALUs) a loop, with the loop's own decrement and branch (one
-# macro-op): 25 a loop, 4 cycles' work for either side alone.
-ISSUE = [f"vpand %ymm15, %ymm14, %ymm{i % 8}" for i in range(16)] + [f"add $1, %r{8 + i}" for i in range(8)]
+# How many instructions a cycle the core issues: sixteen FP logic instructions (4 pipes;
+# 128-bit, one operation on any core) and eight integer adds (4 ALUs) a loop, with the
+# loop's own decrement and branch (one macro-op): 25 a loop, 4 cycles' work for either
+# side alone.
+ISSUE = [f"vpand %xmm15, %xmm14, %xmm{i % 8}" for i in range(16)] + [f"add $1, %r{8 + i}" for i in range(8)]
 ISSUE_OPS = 25
 # Chains of dependent instructions on %ymm0 (%ymm1 is 1.0, as every register starts):
 # name -> (the loop, the latencies it adds up, by name, besides its own).
