@@ -87,6 +87,8 @@ KINDS = {
     ("vdivps", "reg"): "vdivps %ymm15, %ymm14, %ymm{d}",
     ("vsqrtps", "reg"): "vsqrtps %ymm14, %ymm{d}",
 }
+# What each kind is timed beside: multiplies, then adds.
+BESIDE = (("vmulps", "reg"), ("vaddps", "reg"))
 # Spellings of one probed kind.
 ALIASES = {"vmovdqu": "vmovups", "vmovaps": "vmovups", "vmovdqa": "vmovups"}
 # One a loop beside twelve multiplies or adds: their time alone is the unit's.
@@ -98,30 +100,28 @@ DIVIDER = {"vdivps", "vsqrtps"}
 ISSUE = [f"vpand %xmm15, %xmm14, %xmm{i % 8}" for i in range(16)] + [f"add $1, %r{8 + i}" for i in range(8)]
 ISSUE_OPS = 25
 # Chains of dependent instructions on %ymm0 (%ymm1 is 1.0, as every register starts):
-# name -> (the loop, the latencies it adds up, by name, besides its own).
+# name -> (the loop, the latencies it adds up, by name, besides its own, and how many of
+# the thing measured it holds).
 LATENCIES = {
-    "vaddps": (["vaddps %ymm1, %ymm0, %ymm0"] * 4, []),
-    "vmulps": (["vmulps %ymm1, %ymm0, %ymm0"] * 4, []),
-    "vdivps": (["vdivps %ymm1, %ymm0, %ymm0"], []),
-    "vsqrtps": (["vsqrtps %ymm0, %ymm0"], []),
-    "vandps": (["vandps %ymm1, %ymm0, %ymm0"] * 4, []),
-    "vpand": (["vpand %ymm1, %ymm0, %ymm0"] * 4, []),
+    "vaddps": (["vaddps %ymm1, %ymm0, %ymm0"] * 4, [], 4),
+    "vmulps": (["vmulps %ymm1, %ymm0, %ymm0"] * 4, [], 4),
+    "vdivps": (["vdivps %ymm1, %ymm0, %ymm0"], [], 1),
+    "vsqrtps": (["vsqrtps %ymm0, %ymm0"], [], 1),
+    "vandps": (["vandps %ymm1, %ymm0, %ymm0"] * 4, [], 4),
+    "vpand": (["vpand %ymm1, %ymm0, %ymm0"] * 4, [], 4),
     # Two adds and two integer ands alternating: what is left over their latencies is
     # four crossings between the FP and the integer side.
     "FP <-> integer crossing": (["vaddps %ymm1, %ymm0, %ymm0", "vpand %ymm1, %ymm0, %ymm0"] * 2,
-                                ["vaddps", "vaddps", "vpand", "vpand"]),
+                                ["vaddps", "vaddps", "vpand", "vpand"], 4),
     # A spill and its reload on the chain, and an add.
     "256-bit store, then load": ([f"vmovups %ymm0, {STORE}", f"vmovups {STORE}, %ymm0",
-                                  "vaddps %ymm1, %ymm0, %ymm0"], ["vaddps"]),
+                                  "vaddps %ymm1, %ymm0, %ymm0"], ["vaddps"], 1),
 }
-# How many of the measured thing each chain holds.
-LATENCY_COUNT = {"vaddps": 4, "vmulps": 4, "vandps": 4, "vpand": 4, "FP <-> integer crossing": 4}
 # The FP pipes each class may use: two multiply pipes (0, 1), two add pipes (2, 3).
 PIPES = {"multiply": (0, 1), "add": (2, 3), "shuffle": (1, 2), "any": (0, 1, 2, 3)}
 
 HEADER = r"""
 #include <stdio.h>
-#include <stdlib.h>
 #include <time.h>
 static double now(void) {
     struct timespec t;
@@ -148,7 +148,7 @@ def kind_of(op, operands):
         op = "vcmpps"
     regs = [r.strip() for r in operands.split(",")]
     if "(" not in operands:
-        if op in ("vmovups",):
+        if op == "vmovups":
             return None  # a register move: renamed, no pipe
         if op in ("vxorps", "vpxor") and len(regs) == 3 and regs[0] == regs[1]:
             return None  # a zeroing idiom
@@ -158,14 +158,25 @@ def kind_of(op, operands):
     return (op, "mem")
 
 
+def counts(kind):
+    """How many of `kind` a probe loop holds, and how many of the kind it is timed beside:
+    eight and eight, or for the divider one and twelve."""
+    return (1, 12) if kind[0] in DIVIDER else (8, 8)
+
+
+def beside(others, count):
+    """`count` independent instructions of the kind `others` (one of BESIDE), into
+    %ymm0-%ymm7."""
+    return [KINDS[others].format(d=i % 8) for i in range(count)]
+
+
 def loop_body(kind, others):
-    """The instructions of one probe loop: the kind (eight, or one for the divider) and
-    `others` (a template, eight or twelve of it) into registers of their own."""
-    template = KINDS[kind]
-    count = 1 if kind[0] in DIVIDER else 8
-    body = [template.format(d=8 + i % 4) for i in range(count)]
+    """The instructions of one probe loop: the kind, into %ymm8-%ymm11, and `others` (one
+    of BESIDE, or None), as many as [`counts`] says."""
+    count, others_count = counts(kind)
+    body = [KINDS[kind].format(d=8 + i % 4) for i in range(count)]
     if others:
-        body += [KINDS[others].format(d=i % 8) for i in range(12 if kind[0] in DIVIDER else 8)]
+        body += beside(others, others_count)
     return body
 
 
@@ -178,12 +189,12 @@ def c_source(loops, iterations, rounds=7):
     bodies = [clock, *loops]
     # Every register 1.0 (the slots' value), so that no lane is a zero, NaN or subnormal
     # the divider or a multiply might treat apart.
-    zero = "".join(f'"vmovups 64(%1), %%ymm{r}\\n"' for r in range(16))
+    ones = "".join(f'"vmovups {LOAD}, %%ymm{r}\\n"' for r in range(16))
     for index, body in enumerate(bodies):
         # Registers are %%name in extended asm; %0 and %1 are the operands.
         asm = "".join('"' + re.sub(r"%(?!\d)", "%%", line) + '\\n"' for line in body)
         out.append(f"static void loop{index}(long k) {{")
-        out.append(f"    __asm__ volatile({zero} \"mov $1, %%rbx\\n\" \"xor %%eax, %%eax\\n\" \".p2align 6\\n1:\\n\" {asm} "
+        out.append(f"    __asm__ volatile({ones} \"mov $1, %%rbx\\n\" \"xor %%eax, %%eax\\n\" \".p2align 6\\n1:\\n\" {asm} "
                    f"\"dec %0\\n\" \"jnz 1b\\n\" : \"+r\"(k) : \"r\"(slots) : CLOBBERS, \"rax\", \"rbx\");")
         out.append("}")
     out.append(f"static void (*const loops[])(long) = {{{', '.join(f'loop{i}' for i in range(len(bodies)))}}};")
@@ -220,23 +231,23 @@ def classify(alone, with_mul, with_add, divider=False, step=0.5):
 
 
 def measure(iterations, cc):
-    """Each kind's (cycles alone, multiply-pipe cycles, add-pipe cycles, class) on this
-    core, and the clock in GHz."""
-    base = {("vmulps", "reg"): None, ("vaddps", "reg"): None}
+    """On this core: each kind's (cycles alone, multiply-pipe cycles, add-pipe cycles,
+    class) ([`derive`]), the instructions a cycle issued at most, the latencies
+    ([`latencies`]), and the clock in GHz."""
     loops, keys = [], []
     for kind in KINDS:
-        for others in (None, ("vmulps", "reg"), ("vaddps", "reg")):
+        for others in (None, *BESIDE):
             loops.append(loop_body(kind, others))
             keys.append((kind, others))
     loops.append(ISSUE)
     keys.append(("issue", None))
-    for name, (body, _) in LATENCIES.items():
+    for name, (body, _, _) in LATENCIES.items():
         loops.append(body)
         keys.append(("latency", name))
-    # The multiplies and adds alone, eight and twelve of them.
-    for others in base:
-        for count in (8, 12):
-            loops.append([KINDS[others].format(d=i % 8) for i in range(count)])
+    # The multiplies and adds alone, as many as a loop holds beside a kind.
+    for others in BESIDE:
+        for count in sorted({c for _, c in map(counts, KINDS)}):
+            loops.append(beside(others, count))
             keys.append((("base", count), others))
     work = tempfile.mkdtemp(prefix="probe-pipes-")
     try:
@@ -263,16 +274,17 @@ def derive(cycles):
     the pipe-cycles it takes from the multiplies and from the adds (beyond what the
     slower of the kind and the others alone would take), and its class."""
     table = {}
-    step = cycles[(("vmulps", "reg"), None)] / 8
+    multiply = BESIDE[0]
+    step = cycles[(multiply, None)] / counts(multiply)[0]
     for kind in KINDS:
-        divider = kind[0] in DIVIDER
-        count, others = (1, 12) if divider else (8, 8)
+        count, others = counts(kind)
         alone = cycles[(kind, None)]
         took = []
-        for pipe in (("vmulps", "reg"), ("vaddps", "reg")):
+        for pipe in BESIDE:
             floor = max(alone, cycles[(("base", others), pipe)])
             took.append(max(0.0, 2 * (cycles[(kind, pipe)] - floor) / count))
         per = alone / count
+        divider = kind[0] in DIVIDER
         table[kind] = (per, took[0], took[1], classify(per, took[0], took[1], divider, step))
     return table
 
@@ -282,9 +294,8 @@ def latencies(chains):
     time less the latencies of the other instructions it holds, over how many of the
     thing measured it holds."""
     out = {}
-    for name, (_, others) in LATENCIES.items():
-        rest = sum(out[o] for o in others)
-        out[name] = (chains[name] - rest) / LATENCY_COUNT.get(name, 1)
+    for name, (_, others, count) in LATENCIES.items():
+        out[name] = (chains[name] - sum(out[o] for o in others)) / count
     return out
 
 
