@@ -694,13 +694,20 @@ fn shade_groups<L: Lane>(
 ) {
     // A group is as wide as the lanes (`transpose` reads `L::WIDTH` rows).
     const { assert!(L::WIDTH == LANES) };
+    /// The padded last group, on a 64-byte line. Its alignment, above the stack's 16
+    /// bytes, is what makes LLVM realign the function's frame before it allocates
+    /// registers, so that the 256-bit spill slots are 32-byte aligned: without it they are
+    /// where the caller's stack puts them, and 17-37% of the AVX2 loop's stack accesses
+    /// straddle two cache lines, depending on the caller (`docs/cpu.md`).
+    #[repr(C, align(64))]
+    struct Padded([Fragment; LANES]);
     for (f, o) in fragments.chunks(LANES).zip(out.chunks_mut(LANES)) {
-        let last: [Fragment; LANES];
+        let last: Padded;
         let group = match f.try_into() {
             Ok(group) => group,
             Err(_) => {
-                last = padded(f);
-                &last
+                last = Padded(padded(f));
+                &last.0
             }
         };
         shade_unclamped::<L>(lights, group, pow).write(o, clamp);
