@@ -17,7 +17,8 @@ whole time in the divider. This asks the core instead:
    of its own (loads, stores, the divider); and, from chains of dependent instructions,
    the latencies a loop's chains are made of (an add, a multiply, a division, a square
    root, a logic instruction on either side, a crossing between the FP and the integer
-   side, a spill and its reload), and how many instructions a cycle the core issues;
+   side, a spill and its reload), how many instructions a cycle the core issues, and
+   how many its front end delivers from loops as long as the lanes' (`FRONT_END`);
 3. with `--walk FILE` (the assembly `scripts/model-lanes.py --keep FILE` writes, the run's
    mix of instructions), adds up what the walk needs of each resource, a lower bound on
    its cycles that no schedule beats: the four FP pipes shared out as well as the classes
@@ -117,6 +118,34 @@ LATENCIES = {
     "256-bit store, then load": ([f"vmovups %ymm0, {STORE}", f"vmovups {STORE}, %ymm0",
                                   "vaddps %ymm1, %ymm0, %ymm0"], ["vaddps"], 1),
 }
+# The front end: loops of independent instructions, in every six two FP ands with a
+# memory operand, two FP ands of registers and two integer adds of an immediate (a mix the
+# back end issues six a cycle, the dispatch width), as many as FRONT_END_SIZES says (the
+# lanes' code that runs at 4 point lights is about 1,300 instructions). "short" has 8-bit
+# displacements and immediates; "long" 32-bit ones, as the lanes' spills and constants
+# have; "straddling" is "long" with every other load across two 64-byte lines.
+FRONT_END_SIZES = (60, 600, 1320)
+FRONT_END = ("short", "long", "straddling")
+# The slots' size in bytes: the long loads reach 256 + 32 * 39 + 16 + 32.
+SLOTS_BYTES = 2048
+
+
+def front_end_loop(size, variant):
+    """One front-end loop of `size` instructions (FRONT_END's `variant`)."""
+    body, fp = [], 0
+    for i in range(size):
+        if i % 6 in (2, 5):
+            body.append(f"add ${1 if variant == 'short' else 100000}, %r{8 + i % 4}")
+            continue
+        d, fp = fp % 14, fp + 1
+        if i % 6 in (0, 3):
+            offset = 32 * (i % 4) if variant == "short" else 256 + 32 * (i % 40) + (16 if variant == "straddling" else 0)
+            body.append(f"vandps {offset}(%1), %ymm{d}, %ymm{d}")
+        else:
+            body.append(f"vandps %ymm15, %ymm{d}, %ymm{d}")
+    return body
+
+
 # The FP pipes each class may use: two multiply pipes (0, 1), two add pipes (2, 3).
 PIPES = {"multiply": (0, 1), "add": (2, 3), "shuffle": (1, 2), "any": (0, 1, 2, 3)}
 
@@ -128,7 +157,7 @@ static double now(void) {
     clock_gettime(CLOCK_MONOTONIC, &t);
     return t.tv_sec + 1e-9 * t.tv_nsec;
 }
-static float slots[64] __attribute__((aligned(64)));
+static float slots[SLOTS] __attribute__((aligned(64)));
 #define CLOBBERS "memory", "cc", "r8", "r9", "r10", "r11", "r12", "r13", "r14", "r15", "xmm0", "xmm1", "xmm2", "xmm3", "xmm4", "xmm5", "xmm6", \
     "xmm7", "xmm8", "xmm9", "xmm10", "xmm11", "xmm12", "xmm13", "xmm14", "xmm15"
 """
@@ -180,11 +209,18 @@ def loop_body(kind, others):
     return body
 
 
+def iterations_of(body, iterations):
+    """How many times a loop of `body` runs: `iterations`, or for a loop of more than 64
+    instructions (the front end's) as many as 64-instruction loops would run in as many
+    instructions, so that each loop takes about as long."""
+    return iterations if len(body) <= 64 else max(1, iterations * 64 // len(body))
+
+
 def c_source(loops, iterations, rounds=7):
     """A C program that prints each loop's best time over `rounds` rounds, in seconds, one
     a line, the clock's loop (eight dependent integer adds an iteration) first. Each round
     runs every loop once, so that a slow stretch of a shared host falls on all alike."""
-    out = [HEADER]
+    out = [f"#define SLOTS {SLOTS_BYTES // 4}", HEADER]
     clock = ["add %rbx, %rax"] * 8
     bodies = [clock, *loops]
     # Every register 1.0 (the slots' value), so that no lane is a zero, NaN or subnormal
@@ -201,11 +237,12 @@ def c_source(loops, iterations, rounds=7):
     out.append("int main(void) {")
     out.append(f"    enum {{ LOOPS = {len(bodies)} }};")
     out.append("    double best[LOOPS];")
-    out.append("    for (int i = 0; i < 64; i++) slots[i] = 1.0f;")
+    out.append("    for (int i = 0; i < SLOTS; i++) slots[i] = 1.0f;")
     out.append("    for (int i = 0; i < LOOPS; i++) best[i] = 1e30;")
+    out.append(f"    static const long iterations[LOOPS] = {{{', '.join(str(iterations_of(b, iterations)) for b in bodies)}}};")
     out.append(f"    for (int r = 0; r < {rounds}; r++)")
     out.append("        for (int i = 0; i < LOOPS; i++) {")
-    out.append(f"            double t = now(); loops[i]({iterations}); t = now() - t;")
+    out.append("            double t = now(); loops[i](iterations[i]); t = now() - t;")
     out.append("            if (t < best[i]) best[i] = t;")
     out.append("        }")
     out.append('    for (int i = 0; i < LOOPS; i++) printf("%.9f\\n", best[i]);')
@@ -233,7 +270,8 @@ def classify(alone, with_mul, with_add, divider=False, step=0.5):
 def measure(iterations, cc):
     """On this core: each kind's (cycles alone, multiply-pipe cycles, add-pipe cycles,
     class) ([`derive`]), the instructions a cycle issued at most, the latencies
-    ([`latencies`]), and the clock in GHz."""
+    ([`latencies`]), the instructions a cycle of each front-end loop, by (size, variant),
+    and the clock in GHz."""
     loops, keys = [], []
     for kind in KINDS:
         for others in (None, *BESIDE):
@@ -244,6 +282,10 @@ def measure(iterations, cc):
     for name, (body, _, _) in LATENCIES.items():
         loops.append(body)
         keys.append(("latency", name))
+    for size in FRONT_END_SIZES:
+        for variant in FRONT_END:
+            loops.append(front_end_loop(size, variant))
+            keys.append(("front end", (size, variant)))
     # The multiplies and adds alone, as many as a loop holds beside a kind.
     for others in BESIDE:
         for count in sorted({c for _, c in map(counts, KINDS)}):
@@ -264,9 +306,10 @@ def measure(iterations, cc):
     finally:
         shutil.rmtree(work, ignore_errors=True)
     ghz = 8 * iterations / times[0] / 1e9
-    cycles = {key: t * ghz * 1e9 / iterations for key, t in zip(keys, times[1:])}
+    cycles = {key: t * ghz * 1e9 / iterations_of(body, iterations) for key, body, t in zip(keys, loops, times[1:])}
     chains = {name: cycles[("latency", name)] for name in LATENCIES}
-    return derive(cycles), ISSUE_OPS / cycles[("issue", None)], latencies(chains), ghz
+    front = {key: key[0] / cycles[("front end", key)] for key in itertools.product(FRONT_END_SIZES, FRONT_END)}
+    return derive(cycles), ISSUE_OPS / cycles[("issue", None)], latencies(chains), front, ghz
 
 
 def derive(cycles):
@@ -415,7 +458,7 @@ def main():
         print(f"probe-pipes: --cpu: {e.strerror}: {args.cpu}", file=sys.stderr)
         sys.exit(2)
     cc = shutil.which("cc") or fail("no cc on PATH")
-    table, issue, chains, ghz = measure(args.iterations, cc)
+    table, issue, chains, front, ghz = measure(args.iterations, cc)
     print(f"clock {ghz:.2f} GHz (a chain of dependent adds), CPU {args.cpu}; "
           f"{issue:.2f} instructions a cycle issued at most (FP logic and integer adds, 1:1 their pipes)")
     print()
@@ -425,6 +468,8 @@ def main():
         print(f"| {op} | {form} | {per:.2f} | {mul:.2f} | {add:.2f} | {cls} |")
     print()
     print("latencies (cycles): " + ", ".join(f"{name} {cycles:.1f}" for name, cycles in chains.items()))
+    print(f"front end, instructions a cycle from loops of {' / '.join(map(str, FRONT_END_SIZES))} instructions: "
+          + "; ".join(f"{v} " + " / ".join(f"{front[(n, v)]:.2f}" for n in FRONT_END_SIZES) for v in FRONT_END))
     if lines is None:
         return
     needs, missing, instructions = budget(lines, table)

@@ -74,13 +74,50 @@ class Probes(unittest.TestCase):
         self.assertEqual(probe_pipes.loop_body(("vdivps", "reg"), None), ["vdivps %ymm15, %ymm14, %ymm8"])
 
     def test_the_c_source_escapes_registers_and_keeps_the_operands(self):
-        source = probe_pipes.c_source([["vmovups %ymm8, 192(%1)"]], 1000)
+        long_loop = probe_pipes.front_end_loop(600, "long")
+        source = probe_pipes.c_source([["vmovups %ymm8, 192(%1)"], long_loop], 1000)
         self.assertIn('"vmovups %%ymm8, 192(%1)\\n"', source)
         self.assertIn('"add %%rbx, %%rax\\n"', source)
-        self.assertIn("loops[i](1000);", source)
+        # The clock's and a short loop run 1000 times, a loop of 600 instructions 106.
+        self.assertIn("static const long iterations[LOOPS] = {1000, 1000, 106};", source)
+        self.assertIn("loops[i](iterations[i]);", source)
+        self.assertIn(f"#define SLOTS {probe_pipes.SLOTS_BYTES // 4}", source)
         # The clock's loop and the one given, each run once a round.
-        self.assertIn("static void (*const loops[])(long) = {loop0, loop1};", source)
+        self.assertIn("static void (*const loops[])(long) = {loop0, loop1, loop2};", source)
         self.assertIn("for (int r = 0; r < 7; r++)", source)
+
+
+    def test_front_end_loops_have_the_mix_and_the_offsets_their_variant_names(self):
+        for variant in probe_pipes.FRONT_END:
+            body = probe_pipes.front_end_loop(600, variant)
+            self.assertEqual(len(body), 600)
+            loads = [l for l in body if "(%1)" in l]
+            adds = [l for l in body if l.startswith("add ")]
+            self.assertEqual((len(loads), len(adds)), (200, 200))
+            offsets = [int(l.split("(")[0].split()[-1]) for l in loads]
+            immediates = {int(l.split("$")[1].split(",")[0]) for l in adds}
+            # Every load inside the slots.
+            self.assertLessEqual(max(offsets) + 32, probe_pipes.SLOTS_BYTES)
+            if variant == "short":
+                # 8-bit displacements and immediates, every load inside one 64-byte line.
+                self.assertTrue(all(0 <= o < 128 and o % 32 == 0 for o in offsets))
+                self.assertEqual(immediates, {1})
+            else:
+                self.assertTrue(all(o >= 128 for o in offsets))
+                self.assertEqual(immediates, {100000})
+                straddling = sum(o % 64 + 32 > 64 for o in offsets)
+                self.assertEqual(straddling, 100 if variant == "straddling" else 0)
+            # The FP ands write fourteen registers in turn and read only %ymm15 besides
+            # their own: no chain but a register's own, one and every fourteen.
+            fp = [l for l in body if l.startswith("vandps")]
+            written = [l.split("%ymm")[-1] for l in fp]
+            self.assertEqual(written[:14], [str(d) for d in range(14)])
+            self.assertTrue(all("%ymm14" not in l and l.count("%ymm15") <= 1 for l in fp))
+
+    def test_only_loops_longer_than_64_instructions_run_fewer_times(self):
+        self.assertEqual(probe_pipes.iterations_of(["x"] * 64, 1000), 1000)
+        self.assertEqual(probe_pipes.iterations_of(["x"] * 1320, 4_000_000), 4_000_000 * 64 // 1320)
+        self.assertEqual(probe_pipes.iterations_of(["x"] * 100_000, 10), 1)
 
 
 class Classes(unittest.TestCase):
