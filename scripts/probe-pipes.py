@@ -18,7 +18,8 @@ whole time in the divider. This asks the core instead:
    the latencies a loop's chains are made of (an add, a multiply, a division, a square
    root, a logic instruction on either side, a crossing between the FP and the integer
    side, a spill and its reload), how many instructions a cycle the core issues, and
-   how many its front end delivers from loops as long as the lanes' (`FRONT_END`);
+   how many its front end delivers from loops as long as the lanes' (`FRONT_END`), and
+   how many FP instructions it holds while a chain's result is not ready (`WINDOW_CHAIN`);
 3. with `--walk FILE` (the assembly `scripts/model-lanes.py --keep FILE` writes, the run's
    mix of instructions), adds up what the walk needs of each resource, a lower bound on
    its cycles that no schedule beats: the four FP pipes shared out as well as the classes
@@ -146,6 +147,12 @@ def front_end_loop(size, variant):
     return body
 
 
+# The window: how many FP instructions the core holds while a chain's result is not
+# ready ([`window_loop`]): two chains of eight dependent square roots (120 cycles on a
+# Zen 3), the ands after each scanned from 0 to WINDOW_MOST.
+WINDOW_CHAIN = 8
+WINDOW_MOST = 320
+
 # The FP pipes each class may use: two multiply pipes (0, 1), two add pipes (2, 3).
 PIPES = {"multiply": (0, 1), "add": (2, 3), "shuffle": (1, 2), "any": (0, 1, 2, 3)}
 
@@ -267,6 +274,67 @@ def classify(alone, with_mul, with_add, divider=False, step=0.5):
     return "any" if alone <= 0.6 * step else "unit"
 
 
+def run_loops(loops, iterations, cc):
+    """Compiles and runs the loops ([`c_source`]): each one's cycles an iteration, and the
+    clock in GHz."""
+    work = tempfile.mkdtemp(prefix="probe-pipes-")
+    try:
+        source, binary = os.path.join(work, "probe.c"), os.path.join(work, "probe")
+        with open(source, "w") as f:
+            f.write(c_source(loops, iterations))
+        built = subprocess.run([cc, "-O1", "-o", binary, source], capture_output=True, text=True)
+        if built.returncode != 0:
+            fail(f"{cc} failed: {built.stderr.strip()[-2000:]}")
+        ran = subprocess.run([binary], capture_output=True, text=True)
+        if ran.returncode != 0:
+            fail(f"the probe failed ({ran.returncode}): {ran.stderr.strip()[-500:]}")
+        times = [float(x) for x in ran.stdout.split()]
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    ghz = 8 * iterations / times[0] / 1e9
+    return [t * ghz * 1e9 / iterations_of(body, iterations) for body, t in zip(loops, times[1:])], ghz
+
+
+def window_loop(n, waiting):
+    """Two chains of WINDOW_CHAIN dependent square roots (on %ymm0 and %ymm1), each
+    followed by `n` FP ands that read its result (`waiting`) or do not."""
+    body = []
+    for chain in (0, 1):
+        body += [f"vsqrtps %ymm{chain}, %ymm{chain}"] * WINDOW_CHAIN
+        source = f"%ymm{chain}" if waiting else "%ymm14"
+        body += [f"vandps {source}, %ymm15, %ymm{2 + i % 12}" for i in range(n)]
+    return body
+
+
+def knee(times):
+    """The first (n, cycles) of a scan, in order of n, whose time is over 1.5 times the
+    first's (the chains no longer overlap), and the one before it; `None` where none is."""
+    for before, (n, cycles) in zip(times, times[1:]):
+        if cycles > 1.5 * times[0][1]:
+            return before[0], n
+    return None
+
+
+def measure_window(iterations, cc):
+    """How many FP instructions the core holds, by [`window_loop`]s: for each of
+    "waiting" and "independent", (the most with which the chains overlapped, the fewest
+    with which they did not), the chain's roots included; `None` past the scan. A coarse
+    scan, then a fine one between its knee's two points."""
+    found = {}
+    for waiting in (True, False):
+        coarse = list(range(0, WINDOW_MOST + 1, 16))
+        cycles, _ = run_loops([window_loop(n, waiting) for n in coarse], iterations, cc)
+        rough = knee(list(zip(coarse, cycles)))
+        if rough is None:
+            found[waiting] = None
+            continue
+        fine = [0, *range(rough[0], rough[1] + 1, 2)]
+        cycles, _ = run_loops([window_loop(n, waiting) for n in fine], iterations, cc)
+        low, high = knee(list(zip(fine, cycles))) or rough
+        found[waiting] = (low + WINDOW_CHAIN, high + WINDOW_CHAIN)
+    return found
+
+
 def measure(iterations, cc):
     """On this core: each kind's (cycles alone, multiply-pipe cycles, add-pipe cycles,
     class) ([`derive`]), the instructions a cycle issued at most, the latencies
@@ -291,22 +359,8 @@ def measure(iterations, cc):
         for count in sorted({c for _, c in map(counts, KINDS)}):
             loops.append(beside(others, count))
             keys.append((("base", count), others))
-    work = tempfile.mkdtemp(prefix="probe-pipes-")
-    try:
-        source, binary = os.path.join(work, "probe.c"), os.path.join(work, "probe")
-        with open(source, "w") as f:
-            f.write(c_source(loops, iterations))
-        built = subprocess.run([cc, "-O1", "-o", binary, source], capture_output=True, text=True)
-        if built.returncode != 0:
-            fail(f"{cc} failed: {built.stderr.strip()[-2000:]}")
-        ran = subprocess.run([binary], capture_output=True, text=True)
-        if ran.returncode != 0:
-            fail(f"the probe failed ({ran.returncode}): {ran.stderr.strip()[-500:]}")
-        times = [float(x) for x in ran.stdout.split()]
-    finally:
-        shutil.rmtree(work, ignore_errors=True)
-    ghz = 8 * iterations / times[0] / 1e9
-    cycles = {key: t * ghz * 1e9 / iterations_of(body, iterations) for key, body, t in zip(keys, loops, times[1:])}
+    cycles, ghz = run_loops(loops, iterations, cc)
+    cycles = dict(zip(keys, cycles))
     chains = {name: cycles[("latency", name)] for name in LATENCIES}
     front = {key: key[0] / cycles[("front end", key)] for key in itertools.product(FRONT_END_SIZES, FRONT_END)}
     return derive(cycles), ISSUE_OPS / cycles[("issue", None)], latencies(chains), front, ghz
@@ -459,6 +513,7 @@ def main():
         sys.exit(2)
     cc = shutil.which("cc") or fail("no cc on PATH")
     table, issue, chains, front, ghz = measure(args.iterations, cc)
+    window = measure_window(max(1, args.iterations // 16), cc)
     print(f"clock {ghz:.2f} GHz (a chain of dependent adds), CPU {args.cpu}; "
           f"{issue:.2f} instructions a cycle issued at most (FP logic and integer adds, 1:1 their pipes)")
     print()
@@ -470,6 +525,11 @@ def main():
     print("latencies (cycles): " + ", ".join(f"{name} {cycles:.1f}" for name, cycles in chains.items()))
     print(f"front end, instructions a cycle from loops of {' / '.join(map(str, FRONT_END_SIZES))} instructions: "
           + "; ".join(f"{v} " + " / ".join(f"{front[(n, v)]:.2f}" for n in FRONT_END_SIZES) for v in FRONT_END))
+    held = {True: "waiting on its result", False: "not waiting (done, not yet retired)"}
+    print("window, FP instructions the core holds behind a chain of square roots (the most with which the next chain "
+          "still overlapped - the fewest with which it did not): "
+          + "; ".join(f"{held[w]} {r[0]}-{r[1]}" if r else f"{held[w]} more than {WINDOW_MOST + WINDOW_CHAIN}"
+                      for w, r in window.items()))
     if lines is None:
         return
     needs, missing, instructions = budget(lines, table)

@@ -114,6 +114,26 @@ class Probes(unittest.TestCase):
             self.assertEqual(written[:14], [str(d) for d in range(14)])
             self.assertTrue(all("%ymm14" not in l and l.count("%ymm15") <= 1 for l in fp))
 
+    def test_window_loops_wait_on_their_chain_or_do_not(self):
+        chain = ["vsqrtps %ymm0, %ymm0"] * probe_pipes.WINDOW_CHAIN
+        body = probe_pipes.window_loop(20, True)
+        self.assertEqual(len(body), 2 * (probe_pipes.WINDOW_CHAIN + 20))
+        self.assertEqual(body[:probe_pipes.WINDOW_CHAIN], chain)
+        ands = [l for l in body if l.startswith("vandps")]
+        self.assertEqual(sum(l.startswith("vandps %ymm0,") for l in ands), 20)
+        self.assertEqual(sum(l.startswith("vandps %ymm1,") for l in ands), 20)
+        # The ands write neither chain's register nor their sources.
+        self.assertFalse(any(l.endswith(("%ymm0", "%ymm1", "%ymm14", "%ymm15")) for l in ands))
+        independent = probe_pipes.window_loop(20, False)
+        self.assertFalse(any(l.startswith(("vandps %ymm0,", "vandps %ymm1,")) for l in independent))
+        self.assertEqual(len(independent), len(body))
+
+    def test_the_knee_is_where_the_chains_stop_overlapping(self):
+        # Overlapped: one chain's 120 cycles and a little; not: twice that.
+        times = [(0, 120.0), (16, 121.0), (32, 150.0), (48, 179.0), (64, 270.0)]
+        self.assertEqual(probe_pipes.knee(times), (48, 64))
+        self.assertIsNone(probe_pipes.knee(times[:4]))
+
     def test_only_loops_longer_than_64_instructions_run_fewer_times(self):
         self.assertEqual(probe_pipes.iterations_of(["x"] * 64, 1000), 1000)
         self.assertEqual(probe_pipes.iterations_of(["x"] * 1320, 4_000_000), 4_000_000 * 64 // 1320)
