@@ -218,8 +218,8 @@ def loop_body(kind, others):
 
 def iterations_of(body, iterations):
     """How many times a loop of `body` runs: `iterations`, or for a loop of more than 64
-    instructions (the front end's) as many as 64-instruction loops would run in as many
-    instructions, so that each loop takes about as long."""
+    instructions (the front end's, the window's) as many as 64-instruction loops would run
+    in as many instructions, so that each loop takes about as long."""
     return iterations if len(body) <= 64 else max(1, iterations * 64 // len(body))
 
 
@@ -316,10 +316,10 @@ def knee(times):
 
 
 def measure_window(iterations, cc):
-    """How many FP instructions the core holds, by [`window_loop`]s: for each of
-    "waiting" and "independent", (the most with which the chains overlapped, the fewest
-    with which they did not), the chain's roots included; `None` past the scan. A coarse
-    scan, then a fine one between its knee's two points."""
+    """How many FP instructions the core holds, by [`window_loop`]s: keyed by `waiting`
+    (True: the ands read the chain's result; False: they do not), (the most with which the
+    chains overlapped, the fewest with which they did not), the chain's roots included;
+    `None` past the scan. A coarse scan, then a fine one between its knee's two points."""
     found = {}
     for waiting in (True, False):
         coarse = list(range(0, WINDOW_MOST + 1, 16))
