@@ -319,6 +319,22 @@ fn group_members(group: u32) -> Vec<u32> {
         .collect()
 }
 
+/// What `poll` gives, polled every 50 ms until it gives something; fails naming `what`
+/// after `seconds`.
+fn within<T>(seconds: u64, what: &str, mut poll: impl FnMut() -> Option<T>) -> T {
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(seconds);
+    loop {
+        if let Some(found) = poll() {
+            return found;
+        }
+        assert!(
+            std::time::Instant::now() < deadline,
+            "no {what} within {seconds} s"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+}
+
 /// The entries of `dir` whose names Chromium gives its singleton socket's directory.
 fn chromium_singletons(dir: &std::path::Path) -> Vec<std::ffi::OsString> {
     std::fs::read_dir(dir)
@@ -341,15 +357,11 @@ fn a_dropped_browser_leaves_no_process_and_no_temporary_directory() {
     assert!(dir.is_dir());
     // Chromium's singleton socket is in the browser's own temporary directory, not the
     // system's, where a killed Chromium leaves it behind.
-    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(10);
-    while chromium_singletons(&dir).is_empty() {
-        assert!(
-            std::time::Instant::now() < deadline,
-            "no singleton directory in {}",
-            dir.display()
-        );
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    }
+    within(
+        10,
+        &format!("singleton directory in {}", dir.display()),
+        || (!chromium_singletons(&dir).is_empty()).then_some(()),
+    );
     drop(b);
     assert_eq!(group_members(pid), Vec::<u32>::new());
     assert!(!dir.exists(), "{}", dir.display());
@@ -376,11 +388,10 @@ fn ctrl_c_stops_chromium_and_removes_its_profile() {
     // Chromium is phongkit's child, the leader of its own process group. Between the
     // fork and the exec the child still reads as phongkit, so wait for the command line
     // that names the profile.
-    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
-    let (chromium, profile) = loop {
+    let (chromium, profile) = within(60, "Chromium started", || {
         let children = std::fs::read_to_string(format!("/proc/{0}/task/{0}/children", child.id()))
             .unwrap_or_default();
-        let launched = children.split_whitespace().find_map(|pid| {
+        children.split_whitespace().find_map(|pid| {
             let cmdline = std::fs::read(format!("/proc/{pid}/cmdline")).ok()?;
             let profile = String::from_utf8_lossy(&cmdline)
                 .split('\0')
@@ -389,13 +400,8 @@ fn ctrl_c_stops_chromium_and_removes_its_profile() {
                         .map(std::path::PathBuf::from)
                 })?;
             Some((pid.parse::<u32>().ok()?, profile))
-        });
-        if let Some(launched) = launched {
-            break launched;
-        }
-        assert!(std::time::Instant::now() < deadline, "no Chromium started");
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    };
+        })
+    });
     std::thread::sleep(std::time::Duration::from_secs(3)); // into the run
     unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
     let status = child.wait().unwrap();
