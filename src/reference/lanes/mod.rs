@@ -362,6 +362,35 @@ fn add_lights<L: Lane, T>(
     color
 }
 
+/// [`add_lights`] for lights with a position, `lit` taking each light's [`distance`],
+/// which is computed while the light before it is shaded: its square root is then off
+/// the chain of dependent operations that holds the core's window (`docs/cpu.md`, "The
+/// distance one light ahead"). The same operations on the same values, so the same bits.
+#[inline(always)]
+fn add_lights_ahead<L: Lane, T: Positioned>(
+    mut color: V3<L>,
+    m: &Materials<L>,
+    lights: &[T],
+    position: V3<L>,
+    lit: impl Fn(&T, L) -> Lit<L>,
+) -> V3<L> {
+    let Some(first) = lights.first() else {
+        return color;
+    };
+    let mut d = distance(first, position);
+    for (i, light) in lights.iter().enumerate() {
+        let next = lights.get(i + 1).map(
+            #[inline(always)]
+            |next| distance(next, position),
+        );
+        color = color.add(lit(light, d).finish(m));
+        if let Some(next) = next {
+            d = next;
+        }
+    }
+    color
+}
+
 /// Lanes where `d + c p` has the bits of `d + c 0` for every `0 <= p <= 2^-100 (1 +
 /// 2^-22)`, so that [`pow::pow`] may give 0 for such a p: `c` is zero
 /// (then `c p` is a zero of `c`'s sign, as `c 0` is), or `|d| >= 2^-100` and `|c| <
@@ -408,14 +437,38 @@ fn directional<L: Lane>(light: &DirectionalLight, m: &Materials<L>, n: V3<L>, v:
     lit(n, l, v, m, light.color, light.specular, None)
 }
 
-/// The distance from `position` to a light at `light` and the unit vector towards it:
-/// `phong_point`'s and `phong_spot`'s `phong_length(to_light)` and
-/// `phong_safe_normalize(to_light)`, sharing the square root.
+/// A point or spot light: one with a position, whose distance from the fragments
+/// [`add_lights_ahead`] computes while the light before it is shaded.
+trait Positioned {
+    fn position(&self) -> Vec3;
+}
+
+impl Positioned for PointLight {
+    fn position(&self) -> Vec3 {
+        self.position
+    }
+}
+
+impl Positioned for SpotLight {
+    fn position(&self) -> Vec3 {
+        self.position
+    }
+}
+
+/// The distance from `position` to `light`: `phong_point`'s and `phong_spot`'s
+/// `phong_length(to_light)`.
 #[inline(always)]
-fn towards<L: Lane>(light: Vec3, position: V3<L>) -> (L, V3<L>) {
-    let to_light = V3::splat(light).sub(position);
-    let distance = to_light.dot(to_light).sqrt();
-    (distance, normalize_by(to_light, distance))
+fn distance<L: Lane, T: Positioned>(light: &T, position: V3<L>) -> L {
+    let to_light = V3::splat(light.position()).sub(position);
+    to_light.dot(to_light).sqrt()
+}
+
+/// The unit vector from `position` to `light`, given their [`distance`]: `phong_point`'s
+/// and `phong_spot`'s `phong_safe_normalize(to_light)`, sharing the square root (the
+/// vector is computed again: the same operations, so the same bits).
+#[inline(always)]
+fn towards<L: Lane, T: Positioned>(light: &T, position: V3<L>, distance: L) -> V3<L> {
+    normalize_by(V3::splat(light.position()).sub(position), distance)
 }
 
 #[inline(always)]
@@ -425,8 +478,9 @@ fn point<L: Lane>(
     position: V3<L>,
     n: V3<L>,
     v: V3<L>,
+    distance: L,
 ) -> Lit<L> {
-    let (distance, l) = towards(light.position, position);
+    let l = towards(light, position, distance);
     let a = attenuation(distance, light.attenuation);
     lit(n, l, v, m, light.color, light.specular, Some(a))
 }
@@ -438,8 +492,9 @@ fn spot<L: Lane>(
     position: V3<L>,
     n: V3<L>,
     v: V3<L>,
+    distance: L,
 ) -> Lit<L> {
-    let (distance, l) = towards(light.position, position);
+    let l = towards(light, position, distance);
     let factor = spot_factor(light, l) * attenuation(distance, light.attenuation);
     lit(n, l, v, m, light.color, light.specular, Some(factor))
 }
@@ -501,24 +556,44 @@ impl<L: Lane> Group<L> {
             #[inline(always)]
             |l| directional(l, m, n, v),
         );
-        let f = f.fold(
+        let f = f.fold_positioned(
             m,
             &lights.point,
+            position,
             #[inline(always)]
-            |l| point(l, m, position, n, v),
+            |l, d| point(l, m, position, n, v, d),
         );
-        f.fold(
+        f.fold_positioned(
             m,
             &lights.spot,
+            position,
             #[inline(always)]
-            |l| spot(l, m, position, n, v),
+            |l, d| spot(l, m, position, n, v, d),
         )
     }
 }
 
 /// What [`Group::fold`] does with each kind of light's [`Lit`]s.
-trait Fold<L: Lane> {
+trait Fold<L: Lane>: Sized {
     fn fold<T>(self, m: &Materials<L>, lights: &[T], lit: impl Fn(&T) -> Lit<L>) -> Self;
+
+    /// [`Fold::fold`] for lights with a position: `lit` takes a light and its
+    /// [`distance`] from the group's fragments at `position`.
+    #[inline(always)]
+    fn fold_positioned<T: Positioned>(
+        self,
+        m: &Materials<L>,
+        lights: &[T],
+        position: V3<L>,
+        lit: impl Fn(&T, L) -> Lit<L>,
+    ) -> Self {
+        self.fold(
+            m,
+            lights,
+            #[inline(always)]
+            |l| lit(l, distance(l, position)),
+        )
+    }
 }
 
 /// The colour so far: the lights' terms added in order ([`add_lights`]).
@@ -528,6 +603,18 @@ impl<L: Lane> Fold<L> for Colour<L> {
     #[inline(always)]
     fn fold<T>(self, m: &Materials<L>, lights: &[T], lit: impl Fn(&T) -> Lit<L>) -> Self {
         Colour(add_lights(self.0, m, lights, lit))
+    }
+
+    /// Each light's distance computed one light ahead ([`add_lights_ahead`]).
+    #[inline(always)]
+    fn fold_positioned<T: Positioned>(
+        self,
+        m: &Materials<L>,
+        lights: &[T],
+        position: V3<L>,
+        lit: impl Fn(&T, L) -> Lit<L>,
+    ) -> Self {
+        Colour(add_lights_ahead(self.0, m, lights, position, lit))
     }
 }
 
