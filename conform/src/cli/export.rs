@@ -128,11 +128,23 @@ fn write_all(
     for (relative, bytes) in files {
         let path = dir.join(relative);
         if let Some(parent) = path.parent() {
-            std::fs::create_dir_all(parent).map_err(|e| super::write_error(flag, parent, e))?;
+            create_dir(flag, parent)?;
         }
         super::write_output(flag, &path, &bytes)?;
     }
     Ok(())
+}
+
+/// `dir` and its parents, created where missing; a `dir` that exists as something else
+/// (a file, a device) is the argument's fault, and said so rather than as `EEXIST`.
+fn create_dir(flag: &str, dir: &Path) -> Result<(), CliError> {
+    std::fs::create_dir_all(dir).map_err(|e| {
+        if e.kind() == std::io::ErrorKind::AlreadyExists {
+            super::output_error(flag, dir, "exists and is not a directory")
+        } else {
+            super::write_error(flag, dir, e)
+        }
+    })
 }
 
 /// The renderable scenes of `dir` (its `*.json` files with objects), by file stem.
@@ -178,7 +190,7 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
     if let Some(dir) = &args.out_dir {
         // Created when missing. Each file is replaced atomically on its own; the set is
         // not (a killed run can leave some files new and the others old).
-        std::fs::create_dir_all(dir).map_err(|e| super::write_error("--out-dir", dir, e))?;
+        create_dir("--out-dir", dir)?;
         for version in GlslVersion::ALL {
             let text = export::to_glsl(args.variant, version).map_err(internal)?;
             let name = match args.variant {

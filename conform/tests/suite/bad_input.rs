@@ -111,7 +111,14 @@ fn every_class_of_bad_command_line_input_exits_2_naming_it() {
             &["export", "--target", "wgsl", "--out", docs],
             "is a directory",
         ),
-        (&["export", "--all", "--out-dir", lecture], "--out-dir"),
+        (
+            &["export", "--all", "--out-dir", lecture],
+            "exists and is not a directory",
+        ),
+        (
+            &["export", "--all", "--out-dir", "/dev/null"],
+            "--out-dir /dev/null: exists and is not a directory",
+        ),
         (&["export", "--target", "wgsl", "--out", ""], "--out ''"),
         // An output path with a newline is shown escaped, on one line.
         (
