@@ -119,6 +119,10 @@ fn every_class_of_bad_command_line_input_exits_2_naming_it() {
             &["export", "--all", "--out-dir", "/dev/null"],
             "--out-dir /dev/null: exists and is not a directory",
         ),
+        (
+            &["export", "--npm", lecture],
+            "exists and is not a directory",
+        ),
         (&["export", "--target", "wgsl", "--out", ""], "--out ''"),
         // An output path with a newline is shown escaped, on one line.
         (
