@@ -11,7 +11,9 @@
 //! independent registers, so that a core overlaps three dependency chains (one light's
 //! chain, from the vector to the light through its square root and divisions to `pow`,
 //! is long enough that a core runs out of independent work on one group alone; three
-//! measured faster than two or four, `docs/cpu.md`). Nothing is fused (FMA
+//! measured faster than two or four, `docs/cpu.md`); each point or spot light's distance
+//! is computed while the light before it is shaded, taking its square root off that
+//! chain (`add_lights_ahead`). Nothing is fused (FMA
 //! would change the bits between them), so both give the same bits; a third,
 //! [`Isa::Avx2Fma`], fuses the multiply-adds, for measuring what FMA buys.
 //!
