@@ -267,32 +267,40 @@ pub fn parse(text: &str, format: Format) -> Result<Scene, SceneError> {
     resolve(file)
 }
 
-fn syntax_error(path: &serde_path_to_error::Path, fallback: String, message: String) -> SceneError {
+/// The field path an error names, where it locates something: the root (".") or a
+/// blank key (`{"": 1}`, `{" ": 1}`) does not, and the line and column are used instead.
+fn field(path: &serde_path_to_error::Path) -> Option<String> {
     let at = path.to_string();
-    // The root (".") or a blank key (`{"": 1}`, `{" ": 1}`) locates nothing: use the line
-    // and column.
-    SceneError::Syntax {
-        at: if at == "." || at.trim().is_empty() {
-            fallback
-        } else {
-            at
-        },
-        message,
-    }
+    (at != "." && !at.trim().is_empty()).then_some(at)
 }
 
 fn parse_json(text: &str) -> Result<SceneFile, SceneError> {
     let mut de = serde_json::Deserializer::from_str(text);
     let file = serde_path_to_error::deserialize(&mut de).map_err(|e| {
-        let inner = e.inner();
-        let at = format!("line {}, column {}", inner.line(), inner.column());
-        syntax_error(e.path(), at, inner.to_string())
+        let (at, message) = match field(e.path()) {
+            Some(at) => (at, e.inner().to_string()),
+            None => json_location(e.inner()),
+        };
+        SceneError::Syntax { at, message }
     })?;
-    de.end().map_err(|e| SceneError::Syntax {
-        at: format!("line {}, column {}", e.line(), e.column()),
-        message: e.to_string(),
+    de.end().map_err(|e| {
+        let (at, message) = json_location(&e);
+        SceneError::Syntax { at, message }
     })?;
     Ok(file)
+}
+
+/// A JSON error's line and column, and its message without them (serde_json's message
+/// ends with `at line L column C`, which the location then says; after a field path it
+/// stays).
+fn json_location(e: &serde_json::Error) -> (String, String) {
+    let message = e.to_string();
+    let suffix = format!(" at line {} column {}", e.line(), e.column());
+    let message = message
+        .strip_suffix(&suffix)
+        .unwrap_or(&message)
+        .to_string();
+    (format!("line {}, column {}", e.line(), e.column()), message)
 }
 
 #[cfg(feature = "toml")]
@@ -333,7 +341,10 @@ fn parse_toml(text: &str) -> Result<SceneFile, SceneError> {
     })?;
     serde_path_to_error::deserialize(de).map_err(|e| {
         let (at, message) = toml_error(e.inner());
-        syntax_error(e.path(), at, message)
+        SceneError::Syntax {
+            at: field(e.path()).unwrap_or(at),
+            message,
+        }
     })
 }
 

@@ -154,6 +154,26 @@ fn bad_input_exits_2_with_one_line_naming_the_field() {
 }
 
 #[test]
+fn a_json_syntax_error_gives_its_line_and_column_once() {
+    for (json, expected) in [
+        (
+            "{} trailing",
+            "phongkit: line 1, column 4: trailing characters",
+        ),
+        ("x", "phongkit: line 1, column 1: expected value"),
+        // After a field path, the parser's own location stays in its message.
+        (
+            r#"{"ambient_light":"white"}"#,
+            r#"phongkit: ambient_light: invalid type: string "white", expected an array of length 3 at line 1 column 24"#,
+        ),
+    ] {
+        let out = phongkit(&["eval", "--scene", "-"], json);
+        assert_eq!(out.status.code(), Some(2), "{json}");
+        assert_eq!(String::from_utf8_lossy(&out.stderr).trim_end(), expected);
+    }
+}
+
+#[test]
 fn toml_errors_name_the_field_or_the_line() {
     let dir = crate::common::tools::scratch("toml");
     for (text, needle) in [
